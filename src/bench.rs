@@ -1,0 +1,123 @@
+//! `pdstudy bench`: bond updates per second (BUPS) of the dynamic force loop on the plate
+//! lattice (SPEC §9): 400 × 200 points, m = 6, with the plate's notch (bond cutting), 5 %
+//! pre-broken bonds, the step traction on three rows at each end and free edges — the work
+//! of a real run, not of a bare loop.
+
+use crate::model::{BondRules, HeterogeneitySeed, Lattice, Material, ModelError, Segment};
+use crate::solver::{BodyLoad, PdSystem, SystemSpec};
+use serde::Serialize;
+use std::time::Instant;
+
+#[derive(Debug, Clone, Serialize)]
+pub struct BenchReport {
+    pub points: usize,
+    /// Directed bonds per step.
+    pub bonds: u64,
+    pub steps: u64,
+    pub threads: usize,
+    pub isa: String,
+    pub bups_single: f64,
+    pub bups_all: f64,
+    pub parallel_efficiency: f64,
+    /// Bond state bytes per directed bond.
+    pub bytes_per_bond: f64,
+    /// All solver arrays (state, displacement, velocity, force, halos) per directed bond.
+    pub total_bytes_per_bond: f64,
+}
+
+#[derive(Debug, Clone, Copy)]
+pub struct BenchConfig {
+    pub nx: usize,
+    pub ny: usize,
+    pub horizon_factor: f64,
+    pub steps: u64,
+}
+
+impl Default for BenchConfig {
+    fn default() -> Self {
+        BenchConfig {
+            nx: 400,
+            ny: 200,
+            horizon_factor: 6.0,
+            steps: 100,
+        }
+    }
+}
+
+/// The benchmark system: the paper's plate material and loading at its resolution.
+pub fn plate_system(cfg: &BenchConfig) -> Result<PdSystem, ModelError> {
+    let dx = 0.25e-3;
+    let pad = cfg.horizon_factor.floor() as usize;
+    let lattice = Lattice::new(cfg.nx, cfg.ny, dx, pad)?;
+    let (w, h) = (cfg.nx as f64 * dx, cfg.ny as f64 * dx);
+    let sigma = 1.0e6;
+    let b = sigma / (3.0 * dx);
+    let mut loads = Vec::new();
+    for j in (0..3).chain(cfg.ny.saturating_sub(3)..cfg.ny) {
+        let sign = if j < 3 { -1.0 } else { 1.0 };
+        for i in 0..cfg.nx {
+            loads.push(BodyLoad {
+                i,
+                j,
+                bx: 0.0,
+                by: sign * b,
+            });
+        }
+    }
+    let bonds = BondRules {
+        heterogeneity: 0.05,
+        seed: HeterogeneitySeed {
+            base_seed: 1,
+            seed_index: 0,
+        },
+        no_fail: Vec::new(),
+        cuts: vec![Segment {
+            a: (0.0, 0.5 * h),
+            b: (0.5 * w, 0.5 * h),
+        }],
+    };
+    PdSystem::new(SystemSpec {
+        lattice,
+        horizon_factor: cfg.horizon_factor,
+        material: Material::paper_plate(),
+        bonds,
+        loads,
+        damping: 0.0,
+    })
+}
+
+fn time_steps(sys: &mut PdSystem, steps: u64) -> f64 {
+    let t = Instant::now();
+    // An instability cannot occur at the default Δt; a failure here would be a solver bug.
+    if let Err(e) = sys.run(steps) {
+        eprintln!("warning: benchmark run stopped: {e}");
+    }
+    t.elapsed().as_secs_f64()
+}
+
+pub fn run(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
+    let threads = rayon::current_num_threads();
+    let single = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .expect("a one-thread pool");
+    let mut sys = plate_system(cfg)?;
+    sys.run(3).ok(); // warm up caches and page in the arrays
+    let t1 = single.install(|| time_steps(&mut sys, cfg.steps));
+    let tn = time_steps(&mut sys, cfg.steps);
+    let bonds = sys.directed_bonds();
+    let work = bonds as f64 * cfg.steps as f64;
+    let (state, total) = sys.memory_bytes();
+    Ok(BenchReport {
+        points: sys.point_count(),
+        bonds,
+        steps: cfg.steps,
+        threads,
+        isa: sys.isa().name().to_string(),
+        bups_single: work / t1,
+        bups_all: work / tn,
+        parallel_efficiency: t1 / tn / threads as f64,
+        bytes_per_bond: state as f64 / bonds as f64,
+        total_bytes_per_bond: total as f64 / bonds as f64,
+    })
+}

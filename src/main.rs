@@ -1,0 +1,101 @@
+//! The `pdstudy` command line.
+
+use clap::{Parser, Subcommand};
+use pdstudy::bench::{self, BenchConfig};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "pdstudy",
+    version,
+    about = "Monte-Carlo studies of crack propagation and branching with 2D bond-based peridynamics"
+)]
+struct Cli {
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    threads: Option<usize>,
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Bond updates per second of the force loop on the plate lattice (SPEC §9).
+    Bench {
+        /// Time steps per measurement.
+        #[arg(long, default_value_t = 100)]
+        steps: u64,
+        #[arg(long, default_value_t = 400)]
+        nx: usize,
+        #[arg(long, default_value_t = 200)]
+        ny: usize,
+        /// Horizon factor m = δ/Δx.
+        #[arg(long, default_value_t = 6.0)]
+        m: f64,
+        /// Print one JSON object instead of text.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("error: --threads: must be at least 1");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
+            eprintln!("error: --threads: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    match cli.command {
+        Command::Bench {
+            steps,
+            nx,
+            ny,
+            m,
+            json,
+        } => {
+            let cfg = BenchConfig {
+                nx,
+                ny,
+                horizon_factor: m,
+                steps,
+            };
+            match bench::run(&cfg) {
+                Ok(r) if json => {
+                    println!("{}", serde_json::to_string(&r).expect("plain data"));
+                    ExitCode::SUCCESS
+                }
+                Ok(r) => {
+                    println!(
+                        "plate lattice {}x{} m={} ({} points, {} directed bonds/step), {} steps, isa {}",
+                        nx, ny, m, r.points, r.bonds, r.steps, r.isa
+                    );
+                    println!("  1 thread : {:.3e} bond updates/s", r.bups_single);
+                    println!(
+                        "  {} threads: {:.3e} bond updates/s  (speed-up {:.2}, parallel efficiency {:.0} %)",
+                        r.threads,
+                        r.bups_all,
+                        r.bups_all / r.bups_single,
+                        100.0 * r.parallel_efficiency
+                    );
+                    println!(
+                        "  memory   : {:.2} bytes of bond state per bond, {:.2} bytes of all solver arrays per bond",
+                        r.bytes_per_bond, r.total_bytes_per_bond
+                    );
+                    ExitCode::SUCCESS
+                }
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
+    }
+}

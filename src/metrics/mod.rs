@@ -1,0 +1,1 @@
+//! Crack metrics measured on lattice damage fields (SPEC §3).

@@ -1,0 +1,36 @@
+//! The discretised material: what exists before time integration starts.
+//!
+//! [`lattice`] holds the points, [`horizon`] the family stencil with its volume correction,
+//! [`material`] the bond law, [`bonds`] the initial state of every bond (notches, random
+//! pre-breaking, no-fail zones). Nothing here knows about files, studies or time.
+
+pub mod bonds;
+pub mod heterogeneity;
+pub mod horizon;
+pub mod lattice;
+pub mod material;
+pub mod notch;
+
+pub use bonds::{BondRules, BondState};
+pub use heterogeneity::HeterogeneitySeed;
+pub use horizon::{Horizon, Offset};
+pub use lattice::Lattice;
+pub use material::{BondLaw, CriticalStretch, Kernel, Material, PlaneMode};
+pub use notch::Segment;
+
+/// A parameter the model cannot accept. `key` is the dotted study-file name of the parameter.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{key}: {reason}")]
+pub struct ModelError {
+    pub key: String,
+    pub reason: String,
+}
+
+impl ModelError {
+    pub fn invalid(key: &str, reason: String) -> ModelError {
+        ModelError {
+            key: key.to_string(),
+            reason,
+        }
+    }
+}

@@ -1,0 +1,83 @@
+//! Damage index φ (eq 8), volume-weighted, in two flavours (SPEC §1.4):
+//! - `damage`: 1 − intact/all bonds of the geometric family; bonds cut by a notch or
+//!   pre-broken by heterogeneity count as broken (the paper's nephograms, starting at ≈ M);
+//! - `load_damage`: 1 − intact/intact-at-t = 0: only what loading broke. Crack detection uses it.
+//!
+//! Absent points have 0 in both fields and `false` in `present`. A present point without any
+//! bond has damage 1 and load damage 0.
+
+use crate::solver::PdSystem;
+
+/// Fields over the interior cells, row-major (index j·nx + i).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DamageField {
+    pub nx: usize,
+    pub ny: usize,
+    pub damage: Vec<f64>,
+    pub load_damage: Vec<f64>,
+    pub present: Vec<bool>,
+}
+
+impl DamageField {
+    /// Mean `damage` over present points (≈ M at t = 0, the `initial_damage` metric).
+    pub fn mean_damage(&self) -> f64 {
+        let (s, n) = self
+            .damage
+            .iter()
+            .zip(&self.present)
+            .filter(|(_, p)| **p)
+            .fold((0.0, 0usize), |(s, n), (d, _)| (s + d, n + 1));
+        if n > 0 { s / n as f64 } else { 0.0 }
+    }
+}
+
+impl PdSystem {
+    /// Σ v_c of the intact bonds of every interior cell.
+    pub(crate) fn intact_weight(&self) -> Vec<f64> {
+        let g = &self.grid;
+        let mut w = vec![0.0; g.nx * g.ny];
+        for band in &self.bands {
+            for (k, c) in self.pairs.iter().enumerate() {
+                for l in 0..band.rows {
+                    let j = band.j0 + l;
+                    let qj = j + c.b;
+                    for (i, &s) in band.state_row(k, l, g.nx).iter().enumerate() {
+                        if s != 0 {
+                            // An intact pair has both ends present, hence inside the lattice.
+                            let qi = (i as isize + c.a) as usize;
+                            w[j * g.nx + i] += c.weight;
+                            w[qj * g.nx + qi] += c.weight;
+                        }
+                    }
+                }
+            }
+        }
+        w
+    }
+
+    pub fn damage(&self) -> DamageField {
+        let w = self.intact_weight();
+        let l = &self.lattice;
+        let mut d = DamageField {
+            nx: l.nx,
+            ny: l.ny,
+            damage: vec![0.0; w.len()],
+            load_damage: vec![0.0; w.len()],
+            present: vec![false; w.len()],
+        };
+        for j in 0..l.ny {
+            for i in 0..l.nx {
+                let c = j * l.nx + i;
+                if !l.is_present(l.index(i, j)) {
+                    continue;
+                }
+                d.present[c] = true;
+                let all = self.family_weight[c];
+                let init = self.initial_weight[c];
+                d.damage[c] = if all > 0.0 { 1.0 - w[c] / all } else { 1.0 };
+                d.load_damage[c] = if init > 0.0 { 1.0 - w[c] / init } else { 0.0 };
+            }
+        }
+        d
+    }
+}

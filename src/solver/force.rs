@@ -1,0 +1,413 @@
+//! The force loop: the hot path of every run.
+//!
+//! # Data layout (why it is fast)
+//! The lattice is uniform, so the family of a point is a list of offsets, not a neighbour list:
+//! the loop is a stencil. For each half-stencil offset k = (a, b) and each lattice row, the
+//! pair forces of a whole row of points are computed in one straight loop over contiguous
+//! arrays (displacements of row j and of row j + b shifted by a), which LLVM vectorises (AVX-512
+//! or AVX2, chosen at run time). Each unordered pair is evaluated once and applied to both ends,
+//! as the half-stencil reference in `shared/bench` does; there is no index array to load.
+//!
+//! Bond state is one byte per unordered pair (0.5 byte per directed bond), stored per band,
+//! offset-major: `state[k][row][column]`, so the loop streams through it. The loop only reads
+//! it: a bond whose stretch reaches s0 carries no force from that step on (eq 6), and the
+//! (rare) rows where that happened are flagged and revisited by a scalar pass that flips the
+//! state and books the bond's energy as dissipated. Absent points (ghost frame, deleted points)
+//! are bonds in state 0, so boundaries and holes need no branches.
+//!
+//! # Parallelism and determinism
+//! Rows are cut into bands of a fixed height that does not depend on the thread count. A band
+//! writes the forces of its own rows directly and the reactions that fall into the next `r`
+//! rows (r = horizon radius) into a private halo, which is added afterwards in band order. Every
+//! sum is therefore taken in the same order on 1 or many threads: results are bit-identical.
+//! Rust never fuses a·b + c into an FMA on its own and vector sqrt/div are correctly rounded, so
+//! the AVX-512, AVX2 and portable versions give bit-identical results too.
+
+/// Constants of one half-stencil offset (a, b).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct PairCoef {
+    pub a: isize,
+    pub b: usize,
+    /// ξ components, m.
+    pub ax: f64,
+    pub ay: f64,
+    /// |ξ|, m.
+    pub len: f64,
+    /// c(ξ)·v_c·Δx²/|ξ|: force density per unit of (|ξ+η| − |ξ|), eq 9 and 18.
+    pub cfl: f64,
+    /// |ξ|(1 + s0): the bond breaks when |ξ+η| reaches this (eq 6).
+    pub rcrit: f64,
+    /// ½ c(ξ) |ξ| v_c Δx⁴: pair energy per unit thickness is this × s² (eq 3).
+    pub energy: f64,
+    /// v_c: the weight of the bond in the damage index (eq 8).
+    pub weight: f64,
+}
+
+/// Row geometry shared by all bands.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Grid {
+    pub nx: usize,
+    pub ny: usize,
+    pub pad: usize,
+    pub width: usize,
+    pub radius: usize,
+    pub band_rows: usize,
+}
+
+impl Grid {
+    /// Padded index of the first interior cell of interior row j.
+    #[inline]
+    pub fn row_start(&self, j: usize) -> usize {
+        (j + self.pad) * self.width + self.pad
+    }
+}
+
+/// The rows [j0, j0 + rows) and the state of the pairs that start in them.
+#[derive(Debug, Clone)]
+pub(crate) struct Band {
+    pub j0: usize,
+    pub rows: usize,
+    /// `state[(k·rows + l)·nx + i]` for the pair from cell (i, j0 + l) along offset k.
+    pub state: Vec<u8>,
+    /// Reactions on the `radius` rows above the band: `halo_x[l·width + c]`.
+    pub halo_x: Vec<f64>,
+    pub halo_y: Vec<f64>,
+    /// Rows (k, l) where a bond reached s0 in the last force pass.
+    pending: Vec<(u32, u32)>,
+    /// Energy of the bonds broken in the last force pass, and their number.
+    pub dissipated: f64,
+    pub broken: u64,
+}
+
+impl Band {
+    pub fn new(j0: usize, rows: usize, offsets: usize, grid: &Grid) -> Band {
+        Band {
+            j0,
+            rows,
+            state: vec![0; offsets * rows * grid.nx],
+            halo_x: vec![0.0; grid.radius * grid.width],
+            halo_y: vec![0.0; grid.radius * grid.width],
+            pending: Vec::new(),
+            dissipated: 0.0,
+            broken: 0,
+        }
+    }
+
+    #[inline]
+    pub fn state_row(&self, k: usize, l: usize, nx: usize) -> &[u8] {
+        let s = (k * self.rows + l) * nx;
+        &self.state[s..s + nx]
+    }
+
+    #[inline]
+    pub fn state_row_mut(&mut self, k: usize, l: usize, nx: usize) -> &mut [u8] {
+        let s = (k * self.rows + l) * nx;
+        &mut self.state[s..s + nx]
+    }
+}
+
+/// Instruction set chosen once at start-up.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Isa {
+    Avx512,
+    Avx2,
+    Portable,
+}
+
+impl Isa {
+    pub fn detect() -> Isa {
+        #[cfg(target_arch = "x86_64")]
+        {
+            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512bw")
+            {
+                return Isa::Avx512;
+            }
+            if std::is_x86_feature_detected!("avx2") {
+                return Isa::Avx2;
+            }
+        }
+        Isa::Portable
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Isa::Avx512 => "avx512",
+            Isa::Avx2 => "avx2",
+            Isa::Portable => "portable",
+        }
+    }
+}
+
+/// Pair force of one row of pairs; returns whether any breakable bond reached s0.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_row(
+    ux_p: &[f64],
+    uy_p: &[f64],
+    ux_q: &[f64],
+    uy_q: &[f64],
+    st: &[u8],
+    fx_p: &mut [f64],
+    fy_p: &mut [f64],
+    fx_q: &mut [f64],
+    fy_q: &mut [f64],
+    c: &PairCoef,
+) -> bool {
+    let n = st.len();
+    let (ux_p, uy_p, ux_q, uy_q) = (&ux_p[..n], &uy_p[..n], &ux_q[..n], &uy_q[..n]);
+    let (fx_p, fy_p, fx_q, fy_q) = (
+        &mut fx_p[..n],
+        &mut fy_p[..n],
+        &mut fx_q[..n],
+        &mut fy_q[..n],
+    );
+    let mut broke = false;
+    for i in 0..n {
+        let ex = c.ax + (ux_q[i] - ux_p[i]);
+        let ey = c.ay + (uy_q[i] - uy_p[i]);
+        let r = (ex * ex + ey * ey).sqrt();
+        let s = st[i];
+        let over = r >= c.rcrit;
+        let live = (s == 2) | ((s == 1) & !over);
+        broke |= (s == 1) & over;
+        // c s V_j (ξ+η)/|ξ+η| with s = (r − |ξ|)/|ξ| (eq 7, 9).
+        let g = c.cfl * (r - c.len) / r;
+        let g = if live { g } else { 0.0 };
+        fx_p[i] += g * ex;
+        fy_p[i] += g * ey;
+        fx_q[i] -= g * ex;
+        fy_q[i] -= g * ey;
+    }
+    broke
+}
+
+/// The same for pairs within one row (b = 0): the two ends overlap in memory, so the pair
+/// forces go through a buffer first. `gp`: global index of the row in `ux, uy`; `lp`: local
+/// index of the row in `fx, fy`.
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn pair_row_same(
+    ux: &[f64],
+    uy: &[f64],
+    gp: usize,
+    st: &[u8],
+    fx: &mut [f64],
+    fy: &mut [f64],
+    lp: usize,
+    tx: &mut [f64],
+    ty: &mut [f64],
+    c: &PairCoef,
+) -> bool {
+    let n = st.len();
+    let gq = (gp as isize + c.a) as usize;
+    let (ux_p, uy_p, ux_q, uy_q) = (
+        &ux[gp..gp + n],
+        &uy[gp..gp + n],
+        &ux[gq..gq + n],
+        &uy[gq..gq + n],
+    );
+    let (tx, ty) = (&mut tx[..n], &mut ty[..n]);
+    let mut broke = false;
+    for i in 0..n {
+        let ex = c.ax + (ux_q[i] - ux_p[i]);
+        let ey = c.ay + (uy_q[i] - uy_p[i]);
+        let r = (ex * ex + ey * ey).sqrt();
+        let s = st[i];
+        let over = r >= c.rcrit;
+        let live = (s == 2) | ((s == 1) & !over);
+        broke |= (s == 1) & over;
+        let g = c.cfl * (r - c.len) / r;
+        let g = if live { g } else { 0.0 };
+        tx[i] = g * ex;
+        ty[i] = g * ey;
+    }
+    let (fxp, fyp) = (&mut fx[lp..lp + n], &mut fy[lp..lp + n]);
+    for i in 0..n {
+        fxp[i] += tx[i];
+        fyp[i] += ty[i];
+    }
+    let lq = (lp as isize + c.a) as usize;
+    let (fxq, fyq) = (&mut fx[lq..lq + n], &mut fy[lq..lq + n]);
+    for i in 0..n {
+        fxq[i] -= tx[i];
+        fyq[i] -= ty[i];
+    }
+    broke
+}
+
+/// Forces of one band: `fx, fy` are the band's rows of the padded force arrays (`rows·width`),
+/// `ux, uy` the whole padded displacement arrays.
+#[inline(always)]
+fn band_forces_impl(
+    grid: &Grid,
+    pairs: &[PairCoef],
+    ux: &[f64],
+    uy: &[f64],
+    band: &mut Band,
+    fx: &mut [f64],
+    fy: &mut [f64],
+) {
+    let (nx, w, rows, j0) = (grid.nx, grid.width, band.rows, band.j0);
+    let Band {
+        state,
+        halo_x,
+        halo_y,
+        pending,
+        ..
+    } = band;
+    fx.fill(0.0);
+    fy.fill(0.0);
+    halo_x.fill(0.0);
+    halo_y.fill(0.0);
+    pending.clear();
+    let mut tx = vec![0.0; nx];
+    let mut ty = vec![0.0; nx];
+    for (k, c) in pairs.iter().enumerate() {
+        for l in 0..rows {
+            let gp = grid.row_start(j0 + l);
+            let s0 = (k * rows + l) * nx;
+            let st = &state[s0..s0 + nx];
+            let lp = l * w + grid.pad;
+            let broke = if c.b == 0 {
+                pair_row_same(ux, uy, gp, st, fx, fy, lp, &mut tx, &mut ty, c)
+            } else {
+                let gq = (gp as isize + (c.b * w) as isize + c.a) as usize;
+                let (uxp, uyp) = (&ux[gp..gp + nx], &uy[gp..gp + nx]);
+                let (uxq, uyq) = (&ux[gq..gq + nx], &uy[gq..gq + nx]);
+                let lq = l + c.b;
+                let cq = (grid.pad as isize + c.a) as usize;
+                if lq < rows {
+                    let (fxl, fxh) = fx.split_at_mut(lq * w);
+                    let (fyl, fyh) = fy.split_at_mut(lq * w);
+                    pair_row(
+                        uxp,
+                        uyp,
+                        uxq,
+                        uyq,
+                        st,
+                        &mut fxl[lp..lp + nx],
+                        &mut fyl[lp..lp + nx],
+                        &mut fxh[cq..cq + nx],
+                        &mut fyh[cq..cq + nx],
+                        c,
+                    )
+                } else {
+                    let h = (lq - rows) * w + cq;
+                    pair_row(
+                        uxp,
+                        uyp,
+                        uxq,
+                        uyq,
+                        st,
+                        &mut fx[lp..lp + nx],
+                        &mut fy[lp..lp + nx],
+                        &mut halo_x[h..h + nx],
+                        &mut halo_y[h..h + nx],
+                        c,
+                    )
+                }
+            };
+            if broke {
+                pending.push((k as u32, l as u32));
+            }
+        }
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi2")]
+fn band_forces_avx512(
+    grid: &Grid,
+    pairs: &[PairCoef],
+    ux: &[f64],
+    uy: &[f64],
+    band: &mut Band,
+    fx: &mut [f64],
+    fy: &mut [f64],
+) {
+    band_forces_impl(grid, pairs, ux, uy, band, fx, fy)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,bmi2")]
+fn band_forces_avx2(
+    grid: &Grid,
+    pairs: &[PairCoef],
+    ux: &[f64],
+    uy: &[f64],
+    band: &mut Band,
+    fx: &mut [f64],
+    fy: &mut [f64],
+) {
+    band_forces_impl(grid, pairs, ux, uy, band, fx, fy)
+}
+
+/// Forces of one band, then the state flips and dissipated energy of the bonds that broke.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn band_forces(
+    isa: Isa,
+    grid: &Grid,
+    pairs: &[PairCoef],
+    ux: &[f64],
+    uy: &[f64],
+    band: &mut Band,
+    fx: &mut [f64],
+    fy: &mut [f64],
+) {
+    match isa {
+        // SAFETY: `Isa::detect` saw these features on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { band_forces_avx512(grid, pairs, ux, uy, band, fx, fy) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { band_forces_avx2(grid, pairs, ux, uy, band, fx, fy) },
+        _ => band_forces_impl(grid, pairs, ux, uy, band, fx, fy),
+    }
+    settle_breaks(grid, pairs, ux, uy, band);
+}
+
+/// Flips to broken the bonds that reached s0 in the rows the force pass flagged, and books
+/// their energy at the moment of breaking as dissipated (SPEC §1.8). Same arithmetic as
+/// [`pair_row`], so it finds exactly the bonds the force pass dropped.
+fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: &mut Band) {
+    band.dissipated = 0.0;
+    band.broken = 0;
+    let nx = grid.nx;
+    let pending = std::mem::take(&mut band.pending);
+    for &(k, l) in &pending {
+        let (k, l) = (k as usize, l as usize);
+        let c = &pairs[k];
+        let gp = grid.row_start(band.j0 + l);
+        let gq = (gp as isize + (c.b * grid.width) as isize + c.a) as usize;
+        let mut energy = 0.0;
+        let mut count = 0;
+        for (i, s) in band.state_row_mut(k, l, nx).iter_mut().enumerate() {
+            if *s != 1 {
+                continue;
+            }
+            let ex = c.ax + (ux[gq + i] - ux[gp + i]);
+            let ey = c.ay + (uy[gq + i] - uy[gp + i]);
+            let r = (ex * ex + ey * ey).sqrt();
+            if r >= c.rcrit {
+                *s = 0;
+                let st = (r - c.len) / c.len;
+                energy += c.energy * st * st;
+                count += 1;
+            }
+        }
+        band.dissipated += energy;
+        band.broken += count;
+    }
+    band.pending = pending;
+    band.pending.clear();
+}
+
+/// Adds the halo of the band below to the first rows of a band (`fx, fy`: its rows).
+pub(crate) fn add_halo(below: &Band, fx: &mut [f64], fy: &mut [f64]) {
+    let n = below.halo_x.len().min(fx.len());
+    for (f, h) in fx[..n].iter_mut().zip(&below.halo_x[..n]) {
+        *f += h;
+    }
+    for (f, h) in fy[..n].iter_mut().zip(&below.halo_y[..n]) {
+        *f += h;
+    }
+}

@@ -1,0 +1,16 @@
+//! Time integration of the discretised model: forces ([`force`]), velocity Verlet
+//! ([`system::PdSystem::step`], eq 19), energies ([`energy`]), damage ([`damage`]) and the
+//! stable time step ([`timestep`]).
+//!
+//! The solver knows lattices, bonds and loads; it knows nothing of scenes, studies or files.
+
+pub mod damage;
+pub mod energy;
+pub mod force;
+pub mod system;
+pub mod timestep;
+
+pub use damage::DamageField;
+pub use energy::Energies;
+pub use force::Isa;
+pub use system::{BodyLoad, Instability, PdSystem, SystemSpec};

@@ -1,0 +1,557 @@
+//! The state of one run and its time stepping.
+
+use crate::model::{BondLaw, BondRules, BondState, Horizon, Lattice, Material, ModelError};
+use crate::solver::force::{self, Band, Grid, Isa, PairCoef};
+use rayon::prelude::*;
+
+/// A body force density (N/m³ per unit thickness) on interior cell (i, j), constant in time
+/// (the plate's step traction, SPEC §2).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyLoad {
+    pub i: usize,
+    pub j: usize,
+    pub bx: f64,
+    pub by: f64,
+}
+
+/// Everything needed to build a system.
+#[derive(Debug, Clone)]
+pub struct SystemSpec {
+    pub lattice: Lattice,
+    /// m = δ/Δx.
+    pub horizon_factor: f64,
+    pub material: Material,
+    pub bonds: BondRules,
+    pub loads: Vec<BodyLoad>,
+    /// Damping coefficient C of eq 19 (kg/(m³·s)); 0 in dynamic runs.
+    pub damping: f64,
+}
+
+/// Why a run was stopped as unstable.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("unstable at step {step} (t = {time:.4e} s): {reason}")]
+pub struct Instability {
+    pub step: u64,
+    pub time: f64,
+    pub reason: String,
+}
+
+/// Kinetic energy above this multiple of the energy put in can only come from a numerical
+/// instability: physically K ≤ K₀ + U₀ + W_ext (SPEC §1.8).
+const BLOW_UP: f64 = 10.0;
+
+/// Height of a band in rows (at least the horizon radius, so a halo reaches one band only).
+const BAND_ROWS: usize = 16;
+
+pub struct PdSystem {
+    pub lattice: Lattice,
+    pub horizon: Horizon,
+    pub material: Material,
+    pub law: BondLaw,
+    pub(crate) grid: Grid,
+    pub(crate) pairs: Vec<PairCoef>,
+    pub(crate) bands: Vec<Band>,
+    isa: Isa,
+    pub(crate) ux: Vec<f64>,
+    pub(crate) uy: Vec<f64>,
+    pub(crate) vx: Vec<f64>,
+    pub(crate) vy: Vec<f64>,
+    fx: Vec<f64>,
+    fy: Vec<f64>,
+    /// Loads of each band: (padded index, bx, by).
+    loads: Vec<Vec<(usize, f64, f64)>>,
+    damping: f64,
+    dt: f64,
+    dt_critical: f64,
+    forces_current: bool,
+    steps: u64,
+    /// K₀ + U₀, taken at the first step.
+    start_energy: Option<f64>,
+    pub(crate) kinetic: f64,
+    pub(crate) external_work: f64,
+    pub(crate) dissipated: f64,
+    pub(crate) broken_by_load: u64,
+    pub(crate) pair_count: u64,
+    /// Per interior cell: Σ v_c over all bonds to present points, and over bonds intact at t = 0.
+    pub(crate) family_weight: Vec<f64>,
+    pub(crate) initial_weight: Vec<f64>,
+}
+
+impl PdSystem {
+    pub fn new(spec: SystemSpec) -> Result<PdSystem, ModelError> {
+        let SystemSpec {
+            lattice,
+            horizon_factor,
+            material,
+            bonds,
+            loads,
+            damping,
+        } = spec;
+        material.validate()?;
+        bonds.validate(&lattice)?;
+        if !(damping.is_finite() && damping >= 0.0) {
+            return Err(ModelError::invalid(
+                "solver.damping",
+                format!("must be ≥ 0, got {damping}"),
+            ));
+        }
+        let horizon = Horizon::new(horizon_factor, lattice.dx)?;
+        if lattice.pad < horizon.radius {
+            return Err(ModelError::invalid(
+                "scene.horizon_factor",
+                format!(
+                    "needs a ghost frame of {} cells, the lattice has {}",
+                    horizon.radius, lattice.pad
+                ),
+            ));
+        }
+        let law = material.bond_law(horizon.delta);
+        let dx = lattice.dx;
+        let area = dx * dx;
+        let width = lattice.width();
+        let pairs: Vec<PairCoef> = horizon
+            .half
+            .iter()
+            .map(|o| {
+                let c = law.micromodulus(o.length);
+                PairCoef {
+                    a: o.a as isize,
+                    b: o.b as usize,
+                    ax: o.a as f64 * dx,
+                    ay: o.b as f64 * dx,
+                    len: o.length,
+                    cfl: c * o.volume_factor * area / o.length,
+                    rcrit: o.length * (1.0 + law.s0),
+                    energy: 0.5 * c * o.length * o.volume_factor * area * area,
+                    weight: o.volume_factor,
+                }
+            })
+            .collect();
+        let grid = Grid {
+            nx: lattice.nx,
+            ny: lattice.ny,
+            pad: lattice.pad,
+            width,
+            radius: horizon.radius,
+            band_rows: BAND_ROWS.max(horizon.radius),
+        };
+        let mut bands: Vec<Band> = (0..lattice.ny)
+            .step_by(grid.band_rows)
+            .map(|j0| Band::new(j0, grid.band_rows.min(lattice.ny - j0), pairs.len(), &grid))
+            .collect();
+        // Initial bond states (model::bonds), stored where the force loop reads them.
+        let mut pair_count = 0u64;
+        bonds.assign(&lattice, &horizon, |k, i, j, s| {
+            let band = &mut bands[j / grid.band_rows];
+            let l = j - band.j0;
+            band.state[(k * band.rows + l) * grid.nx + i] = s as u8;
+        });
+        let mut family_weight = vec![0.0; lattice.nx * lattice.ny];
+        let mut sys_loads = vec![Vec::new(); bands.len()];
+        for ld in &loads {
+            if ld.i >= lattice.nx || ld.j >= lattice.ny {
+                return Err(ModelError::invalid(
+                    "loading",
+                    format!("load on cell ({}, {}) outside the lattice", ld.i, ld.j),
+                ));
+            }
+            if !(ld.bx.is_finite() && ld.by.is_finite()) {
+                return Err(ModelError::invalid(
+                    "loading",
+                    "load is not a finite number".to_string(),
+                ));
+            }
+            sys_loads[ld.j / grid.band_rows].push((lattice.index(ld.i, ld.j), ld.bx, ld.by));
+        }
+        for l in &mut sys_loads {
+            l.sort_by_key(|x| x.0);
+        }
+        for j in 0..lattice.ny {
+            for i in 0..lattice.nx {
+                let p = lattice.index(i, j);
+                if !lattice.is_present(p) {
+                    continue;
+                }
+                for c in pairs.iter() {
+                    let (qi, qj) = (i as isize + c.a, j + c.b);
+                    if qi < 0 || qi as usize >= lattice.nx || qj >= lattice.ny {
+                        continue;
+                    }
+                    if lattice.is_present(lattice.index(qi as usize, qj)) {
+                        pair_count += 1;
+                        family_weight[j * lattice.nx + i] += c.weight;
+                        family_weight[qj * lattice.nx + qi as usize] += c.weight;
+                    }
+                }
+            }
+        }
+        let cells = lattice.cells();
+        let mut sys = PdSystem {
+            isa: Isa::detect(),
+            grid,
+            pairs,
+            bands,
+            ux: vec![0.0; cells],
+            uy: vec![0.0; cells],
+            vx: vec![0.0; cells],
+            vy: vec![0.0; cells],
+            fx: vec![0.0; cells],
+            fy: vec![0.0; cells],
+            loads: sys_loads,
+            damping,
+            dt: 0.0,
+            dt_critical: 0.0,
+            forces_current: false,
+            steps: 0,
+            start_energy: None,
+            kinetic: 0.0,
+            external_work: 0.0,
+            dissipated: 0.0,
+            broken_by_load: 0,
+            pair_count,
+            family_weight,
+            initial_weight: Vec::new(),
+            lattice,
+            horizon,
+            material,
+            law,
+        };
+        sys.initial_weight = sys.intact_weight();
+        sys.dt_critical = sys.compute_critical_time_step();
+        sys.dt = super::timestep::DEFAULT_FACTOR * sys.dt_critical;
+        Ok(sys)
+    }
+
+    /// Uses only the portable loop (for tests that compare instruction sets).
+    pub fn force_isa(&mut self, isa: Isa) {
+        self.isa = isa;
+        self.forces_current = false;
+    }
+
+    pub fn isa(&self) -> Isa {
+        self.isa
+    }
+
+    /// Δt_c of Silling & Askari (SPEC §1.7).
+    pub fn critical_time_step(&self) -> f64 {
+        self.dt_critical
+    }
+
+    pub fn time_step(&self) -> f64 {
+        self.dt
+    }
+
+    /// Sets Δt; above Δt_c only when `allow_unstable` (for stability checks, SPEC §7).
+    pub fn set_time_step(&mut self, dt: f64, allow_unstable: bool) -> Result<(), ModelError> {
+        if !(dt.is_finite() && dt > 0.0) {
+            return Err(ModelError::invalid(
+                "solver.dt",
+                format!("must be a positive number, got {dt}"),
+            ));
+        }
+        if dt > self.dt_critical && !allow_unstable {
+            return Err(ModelError::invalid(
+                "solver.dt",
+                format!(
+                    "Δt = {dt:.4e} s exceeds the critical time step Δt_c = {:.4e} s \
+                     (set solver.allow_unstable_dt = true to run it anyway)",
+                    self.dt_critical
+                ),
+            ));
+        }
+        self.dt = dt;
+        Ok(())
+    }
+
+    pub fn steps(&self) -> u64 {
+        self.steps
+    }
+
+    pub fn time(&self) -> f64 {
+        self.steps as f64 * self.dt
+    }
+
+    /// Directed bonds evaluated per step (a pair counts twice, SPEC §9).
+    pub fn directed_bonds(&self) -> u64 {
+        2 * self.pair_count
+    }
+
+    pub fn point_count(&self) -> usize {
+        self.lattice.point_count()
+    }
+
+    /// Sets the displacement of every present point from its reference position.
+    pub fn set_displacement(&mut self, f: impl Fn(f64, f64) -> (f64, f64)) {
+        self.set_field(f, true);
+    }
+
+    /// Sets the velocity of every present point from its reference position.
+    pub fn set_velocity(&mut self, f: impl Fn(f64, f64) -> (f64, f64)) {
+        self.set_field(f, false);
+    }
+
+    fn set_field(&mut self, f: impl Fn(f64, f64) -> (f64, f64), displacement: bool) {
+        for j in 0..self.lattice.ny {
+            for i in 0..self.lattice.nx {
+                let p = self.lattice.index(i, j);
+                if !self.lattice.is_present(p) {
+                    continue;
+                }
+                let (x, y) = self.lattice.position(i, j);
+                let (a, b) = f(x, y);
+                if displacement {
+                    self.ux[p] = a;
+                    self.uy[p] = b;
+                } else {
+                    self.vx[p] = a;
+                    self.vy[p] = b;
+                }
+            }
+        }
+        self.forces_current = false;
+        self.start_energy = None;
+    }
+
+    pub fn displacement(&self, i: usize, j: usize) -> (f64, f64) {
+        let p = self.lattice.index(i, j);
+        (self.ux[p], self.uy[p])
+    }
+
+    pub fn velocity(&self, i: usize, j: usize) -> (f64, f64) {
+        let p = self.lattice.index(i, j);
+        (self.vx[p], self.vy[p])
+    }
+
+    /// State of the pair from interior cell (i, j) along half-stencil offset k.
+    pub fn bond_state(&self, k: usize, i: usize, j: usize) -> BondState {
+        let band = &self.bands[j / self.grid.band_rows];
+        match band.state[(k * band.rows + j - band.j0) * self.grid.nx + i] {
+            0 => BondState::Broken,
+            1 => BondState::Intact,
+            _ => BondState::Unbreakable,
+        }
+    }
+
+    /// Bonds broken by loading so far.
+    pub fn broken_by_load(&self) -> u64 {
+        self.broken_by_load
+    }
+
+    fn interior<'a>(v: &'a mut [f64], g: &Grid) -> &'a mut [f64] {
+        &mut v[g.pad * g.width..(g.pad + g.ny) * g.width]
+    }
+
+    /// F(u) + b on every point (phase A: pair forces per band; then halos and loads).
+    fn compute_forces(&mut self) {
+        self.pair_forces();
+        let g = self.grid;
+        let chunk = g.band_rows * g.width;
+        let (bands, loads) = (&self.bands, &self.loads);
+        let off = g.pad * g.width;
+        (
+            Self::interior(&mut self.fx, &g).par_chunks_mut(chunk),
+            Self::interior(&mut self.fy, &g).par_chunks_mut(chunk),
+        )
+            .into_par_iter()
+            .enumerate()
+            .for_each(|(b, (fx, fy))| {
+                finish_band_forces(bands, loads, b, chunk * b + off, fx, fy);
+            });
+        self.forces_current = true;
+    }
+
+    /// Pair forces of all bands, and the bonds that broke.
+    fn pair_forces(&mut self) {
+        let g = self.grid;
+        let chunk = g.band_rows * g.width;
+        let (isa, pairs, ux, uy) = (self.isa, &self.pairs, &self.ux, &self.uy);
+        let fx = &mut self.fx[g.pad * g.width..(g.pad + g.ny) * g.width];
+        let fy = &mut self.fy[g.pad * g.width..(g.pad + g.ny) * g.width];
+        (
+            self.bands.par_iter_mut(),
+            fx.par_chunks_mut(chunk),
+            fy.par_chunks_mut(chunk),
+        )
+            .into_par_iter()
+            .for_each(|(band, fx, fy)| {
+                force::band_forces(isa, &g, pairs, ux, uy, band, fx, fy);
+            });
+        for band in &self.bands {
+            self.dissipated += band.dissipated;
+            self.broken_by_load += band.broken;
+        }
+    }
+
+    /// One velocity-Verlet step (eq 19). Stops with [`Instability`] when values are no longer
+    /// finite or the kinetic energy exceeds what was put in (SPEC §1.7).
+    pub fn step(&mut self) -> Result<(), Instability> {
+        if !self.forces_current {
+            self.compute_forces();
+        }
+        if self.start_energy.is_none() {
+            self.kinetic = self.kinetic_energy();
+            self.start_energy = Some(self.kinetic + self.elastic_energy());
+        }
+        let g = self.grid;
+        let chunk = g.band_rows * g.width;
+        let off = g.pad * g.width;
+        let rho = self.material.density;
+        let dt = self.dt;
+        let area = self.lattice.dx * self.lattice.dx;
+        let damping = self.damping;
+        // Kick and drift with F^n.
+        let loads = &self.loads;
+        let (fx, fy) = (&self.fx, &self.fy);
+        let work: Vec<f64> = (
+            Self::interior(&mut self.ux, &g).par_chunks_mut(chunk),
+            Self::interior(&mut self.uy, &g).par_chunks_mut(chunk),
+            Self::interior(&mut self.vx, &g).par_chunks_mut(chunk),
+            Self::interior(&mut self.vy, &g).par_chunks_mut(chunk),
+        )
+            .into_par_iter()
+            .enumerate()
+            .map(|(b, (ux, uy, vx, vy))| {
+                let lo = off + b * chunk;
+                let (fx, fy) = (&fx[lo..lo + ux.len()], &fy[lo..lo + ux.len()]);
+                if damping == 0.0 {
+                    kick_drift(ux, vx, fx, dt, rho);
+                    kick_drift(uy, vy, fy, dt, rho);
+                } else {
+                    kick_drift_damped(ux, vx, fx, dt, rho, damping);
+                    kick_drift_damped(uy, vy, fy, dt, rho, damping);
+                }
+                // W_ext: b · Δu with Δu = Δt·v^{n+½} (constant b).
+                loads[b]
+                    .iter()
+                    .map(|&(p, bx, by)| area * dt * (bx * vx[p - lo] + by * vy[p - lo]))
+                    .sum::<f64>()
+            })
+            .collect();
+        self.external_work += work.iter().sum::<f64>();
+        // F^{n+1}, then the second kick (and K).
+        self.pair_forces();
+        let (bands, loads) = (&self.bands, &self.loads);
+        let kinetic: Vec<f64> = (
+            Self::interior(&mut self.fx, &g).par_chunks_mut(chunk),
+            Self::interior(&mut self.fy, &g).par_chunks_mut(chunk),
+            Self::interior(&mut self.vx, &g).par_chunks_mut(chunk),
+            Self::interior(&mut self.vy, &g).par_chunks_mut(chunk),
+        )
+            .into_par_iter()
+            .enumerate()
+            .map(|(b, (fx, fy, vx, vy))| {
+                finish_band_forces(bands, loads, b, off + b * chunk, fx, fy);
+                if damping == 0.0 {
+                    kick(vx, fx, dt, rho);
+                    kick(vy, fy, dt, rho);
+                } else {
+                    kick_damped(vx, fx, dt, rho, damping);
+                    kick_damped(vy, fy, dt, rho, damping);
+                }
+                0.5 * rho * area * (sum_sq(vx) + sum_sq(vy))
+            })
+            .collect();
+        self.kinetic = kinetic.iter().sum();
+        self.steps += 1;
+        let input = self.start_energy.unwrap_or(0.0) + self.external_work.max(0.0);
+        if !self.kinetic.is_finite() {
+            return Err(self.instability("a displacement or velocity is no longer finite".into()));
+        }
+        if self.kinetic > BLOW_UP * input {
+            return Err(self.instability(format!(
+                "kinetic energy {:.3e} J/m exceeds {BLOW_UP} × the energy put in ({input:.3e} J/m)",
+                self.kinetic
+            )));
+        }
+        Ok(())
+    }
+
+    fn instability(&self, reason: String) -> Instability {
+        Instability {
+            step: self.steps,
+            time: self.time(),
+            reason,
+        }
+    }
+
+    /// `n` steps, stopping at the first instability.
+    pub fn run(&mut self, n: u64) -> Result<(), Instability> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+}
+
+/// Adds the halo of the band below and the body loads to a band's forces.
+fn finish_band_forces(
+    bands: &[Band],
+    loads: &[Vec<(usize, f64, f64)>],
+    b: usize,
+    lo: usize,
+    fx: &mut [f64],
+    fy: &mut [f64],
+) {
+    if b > 0 {
+        force::add_halo(&bands[b - 1], fx, fy);
+    }
+    for &(p, bx, by) in &loads[b] {
+        fx[p - lo] += bx;
+        fy[p - lo] += by;
+    }
+}
+
+/// v ← v + Δt/(2ρ) F; u ← u + Δt v (eq 19 with C = 0).
+fn kick_drift(u: &mut [f64], v: &mut [f64], f: &[f64], dt: f64, rho: f64) {
+    let h = 0.5 * dt / rho;
+    for ((u, v), f) in u.iter_mut().zip(v.iter_mut()).zip(f) {
+        *v += h * f;
+        *u += dt * *v;
+    }
+}
+
+/// v ← v + Δt/(2ρ) F (eq 19 with C = 0).
+fn kick(v: &mut [f64], f: &[f64], dt: f64, rho: f64) {
+    let h = 0.5 * dt / rho;
+    for (v, f) in v.iter_mut().zip(f) {
+        *v += h * f;
+    }
+}
+
+/// eq 19, first and third lines: v^{mid} = (ρ − CΔt/2)/ρ v + Δt/(2ρ) F; u += Δt v^{mid}.
+fn kick_drift_damped(u: &mut [f64], v: &mut [f64], f: &[f64], dt: f64, rho: f64, c: f64) {
+    let a = (rho - 0.5 * c * dt) / rho;
+    let h = 0.5 * dt / rho;
+    for ((u, v), f) in u.iter_mut().zip(v.iter_mut()).zip(f) {
+        *v = a * *v + h * f;
+        *u += dt * *v;
+    }
+}
+
+/// eq 19, second line: v = ρ/(ρ + CΔt/2) v^{mid} + Δt/(2(ρ + CΔt/2)) F.
+fn kick_damped(v: &mut [f64], f: &[f64], dt: f64, rho: f64, c: f64) {
+    let d = rho + 0.5 * c * dt;
+    let (a, h) = (rho / d, 0.5 * dt / d);
+    for (v, f) in v.iter_mut().zip(f) {
+        *v = a * *v + h * f;
+    }
+}
+
+fn sum_sq(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum()
+}
+
+impl PdSystem {
+    /// Bytes of bond state, and of all per-run solver arrays.
+    pub fn memory_bytes(&self) -> (usize, usize) {
+        let state: usize = self.bands.iter().map(|b| b.state.len()).sum();
+        let halos: usize = self
+            .bands
+            .iter()
+            .map(|b| 8 * (b.halo_x.len() + b.halo_y.len()))
+            .sum();
+        let fields = 8 * 6 * self.ux.len();
+        let weights = 8 * (self.family_weight.len() + self.initial_weight.len());
+        (state, state + halos + fields + weights)
+    }
+}

@@ -1,0 +1,1 @@
+//! Statistics of study results (SPEC §5).
