@@ -5,7 +5,11 @@
 //! (forces, time integration, energy, damage) → [`metrics`] (crack measures) → [`stats`].
 
 pub mod bench;
+pub mod cli;
+pub mod figures;
+pub mod measure;
 pub mod metrics;
 pub mod model;
+pub mod scene;
 pub mod solver;
 pub mod stats;

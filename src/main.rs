@@ -36,6 +36,32 @@ enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// Run one scene directly and print a one-line summary.
+    Scene {
+        /// notched-plate, three-point-bending, tension-plate or wave.
+        name: String,
+        /// Override a parameter, e.g. --set load=2e6 --set heterogeneity=0.05.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+        /// Seed index of the heterogeneity draws.
+        #[arg(long, default_value_t = 0)]
+        seed: u64,
+        /// Base seed of the heterogeneity draws.
+        #[arg(long, default_value_t = 1)]
+        base_seed: u64,
+        /// Snapshot at a step (1200), a time (41.3us, 4e-5s) or `final`; repeatable.
+        #[arg(long = "snapshot", value_name = "WHEN")]
+        snapshots: Vec<String>,
+        /// Also write VTK files of the snapshots (for ParaView).
+        #[arg(long)]
+        vtk: bool,
+        /// Output folder for the summary, curves and figures.
+        #[arg(long)]
+        out: Option<std::path::PathBuf>,
+        /// List the scene's parameters and their defaults, then exit.
+        #[arg(long)]
+        list: bool,
+    },
 }
 
 fn main() -> ExitCode {
@@ -54,6 +80,34 @@ fn main() -> ExitCode {
         }
     }
     match cli.command {
+        Command::Scene {
+            name,
+            sets,
+            seed,
+            base_seed,
+            snapshots,
+            vtk,
+            out,
+            list,
+        } => {
+            let req = pdstudy::cli::scene::SceneArgs {
+                name,
+                sets,
+                seed,
+                base_seed,
+                snapshots,
+                vtk,
+                out,
+                list,
+            };
+            match pdstudy::cli::scene::run(&req) {
+                Ok(()) => ExitCode::SUCCESS,
+                Err(e) => {
+                    eprintln!("error: {e}");
+                    ExitCode::from(2)
+                }
+            }
+        }
         Command::Bench {
             steps,
             nx,

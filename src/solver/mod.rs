@@ -4,6 +4,7 @@
 //!
 //! The solver knows lattices, bonds and loads; it knows nothing of scenes, studies or files.
 
+pub mod adr;
 pub mod damage;
 pub mod energy;
 pub mod force;

@@ -56,14 +56,14 @@ pub struct PdSystem {
     pub(crate) uy: Vec<f64>,
     pub(crate) vx: Vec<f64>,
     pub(crate) vy: Vec<f64>,
-    fx: Vec<f64>,
-    fy: Vec<f64>,
+    pub(crate) fx: Vec<f64>,
+    pub(crate) fy: Vec<f64>,
     /// Loads of each band: (padded index, bx, by).
-    loads: Vec<Vec<(usize, f64, f64)>>,
+    pub(crate) loads: Vec<Vec<(usize, f64, f64)>>,
     damping: f64,
     dt: f64,
     dt_critical: f64,
-    forces_current: bool,
+    pub(crate) forces_current: bool,
     steps: u64,
     /// K₀ + U₀, taken at the first step.
     start_energy: Option<f64>,
@@ -166,25 +166,11 @@ impl PdSystem {
         for l in &mut sys_loads {
             l.sort_by_key(|x| x.0);
         }
-        for j in 0..lattice.ny {
-            for i in 0..lattice.nx {
-                let p = lattice.index(i, j);
-                if !lattice.is_present(p) {
-                    continue;
-                }
-                for c in pairs.iter() {
-                    let (qi, qj) = (i as isize + c.a, j + c.b);
-                    if qi < 0 || qi as usize >= lattice.nx || qj >= lattice.ny {
-                        continue;
-                    }
-                    if lattice.is_present(lattice.index(qi as usize, qj)) {
-                        pair_count += 1;
-                        family_weight[j * lattice.nx + i] += c.weight;
-                        family_weight[qj * lattice.nx + qi as usize] += c.weight;
-                    }
-                }
-            }
-        }
+        for_each_present_pair(&lattice, &pairs, |p, q, c| {
+            pair_count += 1;
+            family_weight[p] += c.weight;
+            family_weight[q] += c.weight;
+        });
         let cells = lattice.cells();
         let mut sys = PdSystem {
             isa: Isa::detect(),
@@ -226,6 +212,16 @@ impl PdSystem {
     pub fn force_isa(&mut self, isa: Isa) {
         self.isa = isa;
         self.forces_current = false;
+    }
+
+    /// K₀ + U₀ of the run (0 before the first step).
+    pub fn start_energy(&self) -> f64 {
+        self.start_energy.unwrap_or(0.0)
+    }
+
+    /// The damping coefficient C of eq 19 (0 in dynamic runs).
+    pub fn damping(&self) -> f64 {
+        self.damping
     }
 
     pub fn isa(&self) -> Isa {
@@ -337,12 +333,12 @@ impl PdSystem {
         self.broken_by_load
     }
 
-    fn interior<'a>(v: &'a mut [f64], g: &Grid) -> &'a mut [f64] {
+    pub(crate) fn interior<'a>(v: &'a mut [f64], g: &Grid) -> &'a mut [f64] {
         &mut v[g.pad * g.width..(g.pad + g.ny) * g.width]
     }
 
     /// F(u) + b on every point (phase A: pair forces per band; then halos and loads).
-    fn compute_forces(&mut self) {
+    pub(crate) fn compute_forces(&mut self) {
         self.pair_forces();
         let g = self.grid;
         let chunk = g.band_rows * g.width;
@@ -553,5 +549,30 @@ impl PdSystem {
         let fields = 8 * 6 * self.ux.len();
         let weights = 8 * (self.family_weight.len() + self.initial_weight.len());
         (state, state + halos + fields + weights)
+    }
+}
+
+/// Calls `f(p, q, coef)` for every pair of present points, with p and q the interior cell
+/// indices (j·nx + i) of the two ends.
+pub(crate) fn for_each_present_pair(
+    lattice: &Lattice,
+    pairs: &[PairCoef],
+    mut f: impl FnMut(usize, usize, &PairCoef),
+) {
+    for j in 0..lattice.ny {
+        for i in 0..lattice.nx {
+            if !lattice.is_present(lattice.index(i, j)) {
+                continue;
+            }
+            for c in pairs {
+                let (qi, qj) = (i as isize + c.a, j + c.b);
+                if qi < 0 || qi as usize >= lattice.nx || qj >= lattice.ny {
+                    continue;
+                }
+                if lattice.is_present(lattice.index(qi as usize, qj)) {
+                    f(j * lattice.nx + i, qj * lattice.nx + qi as usize, c);
+                }
+            }
+        }
     }
 }

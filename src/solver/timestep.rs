@@ -2,33 +2,27 @@
 //! Δt_c = min_i √(2ρ / Σ_j V_j c(ξ_ij)/|ξ_ij|), over the whole geometric family of each point.
 
 use crate::solver::PdSystem;
+use crate::solver::system::for_each_present_pair;
 
 /// Default Δt = 0.7·Δt_c.
 pub const DEFAULT_FACTOR: f64 = 0.7;
 
 impl PdSystem {
-    pub(crate) fn compute_critical_time_step(&self) -> f64 {
+    /// Σ_j V_j c(ξ_ij)/|ξ_ij| of every interior cell over its geometric family: the diagonal
+    /// stiffness bound that both Δt_c and the ADR fictitious density are built from.
+    pub(crate) fn stiffness_sums(&self) -> Vec<f64> {
         let l = &self.lattice;
         let mut sum = vec![0.0; l.nx * l.ny];
-        for j in 0..l.ny {
-            for i in 0..l.nx {
-                if !l.is_present(l.index(i, j)) {
-                    continue;
-                }
-                for c in &self.pairs {
-                    let (qi, qj) = (i as isize + c.a, j + c.b);
-                    if qi < 0 || qi as usize >= l.nx || qj >= l.ny {
-                        continue;
-                    }
-                    if l.is_present(l.index(qi as usize, qj)) {
-                        // V_j c/|ξ| = cfl (PairCoef) for both ends.
-                        sum[j * l.nx + i] += c.cfl;
-                        sum[qj * l.nx + qi as usize] += c.cfl;
-                    }
-                }
-            }
-        }
-        let max = sum.iter().cloned().fold(0.0, f64::max);
+        for_each_present_pair(l, &self.pairs, |p, q, c| {
+            // V_j c/|ξ| is `cfl` for both ends.
+            sum[p] += c.cfl;
+            sum[q] += c.cfl;
+        });
+        sum
+    }
+
+    pub(crate) fn compute_critical_time_step(&self) -> f64 {
+        let max = self.stiffness_sums().iter().cloned().fold(0.0, f64::max);
         if max > 0.0 {
             (2.0 * self.material.density / max).sqrt()
         } else {

@@ -1,1 +1,34 @@
-//! Statistics of study results (SPEC §5).
+//! Statistics for pdstudy's summary and comparison tables (SPEC §4, §5).
+//!
+//! Pure functions on slices of `f64` returning plain structs with `Option<f64>` wherever a
+//! value is undefined: nothing here returns NaN or ±∞, and nothing panics. Callers drop
+//! nulls first ([`clean_options`], [`complete_pairs`]); non-finite values that slip
+//! through are ignored. Distributions come from `statrs`.
+//!
+//! Sign convention for two-group comparisons: differences and effect sizes are
+//! **b − a** (second argument minus first). Mann–Whitney reports U of sample a.
+
+pub mod describe;
+pub mod dist;
+pub mod effect;
+pub mod mc_error;
+pub mod multiple;
+pub mod proportion;
+pub mod rank;
+pub mod ttest;
+
+pub use describe::{
+    Cleaned, DEFAULT_LEVEL, Describe, clean, clean_options, complete_pairs, describe, describe_at,
+};
+pub use dist::{
+    normal_quantile, normal_sf, normal_two_sided_p, t_critical, t_quantile, t_two_sided_p,
+    valid_level, z_critical,
+};
+pub use effect::{HedgesG, hedges_g, hedges_j};
+pub use mc_error::{McError, McPoint, half_width_series, mc_error, seeds_for_half_width};
+pub use multiple::holm;
+pub use proportion::{Proportion, proportion_of, wilson};
+pub use rank::{
+    MannWhitney, MwMethod, Spearman, average_ranks, mann_whitney, mann_whitney_with, spearman,
+};
+pub use ttest::{Paired, Welch, paired, welch};

@@ -1,0 +1,306 @@
+//! `pdstudy scene NAME --set key=value ...`: one run of one scene, a one-line summary, and
+//! (with `--out`) a summary JSON, the force–displacement curve and snapshot figures.
+
+use crate::figures::{self, Field2D, NephogramOptions, VtkFields, VtkLayout};
+use crate::measure::{CrackObserver, RunMetrics};
+use crate::model::HeterogeneitySeed;
+use crate::scene::run::{self as scene_run, RunOutcome};
+use crate::scene::{RunRequest, SceneKind, SnapshotAt};
+use std::fs;
+use std::path::{Path, PathBuf};
+
+pub struct SceneArgs {
+    pub name: String,
+    pub sets: Vec<String>,
+    pub seed: u64,
+    pub base_seed: u64,
+    pub snapshots: Vec<String>,
+    pub vtk: bool,
+    pub out: Option<PathBuf>,
+    pub list: bool,
+}
+
+/// A run with its metrics.
+pub struct SceneResult {
+    pub outcome: RunOutcome,
+    pub metrics: Option<RunMetrics>,
+}
+
+pub fn run_scene(args: &SceneArgs) -> anyhow::Result<SceneResult> {
+    let kind = SceneKind::parse(&args.name)?;
+    let mut params = kind.defaults();
+    for s in &args.sets {
+        let (k, v) = s
+            .split_once('=')
+            .ok_or_else(|| anyhow::anyhow!("--set {s}: expected KEY=VALUE"))?;
+        params.set_text(k.trim(), v)?;
+    }
+    let snapshots = args
+        .snapshots
+        .iter()
+        .map(|s| SnapshotAt::parse(s).map_err(|e| anyhow::anyhow!("--snapshot: {e}")))
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    // Crack metrics for the scenes with a crack; sampled at the plate's interval or at
+    // every load increment of the beam.
+    let mut observer = match kind {
+        SceneKind::NotchedPlate => Some(CrackObserver::new(
+            params.f64("metrics.crack_threshold"),
+            params.f64("metrics.sample_interval"),
+        )),
+        SceneKind::ThreePointBending => Some(CrackObserver::new(
+            params.f64("metrics.crack_threshold"),
+            0.0,
+        )),
+        _ => None,
+    };
+    let outcome = scene_run::run(RunRequest {
+        scene: kind,
+        params: &params,
+        seed: HeterogeneitySeed {
+            base_seed: args.base_seed,
+            seed_index: args.seed,
+        },
+        snapshots,
+        deadline: None,
+        observer: observer
+            .as_mut()
+            .map(|o| o as &mut dyn crate::scene::Observer),
+    })?;
+    let metrics = observer
+        .as_ref()
+        .map(|o| RunMetrics::of(&outcome, Some(o), params.f64("metrics.crack_threshold")));
+    Ok(SceneResult { outcome, metrics })
+}
+
+pub fn run(args: &SceneArgs) -> anyhow::Result<()> {
+    if args.list {
+        let kind = SceneKind::parse(&args.name)?;
+        let p = kind.defaults();
+        for spec in p.specs() {
+            let v = p
+                .iter()
+                .find(|(k, _)| *k == spec.key)
+                .map_or("(derived)".to_string(), |(_, v)| v.to_string());
+            println!("{:34} {:>14} {:6} {}", spec.key, v, spec.unit, spec.doc);
+        }
+        return Ok(());
+    }
+    if let Some(dir) = &args.out {
+        fs::create_dir_all(dir).map_err(|e| {
+            anyhow::anyhow!("--out {}: cannot create the folder: {e}", dir.display())
+        })?;
+    }
+    let r = run_scene(args)?;
+    println!("{}", summary_line(&args.name, &r.outcome));
+    if let Some(m) = &r.metrics {
+        println!("  {}", metrics_line(m));
+    }
+    if let Some(dir) = &args.out {
+        write_outputs(dir, &args.name, &r, args.vtk)?;
+        println!("wrote {}", dir.display());
+    }
+    Ok(())
+}
+
+/// steps, Δt, Δt_c, wall time, final damage, energy error.
+pub fn summary_line(name: &str, o: &RunOutcome) -> String {
+    let (mean_damage, cracked) = o.final_damage.as_ref().map_or((0.0, 0.0), |d| {
+        let n = d.present.iter().filter(|p| **p).count().max(1) as f64;
+        let c = d
+            .load_damage
+            .iter()
+            .zip(&d.present)
+            .filter(|(x, p)| **p && **x >= 0.4)
+            .count() as f64;
+        (d.mean_damage(), c / n)
+    });
+    let mut s = format!(
+        "{name}: {} ({}), {} steps{}, dt {:.3e} s, dt_c {:.3e} s, dx/c_L {:.3e} s, wall {:.2} s, \
+         damage {:.4} (initial {:.4}), cracked points {:.4}, energy error {:.2e}",
+        o.status.name(),
+        o.stop_reason,
+        o.steps,
+        if o.increments > 0 {
+            format!(" in {} increments", o.increments)
+        } else {
+            String::new()
+        },
+        o.dt,
+        o.dt_critical,
+        o.dt_wave,
+        o.wall_s,
+        mean_damage,
+        o.initial_damage,
+        cracked,
+        o.energy_error,
+    );
+    if let Some(p) = o.peak_load {
+        s += &format!(
+            ", peak load {p:.4} N at {:.4e} m",
+            o.displacement_at_peak.unwrap_or(0.0)
+        );
+    }
+    if let Some(v) = &o.validation {
+        s += &format!(
+            ", {} {:.6e} vs {:.6e} ({:+.3} %)",
+            v.quantity,
+            v.measured,
+            v.expected,
+            100.0 * v.error
+        );
+    }
+    if let Some(m) = &o.message {
+        s += &format!(" [{m}]");
+    }
+    s
+}
+
+fn opt(v: Option<f64>, scale: f64, unit: &str) -> String {
+    v.map_or("–".to_string(), |x| format!("{:.4}{unit}", x * scale))
+}
+
+/// The crack metrics of a run on one line.
+pub fn metrics_line(m: &RunMetrics) -> String {
+    format!(
+        "crack length {}, deflection {}, branches {}, branched {}, branching time {}, \
+         asymmetry {}, max/mean crack speed {} / {} (c_R {})",
+        opt(m.crack_length, 1e3, " mm"),
+        opt(m.deflection_angle, 1.0, "°"),
+        m.branch_count.map_or("–".into(), |b| b.to_string()),
+        m.branched.map_or("–".into(), |b| b.to_string()),
+        opt(m.branching_time, 1e6, " µs"),
+        opt(m.asymmetry_index, 1.0, ""),
+        opt(m.max_crack_speed, 1.0, " m/s"),
+        opt(m.mean_crack_speed, 1.0, " m/s"),
+        opt(m.rayleigh_speed, 1.0, " m/s"),
+    )
+}
+
+fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
+    Field2D {
+        nx: o.nx,
+        ny: o.ny,
+        dx: o.dx,
+        x0: o.x0,
+        y0: o.y0,
+        values: values.to_vec(),
+        present: present.to_vec(),
+    }
+}
+
+/// Damage and horizontal-displacement nephograms of every snapshot (paper Figs 9–17), and VTK
+/// files when asked.
+fn write_snapshots(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> anyhow::Result<()> {
+    for s in &o.snapshots {
+        let tag = format!("step{:07}", s.step);
+        let when = if o.increments > 0 {
+            format!("increment {}", s.step)
+        } else {
+            format!("{} Δt = {:.2} µs", s.step, s.time * 1e6)
+        };
+        let mut d = NephogramOptions::damage(format!("{name}: damage φ, {when}"));
+        let mut u = NephogramOptions::displacement(
+            format!("{name}: horizontal displacement, {when}"),
+            "u_x (m)",
+        );
+        if o.increments == 0 {
+            d = d.at_time(s.step, s.time);
+            u = u.at_time(s.step, s.time);
+        }
+        figures::nephogram(
+            &field(o, &s.damage, &s.present),
+            &d,
+            &dir.join(format!("damage_{tag}.png")),
+        )?;
+        figures::nephogram(
+            &field(o, &s.ux, &s.present),
+            &u,
+            &dir.join(format!("ux_{tag}.png")),
+        )?;
+        if vtk {
+            let f = VtkFields {
+                title: format!("{name} {when}"),
+                nx: o.nx,
+                ny: o.ny,
+                dx: o.dx,
+                x0: o.x0,
+                y0: o.y0,
+                present: s.present.clone(),
+                scalars: vec![
+                    ("damage".into(), s.damage.clone()),
+                    ("load_damage".into(), s.load_damage.clone()),
+                ],
+                vectors: vec![(
+                    "displacement".into(),
+                    s.ux.iter().zip(&s.uy).map(|(a, b)| [*a, *b]).collect(),
+                )],
+                layout: VtkLayout::StructuredPoints,
+            };
+            figures::write_vtk(&f, &dir.join(format!("fields_{tag}.vtk")))?;
+        }
+    }
+    Ok(())
+}
+
+fn write_outputs(dir: &Path, name: &str, r: &SceneResult, vtk: bool) -> anyhow::Result<()> {
+    let o = &r.outcome;
+    write_snapshots(dir, name, o, vtk)?;
+    let m = r.metrics.as_ref();
+    let summary = serde_json::json!({
+        "scene": name,
+        "crack_length_m": m.and_then(|m| m.crack_length),
+        "deflection_angle_deg": m.and_then(|m| m.deflection_angle),
+        "branch_count": m.and_then(|m| m.branch_count),
+        "branched": m.and_then(|m| m.branched),
+        "branching_time_s": m.and_then(|m| m.branching_time),
+        "asymmetry_index": m.and_then(|m| m.asymmetry_index),
+        "max_crack_speed_m_s": m.and_then(|m| m.max_crack_speed),
+        "mean_crack_speed_m_s": m.and_then(|m| m.mean_crack_speed),
+        "status": o.status.name(),
+        "message": o.message,
+        "stop_reason": o.stop_reason,
+        "steps": o.steps,
+        "increments": o.increments,
+        "time_s": o.time,
+        "dt": o.dt,
+        "dt_critical": o.dt_critical,
+        "dt_wave": o.dt_wave,
+        "wall_s": o.wall_s,
+        "points": o.points,
+        "bonds": o.bonds,
+        "bond_updates_per_s": o.bond_updates_per_s,
+        "threads": o.threads,
+        "kinetic_J": o.energies.kinetic,
+        "elastic_J": o.energies.elastic,
+        "external_work_J": o.energies.external_work,
+        "dissipated_J": o.energies.dissipated,
+        "energy_error": o.energy_error,
+        "initial_damage": o.initial_damage,
+        "peak_load_N": o.peak_load,
+        "displacement_at_peak_m": o.displacement_at_peak,
+        "thickness_m": o.thickness,
+        "validation": o.validation.as_ref().map(|v| serde_json::json!({
+            "quantity": v.quantity, "measured": v.measured, "expected": v.expected, "error": v.error
+        })),
+    });
+    write_atomic(
+        &dir.join("summary.json"),
+        serde_json::to_string_pretty(&summary)?.as_bytes(),
+    )?;
+    if !o.curve.is_empty() {
+        let mut csv = String::from("displacement_m,force_N\n");
+        for (d, f) in &o.curve {
+            csv += &format!("{d:e},{f:e}\n");
+        }
+        write_atomic(&dir.join("force_displacement.csv"), csv.as_bytes())?;
+    }
+    Ok(())
+}
+
+/// Writes a file through a temporary name and a rename, so a reader never sees half a file.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let tmp = path.with_extension("tmp");
+    fs::write(&tmp, bytes).map_err(|e| anyhow::anyhow!("{}: {e}", tmp.display()))?;
+    fs::rename(&tmp, path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+    Ok(())
+}

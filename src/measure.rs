@@ -1,0 +1,199 @@
+//! From a run to its metrics (SPEC §3): the glue between the scenes and [`crate::metrics`].
+//!
+//! [`CrackObserver`] samples the `load_damage` field during a run, at `metrics.sample_interval`
+//! (plate, default 0.5 µs: the resolution of `branching_time` and of the speeds) or at every
+//! load increment (beam), analyses it, keeps only the (time, branch count) and
+//! (time, crack length) series, and stops the run when the crack has crossed the specimen.
+//! [`RunMetrics::of`] then turns the outcome and the series into one value per metric.
+
+use crate::metrics::{self, CrackGeometry, CrackMetrics, MirrorAxis};
+use crate::scene::{CrackFrame, Mirror, Observer, RunOutcome, Sample};
+use crate::solver::DamageField;
+
+/// The metrics' view of a solver damage field: `load_damage` with the point mask.
+pub fn load_damage_field(d: &DamageField, dx: f64, x0: f64, y0: f64) -> metrics::DamageField {
+    metrics::DamageField {
+        nx: d.nx,
+        ny: d.ny,
+        dx,
+        x0,
+        y0,
+        values: d.load_damage.clone(),
+        present: d.present.clone(),
+    }
+}
+
+pub fn geometry(frame: &CrackFrame, threshold: f64) -> CrackGeometry {
+    CrackGeometry {
+        notch_tip: frame.notch_tip,
+        notch_half_width: frame.notch_half_width,
+        direction: frame.nominal,
+        positive_side: frame.positive_side,
+        mirror_axis: match frame.mirror {
+            Mirror::Horizontal(y) => MirrorAxis::Horizontal { y },
+            Mirror::Vertical(x) => MirrorAxis::Vertical { x },
+        },
+        horizon: frame.horizon,
+        threshold,
+    }
+}
+
+/// Samples the crack during a run.
+pub struct CrackObserver {
+    threshold: f64,
+    /// Set from the first sample (the scene knows its frame).
+    frame: Option<(CrackFrame, CrackGeometry)>,
+    /// Seconds between samples (dynamic) or 0 for every increment (quasi-static).
+    sample_interval: f64,
+    pub branch_history: Vec<(f64, usize)>,
+    pub length_history: Vec<(f64, f64)>,
+    pub last: Option<CrackMetrics>,
+    pub samples: u64,
+}
+
+impl CrackObserver {
+    pub fn new(threshold: f64, sample_interval: f64) -> CrackObserver {
+        CrackObserver {
+            threshold,
+            frame: None,
+            sample_interval,
+            branch_history: Vec::new(),
+            length_history: Vec::new(),
+            last: None,
+            samples: 0,
+        }
+    }
+
+    fn arrived(frame: &CrackFrame, m: &CrackMetrics) -> bool {
+        let (x_max, y_min, y_max) = frame.arrival;
+        m.crack_tip
+            .iter()
+            .chain(m.branch_tips.iter())
+            .any(|&(x, y)| x >= x_max || y <= y_min || y >= y_max)
+    }
+}
+
+impl Observer for CrackObserver {
+    fn interval(&self, dt: f64) -> u64 {
+        if self.sample_interval > 0.0 {
+            ((self.sample_interval / dt).round() as u64).max(1)
+        } else {
+            1
+        }
+    }
+
+    fn observe(&mut self, s: &Sample) -> Option<String> {
+        if self.frame.is_none() {
+            let f = s.frame?;
+            self.frame = Some((f, geometry(&f, self.threshold)));
+        }
+        let (frame, geom) = self.frame.as_ref()?;
+        let sys = s.system;
+        let field = load_damage_field(
+            &sys.damage(),
+            sys.lattice.dx,
+            sys.lattice.x0,
+            sys.lattice.y0,
+        );
+        let m = metrics::analyze_crack(&field, geom);
+        let arrived = Self::arrived(frame, &m);
+        // Quasi-static runs have no time: the increment number orders the series.
+        let t = if self.sample_interval > 0.0 {
+            s.time
+        } else {
+            s.step as f64
+        };
+        self.branch_history.push((t, m.branch_count));
+        self.length_history.push((t, m.crack_length));
+        self.samples += 1;
+        self.last = Some(m);
+        arrived.then(|| "crack reached the boundary".to_string())
+    }
+}
+
+/// One value per metric (SPEC §3); None where undefined.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunMetrics {
+    pub crack_length: Option<f64>,
+    pub crack_tip: Option<(f64, f64)>,
+    pub deflection_angle: Option<f64>,
+    pub abs_deflection: Option<f64>,
+    pub branch_count: Option<i64>,
+    pub branched: Option<bool>,
+    pub branching_time: Option<f64>,
+    pub branch_point: Option<(f64, f64)>,
+    pub asymmetry_index: Option<f64>,
+    pub max_crack_speed: Option<f64>,
+    pub mean_crack_speed: Option<f64>,
+    pub max_speed_ratio: Option<f64>,
+    pub mean_speed_ratio: Option<f64>,
+    pub rayleigh_speed: Option<f64>,
+    pub peak_load: Option<f64>,
+    pub displacement_at_peak: Option<f64>,
+    pub dissipated_energy: f64,
+    pub energy_error: Option<f64>,
+    pub initial_damage: f64,
+}
+
+impl RunMetrics {
+    /// Metrics of a finished run. `crack` is the observer of the run, if one sampled it; the
+    /// final crack is analysed from the final damage field either way.
+    pub fn of(out: &RunOutcome, crack: Option<&CrackObserver>, threshold: f64) -> RunMetrics {
+        let fin: Option<CrackMetrics> = match (&out.frame, &out.final_damage) {
+            (Some(frame), Some(d)) => Some(metrics::analyze_crack(
+                &load_damage_field(d, out.dx, out.x0, out.y0),
+                &geometry(frame, threshold),
+            )),
+            _ => None,
+        };
+        let dynamic = out.increments == 0;
+        let mat = &out.material;
+        let rayleigh = metrics::rayleigh_speed(
+            mat.youngs_modulus,
+            mat.density,
+            mat.plane.poisson_ratio(),
+            mat.plane == crate::model::PlaneMode::Stress,
+        );
+        let (branching_time, speeds) = match crack {
+            Some(c) => {
+                let bt = metrics::branching_time(&c.branch_history);
+                let sp = dynamic.then(|| {
+                    metrics::crack_speeds(
+                        &c.length_history,
+                        3,
+                        out.frame.map_or(0.0, |f| f.horizon),
+                    )
+                });
+                (bt, sp)
+            }
+            None => (None, None),
+        };
+        let has_history = crack.is_some_and(|c| !c.branch_history.is_empty());
+        let crack_length = fin.as_ref().map(|m| m.crack_length);
+        RunMetrics {
+            crack_length,
+            crack_tip: fin.as_ref().and_then(|m| m.crack_tip),
+            deflection_angle: fin.as_ref().and_then(|m| m.deflection_angle),
+            abs_deflection: fin.as_ref().and_then(|m| m.abs_deflection),
+            branch_count: fin.as_ref().map(|m| m.branch_count as i64),
+            // Branching is a property of the history: without samples it is undefined.
+            branched: has_history.then_some(branching_time.is_some()),
+            branching_time: if dynamic { branching_time } else { None },
+            branch_point: fin.as_ref().and_then(|m| m.branch_point),
+            asymmetry_index: fin.as_ref().and_then(|m| m.asymmetry_index),
+            max_crack_speed: speeds.and_then(|s| s.max_crack_speed),
+            mean_crack_speed: speeds.and_then(|s| s.mean_crack_speed),
+            max_speed_ratio: metrics::speed_ratio(speeds.and_then(|s| s.max_crack_speed), rayleigh),
+            mean_speed_ratio: metrics::speed_ratio(
+                speeds.and_then(|s| s.mean_crack_speed),
+                rayleigh,
+            ),
+            rayleigh_speed: rayleigh,
+            peak_load: out.peak_load,
+            displacement_at_peak: out.displacement_at_peak,
+            dissipated_energy: out.energies.dissipated,
+            energy_error: out.energy_error.is_finite().then_some(out.energy_error),
+            initial_damage: out.initial_damage,
+        }
+    }
+}

@@ -1,0 +1,243 @@
+//! The scenes (SPEC §2): validation scenes against analytic values, what a scene allocates and
+//! computes, parameter errors, and the command line.
+
+use pdstudy::measure::{CrackObserver, RunMetrics};
+use pdstudy::model::HeterogeneitySeed;
+use pdstudy::scene::run::run;
+use pdstudy::scene::{Observer, RunOutcome, RunRequest, SceneKind, SnapshotAt};
+
+fn go(kind: SceneKind, sets: &[(&str, &str)], snapshots: Vec<SnapshotAt>) -> RunOutcome {
+    let mut p = kind.defaults();
+    for (k, v) in sets {
+        p.set_text(k, v).unwrap();
+    }
+    run(RunRequest {
+        scene: kind,
+        params: &p,
+        seed: HeterogeneitySeed {
+            base_seed: 1,
+            seed_index: 0,
+        },
+        snapshots,
+        deadline: None,
+        observer: None,
+    })
+    .unwrap()
+}
+
+// Uniaxial tension (SPEC §2, issue 3): the interior axial strain of a plate pulled by σ equals
+// σ/E within 2 % at m = 6 (measured +0.84 %: the PD boundary layer near the loaded rows).
+#[test]
+fn tension_plate_strain_is_sigma_over_e() {
+    let o = go(SceneKind::TensionPlate, &[], vec![]);
+    let v = o.validation.expect("a validation result");
+    println!("{v:?}, {} ADR iterations", o.steps);
+    assert!(v.error.abs() < 0.02, "{v:?}");
+    assert!((v.expected - 1.0e6 / 13.3e9).abs() < 1e-15);
+    // Static equilibrium: U = W/2 (Clapeyron) to the ADR tolerance.
+    assert!(o.energy_error < 1e-3, "{}", o.energy_error);
+}
+
+// Wave propagation: the longitudinal pulse travels at √(E/(ρ(1−ν²))) within 3 % (measured
+// −1.25 % at Δx = 0.5 mm, m = 6; PD dispersion slows the pulse slightly).
+#[test]
+fn wave_speed_is_plane_stress_longitudinal() {
+    let o = go(SceneKind::Wave, &[], vec![]);
+    let v = o.validation.expect("a validation result");
+    let cl = (13.3e9f64 / (2460.0 * (1.0 - 1.0 / 9.0))).sqrt();
+    println!("{v:?}");
+    assert!((v.expected / cl - 1.0).abs() < 1e-12);
+    assert!(v.error.abs() < 0.03, "{v:?}");
+    // Undamped: K + U conserved.
+    assert!(o.energy_error < 1e-2, "{}", o.energy_error);
+}
+
+// SPEC §2, issue 3 item 6: a dynamic plate run carries no ADR state, no damping terms, and
+// takes no damage field unless snapshots or samples are requested.
+#[test]
+fn a_scene_computes_only_what_it_needs() {
+    let coarse = [("scene.resolution", "0.25"), ("loading.end_time", "10e-6")];
+    let plain = go(SceneKind::NotchedPlate, &coarse, vec![]);
+    assert!(!plain.used_relaxation && !plain.damped);
+    assert_eq!(plain.damage_evaluations, 0);
+    assert!(plain.snapshots.is_empty());
+    let snaps = vec![
+        SnapshotAt::Step(5),
+        SnapshotAt::Time(5e-6),
+        SnapshotAt::Final,
+    ];
+    let with = go(SceneKind::NotchedPlate, &coarse, snaps);
+    assert_eq!(with.damage_evaluations, 3);
+    assert_eq!(
+        with.snapshots.iter().map(|s| s.step).collect::<Vec<_>>()[0],
+        5
+    );
+    assert_eq!(with.snapshots.len(), 3);
+    // The snapshot at 5 µs is the first step at or after it.
+    let s = &with.snapshots[1];
+    assert!(s.time >= 5e-6 && s.time - with.dt < 5e-6, "{}", s.time);
+    // Same physics with or without snapshots.
+    assert_eq!(plain.energies, with.energies);
+}
+
+// Parameter errors name the key and the reason.
+#[test]
+fn bad_parameters_are_refused_with_their_key() {
+    let mut p = SceneKind::NotchedPlate.defaults();
+    let e = p.set_text("loading.lod", "1").unwrap_err().to_string();
+    assert!(e.contains("did you mean `loading.load`"), "{e}");
+    let e = p
+        .set_text("scene.horizon_factor", "0.5")
+        .unwrap_err()
+        .to_string();
+    assert!(e.starts_with("scene.horizon_factor:"), "{e}");
+    let e = p.set_text("heterogeneity", "1.0").unwrap_err().to_string();
+    assert!(e.starts_with("heterogeneity:"), "{e}");
+    p.set_text("material.poisson_ratio", "0.2").unwrap();
+    let r = run(RunRequest {
+        scene: SceneKind::NotchedPlate,
+        params: &p,
+        seed: HeterogeneitySeed {
+            base_seed: 1,
+            seed_index: 0,
+        },
+        snapshots: vec![],
+        deadline: None,
+        observer: None,
+    });
+    let e = r.err().expect("ν = 0.2 refused").to_string();
+    assert!(
+        e.contains("material.poisson_ratio") && e.contains("1/3"),
+        "{e}"
+    );
+    let mut p = SceneKind::NotchedPlate.defaults();
+    p.set_text("solver.dt_factor", "1.5").unwrap();
+    let r = run(RunRequest {
+        scene: SceneKind::NotchedPlate,
+        params: &p,
+        seed: HeterogeneitySeed {
+            base_seed: 1,
+            seed_index: 0,
+        },
+        snapshots: vec![],
+        deadline: None,
+        observer: None,
+    });
+    let e = r.err().expect("dt above dt_c refused").to_string();
+    assert!(
+        e.contains("critical") && e.contains("allow_unstable_dt"),
+        "{e}"
+    );
+    assert!(
+        SceneKind::parse("three-point-bend")
+            .unwrap_err()
+            .to_string()
+            .contains("three-point-bending")
+    );
+}
+
+// The homogeneous plate is mirror-symmetric about its notch: the crack runs straight
+// (|deflection| < 1°) with asymmetry index exactly 0 (SPEC §3), at half the paper's
+// resolution and 3 MPa (below this model's branching load).
+#[test]
+fn homogeneous_plate_cracks_straight_and_symmetric() {
+    let mut p = SceneKind::NotchedPlate.defaults();
+    for (k, v) in [
+        ("scene.resolution", "0.5"),
+        ("load", "3e6"),
+        ("loading.end_time", "80e-6"),
+    ] {
+        p.set_text(k, v).unwrap();
+    }
+    let mut obs = CrackObserver::new(0.4, 1e-6);
+    let o = run(RunRequest {
+        scene: SceneKind::NotchedPlate,
+        params: &p,
+        seed: HeterogeneitySeed {
+            base_seed: 1,
+            seed_index: 0,
+        },
+        snapshots: vec![],
+        deadline: None,
+        observer: Some(&mut obs as &mut dyn Observer),
+    })
+    .unwrap();
+    let m = RunMetrics::of(&o, Some(&obs), 0.4);
+    println!("{m:?}");
+    assert!(
+        m.crack_length.unwrap() > 0.005,
+        "the crack must grow: {m:?}"
+    );
+    assert!(m.abs_deflection.unwrap() < 1.0, "{m:?}");
+    assert_eq!(m.asymmetry_index, Some(0.0));
+    assert_eq!(m.branch_count, Some(1));
+    assert!(
+        m.mean_crack_speed.unwrap() < m.rayleigh_speed.unwrap(),
+        "{m:?}"
+    );
+}
+
+// The command line: a scene run writes its figures and summary, and bad input is a plain
+// message with exit code 2, no backtrace.
+#[test]
+fn scene_command_writes_outputs_and_refuses_bad_input() {
+    let exe = env!("CARGO_BIN_EXE_pdstudy");
+    let dir = std::env::temp_dir().join(format!("pdstudy-scene-cli-{}", std::process::id()));
+    let out = std::process::Command::new(exe)
+        .args([
+            "scene",
+            "notched-plate",
+            "--set",
+            "scene.resolution=0.25",
+            "--set",
+            "load=2e6",
+        ])
+        .args([
+            "--set",
+            "loading.end_time=10e-6",
+            "--snapshot",
+            "final",
+            "--vtk",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&out.stdout);
+    assert!(
+        out.status.success(),
+        "{text} {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        text.contains("steps") && text.contains("dt_c") && text.contains("energy error"),
+        "{text}"
+    );
+    let names: Vec<String> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    for prefix in ["damage_step", "ux_step", "fields_step", "summary.json"] {
+        assert!(
+            names.iter().any(|n| n.starts_with(prefix)),
+            "{prefix} missing in {names:?}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+    let bad = std::process::Command::new(exe)
+        .args([
+            "scene",
+            "notched-plate",
+            "--set",
+            "material.youngs_modulus=-5",
+        ])
+        .env("RUST_BACKTRACE", "1")
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&bad.stderr);
+    assert_eq!(bad.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("material.youngs_modulus") && !err.contains("backtrace"),
+        "{err}"
+    );
+}
