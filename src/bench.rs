@@ -3,7 +3,7 @@
 //! pre-broken bonds, the step traction on three rows at each end and free edges — the work
 //! of a real run, not of a bare loop.
 
-use crate::model::{BondRules, HeterogeneitySeed, Lattice, Material, ModelError, Segment};
+use crate::model::{BondRules, HeterogeneitySeed, Kernel, Lattice, Material, ModelError, Segment};
 use crate::solver::{BodyLoad, PdSystem, SystemSpec};
 use serde::Serialize;
 use std::time::Instant;
@@ -31,6 +31,7 @@ pub struct BenchConfig {
     pub ny: usize,
     pub horizon_factor: f64,
     pub steps: u64,
+    pub kernel: Kernel,
 }
 
 impl Default for BenchConfig {
@@ -40,6 +41,7 @@ impl Default for BenchConfig {
             ny: 200,
             horizon_factor: 6.0,
             steps: 100,
+            kernel: Kernel::Quadratic,
         }
     }
 }
@@ -79,7 +81,10 @@ pub fn plate_system(cfg: &BenchConfig) -> Result<PdSystem, ModelError> {
     PdSystem::new(SystemSpec {
         lattice,
         horizon_factor: cfg.horizon_factor,
-        material: Material::paper_plate(),
+        material: Material {
+            kernel: cfg.kernel,
+            ..Material::paper_plate()
+        },
         bonds,
         loads,
         damping: 0.0,

@@ -13,3 +13,5 @@ pub mod model;
 pub mod scene;
 pub mod solver;
 pub mod stats;
+pub mod study;
+pub mod table;

@@ -35,6 +35,25 @@ enum Command {
         /// Print one JSON object instead of text.
         #[arg(long)]
         json: bool,
+        /// Micromodulus kernel: quadratic, constant (PMB) or conical.
+        #[arg(long, default_value = "quadratic")]
+        kernel: String,
+    },
+    /// Run a study: every run of its grid, in parallel, resumable (skips stored runs).
+    Run {
+        /// The study file (TOML).
+        study: std::path::PathBuf,
+        /// Print the expanded plan and its estimated cost, run nothing.
+        #[arg(long)]
+        dry_run: bool,
+        /// Run only shard i of N (1-based), e.g. 2/8; default from SLURM_ARRAY_* when set.
+        #[arg(long)]
+        shard: Option<String>,
+    },
+    /// Merge the stored runs of a study folder (all shards) into its tables.
+    Collect {
+        /// The study's output folder, e.g. results/demo.
+        folder: std::path::PathBuf,
     },
     /// Run one scene directly and print a one-line summary.
     Scene {
@@ -61,6 +80,9 @@ enum Command {
         /// List the scene's parameters and their defaults, then exit.
         #[arg(long)]
         list: bool,
+        /// Metrics to compute, comma-separated (default: all).
+        #[arg(long, value_delimiter = ',')]
+        metrics: Vec<String>,
     },
 }
 
@@ -79,7 +101,33 @@ fn main() -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    let command_line: Vec<String> = std::env::args().collect();
+    let command_line = command_line.join(" ");
+    let finish = |r: Result<(), pdstudy::cli::study::CliError>| match r {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(pdstudy::cli::study::CliError::User(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(pdstudy::cli::study::CliError::Failed(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    };
     match cli.command {
+        Command::Run {
+            study,
+            dry_run,
+            shard,
+        } => finish(pdstudy::cli::study::run(&pdstudy::cli::study::RunArgs {
+            study,
+            dry_run,
+            shard,
+            command_line,
+        })),
+        Command::Collect { folder } => {
+            finish(pdstudy::cli::study::collect_cmd(&folder, &command_line))
+        }
         Command::Scene {
             name,
             sets,
@@ -89,6 +137,7 @@ fn main() -> ExitCode {
             vtk,
             out,
             list,
+            metrics,
         } => {
             let req = pdstudy::cli::scene::SceneArgs {
                 name,
@@ -99,6 +148,7 @@ fn main() -> ExitCode {
                 vtk,
                 out,
                 list,
+                metrics,
             };
             match pdstudy::cli::scene::run(&req) {
                 Ok(()) => ExitCode::SUCCESS,
@@ -114,12 +164,18 @@ fn main() -> ExitCode {
             ny,
             m,
             json,
+            kernel,
         } => {
+            let Some(kernel) = pdstudy::model::Kernel::parse(&kernel) else {
+                eprintln!("error: --kernel: `{kernel}` is not one of quadratic, constant, conical");
+                return ExitCode::from(2);
+            };
             let cfg = BenchConfig {
                 nx,
                 ny,
                 horizon_factor: m,
                 steps,
+                kernel,
             };
             match bench::run(&cfg) {
                 Ok(r) if json => {

@@ -111,6 +111,92 @@ impl Observer for CrackObserver {
     }
 }
 
+/// Every metric a study can ask for (SPEC §3), by its column name.
+pub const METRICS: [&str; 22] = [
+    "crack_length",
+    "crack_tip_x",
+    "crack_tip_y",
+    "deflection_angle",
+    "abs_deflection",
+    "branch_count",
+    "branched",
+    "branching_time",
+    "branch_point_x",
+    "branch_point_y",
+    "asymmetry_index",
+    "max_crack_speed",
+    "mean_crack_speed",
+    "max_speed_ratio",
+    "mean_speed_ratio",
+    "peak_load",
+    "displacement_at_peak",
+    "dissipated_energy",
+    "energy_error",
+    "initial_damage",
+    "final_damage",
+    "rayleigh_speed",
+];
+
+/// Metrics that need the crack sampled during the run (a time history), not just at the end.
+const HISTORY: [&str; 6] = [
+    "branched",
+    "branching_time",
+    "max_crack_speed",
+    "mean_crack_speed",
+    "max_speed_ratio",
+    "mean_speed_ratio",
+];
+
+/// The metrics requested for a run; what they need decides what the run samples.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MetricSet {
+    names: Vec<&'static str>,
+}
+
+impl MetricSet {
+    pub fn all() -> MetricSet {
+        MetricSet {
+            names: METRICS.to_vec(),
+        }
+    }
+
+    /// Parses metric names; an unknown one is an error naming the nearest valid name.
+    pub fn parse<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<MetricSet, String> {
+        let mut out = Vec::new();
+        for n in names {
+            let n = n.trim();
+            match METRICS.iter().find(|m| **m == n) {
+                Some(m) => {
+                    if !out.contains(m) {
+                        out.push(*m)
+                    }
+                }
+                None => {
+                    let hint = crate::scene::params::nearest(n, METRICS.iter().copied())
+                        .map(|h| format!("; did you mean `{h}`?"))
+                        .unwrap_or_default();
+                    return Err(format!("unknown metric `{n}`{hint}"));
+                }
+            }
+        }
+        Ok(MetricSet { names: out })
+    }
+
+    pub fn names(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    pub fn contains(&self, name: &str) -> bool {
+        self.names.contains(&name)
+    }
+
+    /// Whether the run must sample the crack during its course (a [`CrackObserver`]); the other
+    /// crack metrics come from the final damage field alone.
+    pub fn needs_history(&self) -> bool {
+        self.names.iter().any(|n| HISTORY.contains(n))
+    }
+}
+
 /// One value per metric (SPEC §3); None where undefined.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunMetrics {
@@ -133,6 +219,8 @@ pub struct RunMetrics {
     pub dissipated_energy: f64,
     pub energy_error: Option<f64>,
     pub initial_damage: f64,
+    /// Mean `damage` at the end.
+    pub final_damage: Option<f64>,
 }
 
 impl RunMetrics {
@@ -194,6 +282,7 @@ impl RunMetrics {
             dissipated_energy: out.energies.dissipated,
             energy_error: out.energy_error.is_finite().then_some(out.energy_error),
             initial_damage: out.initial_damage,
+            final_damage: out.final_damage.as_ref().map(|d| d.mean_damage()),
         }
     }
 }

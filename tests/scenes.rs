@@ -105,7 +105,7 @@ fn bad_parameters_are_refused_with_their_key() {
         deadline: None,
         observer: None,
     });
-    let e = r.err().expect("ν = 0.2 refused").to_string();
+    let e = r.expect_err("ν = 0.2 refused").to_string();
     assert!(
         e.contains("material.poisson_ratio") && e.contains("1/3"),
         "{e}"
@@ -123,7 +123,7 @@ fn bad_parameters_are_refused_with_their_key() {
         deadline: None,
         observer: None,
     });
-    let e = r.err().expect("dt above dt_c refused").to_string();
+    let e = r.expect_err("dt above dt_c refused").to_string();
     assert!(
         e.contains("critical") && e.contains("allow_unstable_dt"),
         "{e}"

@@ -2,3 +2,4 @@
 //! types and turn the library's results into files and messages.
 
 pub mod scene;
+pub mod study;

@@ -2,7 +2,7 @@
 //! (with `--out`) a summary JSON, the force–displacement curve and snapshot figures.
 
 use crate::figures::{self, Field2D, NephogramOptions, VtkFields, VtkLayout};
-use crate::measure::{CrackObserver, RunMetrics};
+use crate::measure::{CrackObserver, MetricSet, RunMetrics};
 use crate::model::HeterogeneitySeed;
 use crate::scene::run::{self as scene_run, RunOutcome};
 use crate::scene::{RunRequest, SceneKind, SnapshotAt};
@@ -18,6 +18,8 @@ pub struct SceneArgs {
     pub vtk: bool,
     pub out: Option<PathBuf>,
     pub list: bool,
+    /// Metric names (empty: all).
+    pub metrics: Vec<String>,
 }
 
 /// A run with its metrics.
@@ -40,9 +42,17 @@ pub fn run_scene(args: &SceneArgs) -> anyhow::Result<SceneResult> {
         .iter()
         .map(|s| SnapshotAt::parse(s).map_err(|e| anyhow::anyhow!("--snapshot: {e}")))
         .collect::<anyhow::Result<Vec<_>>>()?;
+    let wanted = if args.metrics.is_empty() {
+        MetricSet::all()
+    } else {
+        MetricSet::parse(args.metrics.iter().map(|s| s.as_str()))
+            .map_err(|e| anyhow::anyhow!("--metrics: {e}"))?
+    };
     // Crack metrics for the scenes with a crack; sampled at the plate's interval or at
-    // every load increment of the beam.
+    // every load increment of the beam, and only when a requested metric needs the history.
+    let has_crack = matches!(kind, SceneKind::NotchedPlate | SceneKind::ThreePointBending);
     let mut observer = match kind {
+        _ if !wanted.needs_history() => None,
         SceneKind::NotchedPlate => Some(CrackObserver::new(
             params.f64("metrics.crack_threshold"),
             params.f64("metrics.sample_interval"),
@@ -66,9 +76,13 @@ pub fn run_scene(args: &SceneArgs) -> anyhow::Result<SceneResult> {
             .as_mut()
             .map(|o| o as &mut dyn crate::scene::Observer),
     })?;
-    let metrics = observer
-        .as_ref()
-        .map(|o| RunMetrics::of(&outcome, Some(o), params.f64("metrics.crack_threshold")));
+    let metrics = has_crack.then(|| {
+        RunMetrics::of(
+            &outcome,
+            observer.as_ref(),
+            params.f64("metrics.crack_threshold"),
+        )
+    });
     Ok(SceneResult { outcome, metrics })
 }
 
@@ -193,15 +207,16 @@ fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
 fn write_snapshots(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> anyhow::Result<()> {
     for s in &o.snapshots {
         let tag = format!("step{:07}", s.step);
+        // Dynamic runs get the time line of the figure; quasi-static ones name the increment.
         let when = if o.increments > 0 {
-            format!("increment {}", s.step)
+            format!(", load increment {}", s.step)
         } else {
-            format!("{} Δt = {:.2} µs", s.step, s.time * 1e6)
+            String::new()
         };
-        let mut d = NephogramOptions::damage(format!("{name}: damage φ, {when}"));
+        let mut d = NephogramOptions::damage(format!("{name}: damage φ{when}"));
         let mut u = NephogramOptions::displacement(
-            format!("{name}: horizontal displacement, {when}"),
-            "u_x (m)",
+            format!("{name}: horizontal displacement{when}"),
+            "uₓ (m)",
         );
         if o.increments == 0 {
             d = d.at_time(s.step, s.time);
@@ -219,7 +234,7 @@ fn write_snapshots(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> anyhow:
         )?;
         if vtk {
             let f = VtkFields {
-                title: format!("{name} {when}"),
+                title: format!("{name} step {}", s.step),
                 nx: o.nx,
                 ny: o.ny,
                 dx: o.dx,

@@ -364,3 +364,65 @@ pub(crate) fn outcome(
         material: sys.material.clone(),
     }
 }
+
+/// A run's size before running it, for `pdstudy run --dry-run`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Estimate {
+    pub points: usize,
+    pub bonds: u64,
+    pub dt: f64,
+    /// Steps (dynamic) or a rough count of ADR iterations (quasi-static).
+    pub steps: u64,
+    pub unit: &'static str,
+}
+
+/// Builds the scene's system (without running it) to size the run.
+pub fn estimate(kind: SceneKind, params: &Params) -> Result<Estimate, SetupError> {
+    let seed = HeterogeneitySeed {
+        base_seed: 0,
+        seed_index: 0,
+    };
+    let req = RunRequest {
+        scene: kind,
+        params,
+        seed,
+        snapshots: Vec::new(),
+        deadline: None,
+        observer: None,
+    };
+    let (sys, steps, unit) = match kind {
+        SceneKind::NotchedPlate => {
+            let (sys, _) = crate::scene::plate::build(&req)?;
+            let n = (params.f64("loading.end_time") / sys.time_step()).ceil() as u64;
+            (sys, n, "steps")
+        }
+        SceneKind::ThreePointBending => {
+            let b = crate::scene::beam::build(&req)?;
+            // ~1000 ADR iterations per increment at the paper's resolution (measured).
+            let inc = (params.f64("loading.max_displacement")
+                / params.f64("loading.displacement_increment"))
+            .ceil() as u64;
+            (
+                b.system,
+                inc * 1000,
+                "ADR iterations (rough: the run stops when the crack crosses)",
+            )
+        }
+        SceneKind::TensionPlate | SceneKind::Wave => {
+            return Ok(Estimate {
+                points: 0,
+                bonds: 0,
+                dt: 0.0,
+                steps: 0,
+                unit: "(validation scene: not estimated)",
+            });
+        }
+    };
+    Ok(Estimate {
+        points: sys.point_count(),
+        bonds: sys.directed_bonds(),
+        dt: sys.time_step(),
+        steps,
+        unit,
+    })
+}

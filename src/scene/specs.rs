@@ -328,7 +328,7 @@ pub(crate) fn defaults(kind: SceneKind) -> Params {
                 f("scene.notch_length", 0.05),
                 f("loading.load", 1.0e6),
                 ("loading.load_rows", Value::Int(3)),
-                f("loading.end_time", 60e-6),
+                f("loading.end_time", 300e-6),
                 ("scene.no_fail", Value::Bool(false)),
                 f("metrics.crack_threshold", 0.4),
                 f("metrics.sample_interval", 0.5e-6),

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Regenerates results/scenes: the paper's load cases at the paper's resolution, one seed each
+# (issue 3). Run from the repository root: bash results/scenes/run.sh
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+cargo build --release --quiet
+bin=target/release/pdstudy
+out=results/scenes
+snap_plate=(--snapshot 50us --snapshot 100us --snapshot 150us --snapshot 200us --snapshot final)
+run() { local name=$1; shift; echo "== $name"; "$bin" scene "$@" --out "$out/$name" | tee "$out/$name.txt"; }
+for load in 0.5e6 1e6 2e6; do
+  run plate-M0-$load notched-plate --set load=$load "${snap_plate[@]}"
+done
+for m in 0.025 0.05; do
+  for load in 1e6 2e6; do
+    run plate-M$m-$load notched-plate --set load=$load --set heterogeneity=$m --seed 0 "${snap_plate[@]}"
+  done
+done
+# Where this model's homogeneous plate starts to branch, and the paper's s0 at 2 MPa.
+run plate-M0-4e6 notched-plate --set load=4e6 "${snap_plate[@]}"
+run plate-M0-2e6-eq14 notched-plate --set load=2e6 --set material.critical_stretch=paper-eq14 "${snap_plate[@]}"
+run beam-M0 three-point-bending --snapshot 40 --snapshot 60 --snapshot 80 --snapshot final
+# The load-application hypothesis: σ/Δx on each of the three rows (3σ in all) instead of
+# σ/(3Δx): the paper's 1 and 2 MPa would then be this model's 3 and 6 MPa.
+run plate-M0-3e6 notched-plate --set load=3e6 "${snap_plate[@]}"
+run plate-M0-6e6 notched-plate --set load=6e6 "${snap_plate[@]}"

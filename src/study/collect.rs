@@ -1,0 +1,190 @@
+//! `pdstudy collect <folder>`: merges the stored runs of every shard into `runs.parquet`,
+//! using the study file kept in the folder to know which runs belong to the study. Records
+//! whose keys are not in the plan (an older version of the study) are counted and left out,
+//! never mixed in.
+
+use crate::study::StudyFile;
+use crate::study::plan::{Plan, sha256_hex};
+use crate::study::store::{GridValue, MetricValue, RunRecord, Store, metric_kind};
+use crate::table::{Column, Table, write_parquet};
+use std::path::{Path, PathBuf};
+
+/// The copy of the study file kept beside the results.
+pub fn kept_study(folder: &Path) -> PathBuf {
+    folder.join("study.toml")
+}
+
+/// What `collect` found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Collected {
+    pub planned: usize,
+    pub stored: usize,
+    pub missing: usize,
+    pub stale: usize,
+    pub failed: usize,
+    pub path: PathBuf,
+}
+
+/// Records of the plan, in plan order (None where a run is missing).
+pub fn records(plan: &Plan, store: &Store) -> (Vec<Option<RunRecord>>, usize) {
+    let (mut all, _) = store.all();
+    let keys: std::collections::HashSet<&str> = plan.runs.iter().map(|r| r.key.as_str()).collect();
+    let stale = all.keys().filter(|k| !keys.contains(k.as_str())).count();
+    let recs = plan.runs.iter().map(|r| all.remove(&r.key)).collect();
+    (recs, stale)
+}
+
+fn float(v: Option<&MetricValue>) -> Option<f64> {
+    match v? {
+        MetricValue::Float(x) => Some(*x),
+        MetricValue::Int(i) => Some(*i as f64),
+        MetricValue::Bool(_) => None,
+    }
+}
+
+/// The runs table (SPEC §4): one row per stored run of the plan.
+pub fn runs_table(study: &StudyFile, plan: &Plan, recs: &[&RunRecord]) -> Result<Table, String> {
+    let mut t = Table::new();
+    let e = |e: crate::table::TableError| e.to_string();
+    let strs =
+        |f: &dyn Fn(&RunRecord) -> Option<String>| Column::Str(recs.iter().map(|r| f(r)).collect());
+    t.push("study", strs(&|r| Some(r.study.clone())))
+        .map_err(e)?;
+    t.push("run_key", strs(&|r| Some(r.key.clone())))
+        .map_err(e)?;
+    t.push(
+        "grid_point",
+        Column::I64(recs.iter().map(|r| Some(r.point as i64)).collect()),
+    )
+    .map_err(e)?;
+    for (gi, (key, values)) in study.grid.iter().enumerate() {
+        let col = match values.first() {
+            Some(crate::scene::Value::Text(_)) => strs(&|r| match &r.grid[gi].1 {
+                GridValue::Text(s) => Some(s.clone()),
+                _ => None,
+            }),
+            Some(crate::scene::Value::Bool(_)) => Column::Bool(
+                recs.iter()
+                    .map(|r| match r.grid[gi].1 {
+                        GridValue::Bool(b) => Some(b),
+                        _ => None,
+                    })
+                    .collect(),
+            ),
+            // Numbers are parameters in SI units: one float column.
+            _ => Column::F64(
+                recs.iter()
+                    .map(|r| match r.grid[gi].1 {
+                        GridValue::Float(x) => Some(x),
+                        GridValue::Int(i) => Some(i as f64),
+                        _ => None,
+                    })
+                    .collect(),
+            ),
+        };
+        t.push(key, col).map_err(e)?;
+    }
+    t.push(
+        "seed_index",
+        Column::I64(recs.iter().map(|r| Some(r.seed_index as i64)).collect()),
+    )
+    .map_err(e)?;
+    t.push(
+        "seed",
+        Column::I64(recs.iter().map(|r| Some(r.base_seed as i64)).collect()),
+    )
+    .map_err(e)?;
+    t.push("status", strs(&|r| Some(r.status.clone())))
+        .map_err(e)?;
+    t.push("message", strs(&|r| r.message.clone())).map_err(e)?;
+    t.push("stop_reason", strs(&|r| Some(r.stop_reason.clone())))
+        .map_err(e)?;
+    for name in study.metrics.names() {
+        let col = match metric_kind(name) {
+            "int" => Column::I64(
+                recs.iter()
+                    .map(|r| match r.metric(name) {
+                        Some(MetricValue::Int(i)) => Some(*i),
+                        _ => None,
+                    })
+                    .collect(),
+            ),
+            "bool" => Column::Bool(
+                recs.iter()
+                    .map(|r| match r.metric(name) {
+                        Some(MetricValue::Bool(b)) => Some(*b),
+                        _ => None,
+                    })
+                    .collect(),
+            ),
+            _ => Column::F64(recs.iter().map(|r| float(r.metric(name))).collect()),
+        };
+        t.push(name, col).map_err(e)?;
+    }
+    let fl = |f: &dyn Fn(&RunRecord) -> f64| Column::F64(recs.iter().map(|r| Some(f(r))).collect());
+    let int = |f: &dyn Fn(&RunRecord) -> u64| {
+        Column::I64(recs.iter().map(|r| Some(f(r) as i64)).collect())
+    };
+    t.push("wall_s", fl(&|r| r.cost.wall_s)).map_err(e)?;
+    t.push("steps", int(&|r| r.cost.steps)).map_err(e)?;
+    t.push("increments", int(&|r| r.cost.increments))
+        .map_err(e)?;
+    t.push("points", int(&|r| r.cost.points)).map_err(e)?;
+    t.push("bonds", int(&|r| r.cost.bonds)).map_err(e)?;
+    t.push("dt", fl(&|r| r.cost.dt)).map_err(e)?;
+    t.push("dt_critical", fl(&|r| r.cost.dt_critical))
+        .map_err(e)?;
+    t.push("dt_wave", fl(&|r| r.cost.dt_wave)).map_err(e)?;
+    t.push("bond_updates_per_s", fl(&|r| r.cost.bond_updates_per_s))
+        .map_err(e)?;
+    t.push("threads", int(&|r| r.cost.threads)).map_err(e)?;
+    t.push("version", strs(&|r| Some(r.version.clone())))
+        .map_err(e)?;
+    t.push("shard", strs(&|r| r.shard.clone())).map_err(e)?;
+    let _ = plan;
+    Ok(t)
+}
+
+/// The `pdstudy` metadata of every table (SPEC §4, issue 5).
+pub fn metadata(study: &StudyFile, command: &str, shard: Option<&str>) -> Vec<(String, String)> {
+    let created = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map(|d| d.as_secs())
+        .unwrap_or(0);
+    let json = serde_json::json!({
+        "schema_version": 1,
+        "pdstudy_version": env!("CARGO_PKG_VERSION"),
+        "git_commit": option_env!("PDSTUDY_GIT_COMMIT").unwrap_or("unknown"),
+        "study": study.name,
+        "study_file_sha256": study.file_hash,
+        "command_line": command,
+        "created_unix_s": created,
+        "shard": shard,
+    });
+    vec![("pdstudy".to_string(), json.to_string())]
+}
+
+/// Builds `runs.parquet` in `folder` from the stored runs.
+pub fn collect(folder: &Path, command: &str) -> Result<(StudyFile, Plan, Collected), String> {
+    let kept = kept_study(folder);
+    let study = StudyFile::load(&kept)
+        .map_err(|e| format!("{e} (the study file kept by `pdstudy run`)"))?;
+    let plan = Plan::expand(&study).map_err(|e| e.to_string())?;
+    let store = Store::open(folder)?;
+    let (recs, stale) = records(&plan, &store);
+    let present: Vec<&RunRecord> = recs.iter().flatten().collect();
+    let table = runs_table(&study, &plan, &present)?;
+    let path = folder.join("runs.parquet");
+    write_parquet(&table, &metadata(&study, command, None), &path).map_err(|e| e.to_string())?;
+    let failed = present.iter().filter(|r| r.status != "ok").count();
+    let c = Collected {
+        planned: plan.runs.len(),
+        stored: present.len(),
+        missing: plan.runs.len() - present.len(),
+        stale,
+        failed,
+        path,
+    };
+    let _ = sha256_hex;
+    Ok((study, plan, c))
+}

@@ -1,0 +1,440 @@
+//! The study file: `[study]`, `[scene]`, `[material]`, `[loading]`, `[solver]`, `[grid]`,
+//! `[metrics]`, `[output]`. Every key is checked; an unknown key is an error with its path and
+//! the nearest valid name, a bad value one with the reason.
+
+use crate::measure::MetricSet;
+use crate::scene::params::{Params, Value, nearest};
+use crate::scene::{SceneKind, SnapshotAt};
+use std::path::{Path, PathBuf};
+
+/// A study-file error: the file, the key path and the reason (exit code 2).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{file}: {key}: {reason}")]
+pub struct StudyError {
+    pub file: String,
+    pub key: String,
+    pub reason: String,
+}
+
+/// A validated study.
+#[derive(Debug, Clone)]
+pub struct StudyFile {
+    pub path: PathBuf,
+    /// SHA-256 of the file's bytes (recorded in the outputs).
+    pub file_hash: String,
+    pub name: String,
+    pub scene: SceneKind,
+    pub description: String,
+    pub seeds: u64,
+    pub base_seed: u64,
+    pub output: PathBuf,
+    /// Per-run wall-time limit, s.
+    pub run_timeout: Option<f64>,
+    /// The scene's parameters with the study's fixed overrides.
+    pub params: Params,
+    /// Grid axes in file order: (scene parameter key, values).
+    pub grid: Vec<(String, Vec<Value>)>,
+    pub metrics: MetricSet,
+    pub output_options: OutputOptions,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputOptions {
+    pub figures: bool,
+    pub snapshots: Vec<SnapshotAt>,
+    pub vtk: bool,
+    pub confidence_level: f64,
+    /// Target CI half-width per metric name, for the Monte-Carlo error report.
+    pub target_ci: Vec<(String, f64)>,
+}
+
+const SECTIONS: [&str; 8] = [
+    "study", "scene", "material", "loading", "solver", "grid", "metrics", "output",
+];
+const STUDY_KEYS: [&str; 7] = [
+    "name",
+    "scene",
+    "description",
+    "seeds",
+    "base_seed",
+    "output",
+    "run_timeout_s",
+];
+const METRICS_KEYS: [&str; 3] = ["names", "crack_threshold", "sample_interval"];
+const OUTPUT_KEYS: [&str; 5] = [
+    "figures",
+    "snapshots",
+    "vtk",
+    "confidence_level",
+    "target_ci",
+];
+
+struct Ctx<'a> {
+    file: &'a str,
+}
+
+impl Ctx<'_> {
+    fn err(&self, key: &str, reason: impl Into<String>) -> StudyError {
+        StudyError {
+            file: self.file.to_string(),
+            key: key.to_string(),
+            reason: reason.into(),
+        }
+    }
+
+    fn unknown(&self, key: &str, valid: &[&str]) -> StudyError {
+        let tail = key.rsplit('.').next().unwrap_or(key);
+        let hint = nearest(tail, valid.iter().copied())
+            .map(|n| format!("; did you mean `{n}`?"))
+            .unwrap_or_default();
+        self.err(key, format!("unknown key{hint}"))
+    }
+}
+
+fn value(v: &toml::Value) -> Option<Value> {
+    match v {
+        toml::Value::Float(x) => Some(Value::Float(*x)),
+        toml::Value::Integer(i) => Some(Value::Int(*i)),
+        toml::Value::Boolean(b) => Some(Value::Bool(*b)),
+        toml::Value::String(s) => Some(Value::Text(s.clone())),
+        _ => None,
+    }
+}
+
+fn type_name(v: &toml::Value) -> &'static str {
+    match v {
+        toml::Value::String(_) => "a string",
+        toml::Value::Integer(_) => "an integer",
+        toml::Value::Float(_) => "a number",
+        toml::Value::Boolean(_) => "a boolean",
+        toml::Value::Datetime(_) => "a date",
+        toml::Value::Array(_) => "a list",
+        toml::Value::Table(_) => "a table",
+    }
+}
+
+/// Study-file section and key → scene parameter key.
+fn param_key(section: &str, key: &str) -> String {
+    match (section, key) {
+        ("material", "heterogeneity") | ("grid", "heterogeneity") | ("grid", "M") => {
+            "heterogeneity".into()
+        }
+        ("grid", "load") => "loading.load".into(),
+        ("grid", k) => k.to_string(),
+        (s, k) => format!("{s}.{k}"),
+    }
+}
+
+/// Applies a value to the parameters, reporting errors under the file's key path.
+fn set_param(
+    ctx: &Ctx,
+    params: &mut Params,
+    path: &str,
+    pkey: &str,
+    v: &toml::Value,
+) -> Result<(), StudyError> {
+    let val = value(v).ok_or_else(|| {
+        ctx.err(
+            path,
+            format!("expected a single value, got {}", type_name(v)),
+        )
+    })?;
+    params.set(pkey, val).map_err(|e| {
+        if e.reason.starts_with("unknown key") {
+            let valid: Vec<&str> = params.specs().iter().map(|s| s.key).collect();
+            let hint = nearest(pkey, valid.iter().copied())
+                .map(|n| format!("; did you mean `{n}`?"))
+                .unwrap_or_default();
+            ctx.err(path, format!("not a parameter of this scene{hint}"))
+        } else {
+            ctx.err(path, e.reason)
+        }
+    })
+}
+
+impl StudyFile {
+    pub fn load(path: &Path) -> Result<StudyFile, StudyError> {
+        let file = path.display().to_string();
+        let ctx = Ctx { file: &file };
+        let bytes =
+            std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
+        let text =
+            String::from_utf8(bytes.clone()).map_err(|_| ctx.err("-", "the file is not UTF-8"))?;
+        let mut s = StudyFile::parse(&text, &file)?;
+        s.path = path.to_path_buf();
+        s.file_hash = crate::study::plan::sha256_hex(&bytes);
+        Ok(s)
+    }
+
+    /// Parses a study from text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str) -> Result<StudyFile, StudyError> {
+        let ctx = Ctx { file };
+        let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
+            let at = e
+                .span()
+                .map(|s| {
+                    let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+                    format!("line {line}")
+                })
+                .unwrap_or_else(|| "syntax".into());
+            ctx.err(&at, format!("TOML syntax error: {}", e.message()))
+        })?;
+        for (k, v) in &doc {
+            if !SECTIONS.contains(&k.as_str()) {
+                return Err(ctx.unknown(k, &SECTIONS));
+            }
+            if !v.is_table() {
+                return Err(ctx.err(k, format!("must be a table ([{k}]), got {}", type_name(v))));
+            }
+        }
+        let table = |name: &str| doc.get(name).and_then(|v| v.as_table());
+        let study =
+            table("study").ok_or_else(|| ctx.err("study", "the [study] table is missing"))?;
+        for k in study.keys() {
+            if !STUDY_KEYS.contains(&k.as_str()) {
+                return Err(ctx.unknown(&format!("study.{k}"), &STUDY_KEYS));
+            }
+        }
+        let get_str = |t: &toml::Table, sec: &str, k: &str| -> Result<Option<String>, StudyError> {
+            match t.get(k) {
+                None => Ok(None),
+                Some(toml::Value::String(s)) => Ok(Some(s.clone())),
+                Some(v) => Err(ctx.err(
+                    &format!("{sec}.{k}"),
+                    format!("expected a string, got {}", type_name(v)),
+                )),
+            }
+        };
+        let get_int =
+            |t: &toml::Table, sec: &str, k: &str, min: i64| -> Result<Option<i64>, StudyError> {
+                match t.get(k) {
+                    None => Ok(None),
+                    Some(toml::Value::Integer(i)) if *i >= min => Ok(Some(*i)),
+                    Some(toml::Value::Integer(i)) => Err(ctx.err(
+                        &format!("{sec}.{k}"),
+                        format!("must be at least {min}, got {i}"),
+                    )),
+                    Some(v) => Err(ctx.err(
+                        &format!("{sec}.{k}"),
+                        format!("expected an integer, got {}", type_name(v)),
+                    )),
+                }
+            };
+        let name =
+            get_str(study, "study", "name")?.ok_or_else(|| ctx.err("study.name", "is required"))?;
+        if name.is_empty()
+            || !name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+        {
+            return Err(ctx.err(
+                "study.name",
+                format!("`{name}` must be non-empty letters, digits, '-', '_' or '.'"),
+            ));
+        }
+        let scene_name = get_str(study, "study", "scene")?
+            .ok_or_else(|| ctx.err("study.scene", "is required"))?;
+        let scene = SceneKind::parse(&scene_name).map_err(|e| ctx.err("study.scene", e.reason))?;
+        let seeds = get_int(study, "study", "seeds", 1)?.unwrap_or(1) as u64;
+        let base_seed = get_int(study, "study", "base_seed", 0)?.unwrap_or(1) as u64;
+        let output = get_str(study, "study", "output")?
+            .map(PathBuf::from)
+            .unwrap_or_else(|| PathBuf::from("results").join(&name));
+        let run_timeout = match study.get("run_timeout_s") {
+            None => None,
+            Some(v) => match v.as_float().or_else(|| v.as_integer().map(|i| i as f64)) {
+                Some(x) if x > 0.0 && x.is_finite() => Some(x),
+                _ => {
+                    return Err(ctx.err(
+                        "study.run_timeout_s",
+                        "must be a positive number of seconds",
+                    ));
+                }
+            },
+        };
+        let mut params = scene.defaults();
+        for sec in ["scene", "material", "loading", "solver"] {
+            if let Some(t) = table(sec) {
+                for (k, v) in t {
+                    let path = format!("{sec}.{k}");
+                    set_param(&ctx, &mut params, &path, &param_key(sec, k), v)?;
+                }
+            }
+        }
+        // [metrics]
+        let mut metrics = MetricSet::all();
+        if let Some(t) = table("metrics") {
+            for (k, v) in t {
+                let path = format!("metrics.{k}");
+                match k.as_str() {
+                    "names" => {
+                        let arr = v
+                            .as_array()
+                            .ok_or_else(|| ctx.err(&path, "expected a list of metric names"))?;
+                        let names: Vec<&str> = arr
+                            .iter()
+                            .map(|x| {
+                                x.as_str()
+                                    .ok_or_else(|| ctx.err(&path, "expected a list of strings"))
+                            })
+                            .collect::<Result<_, _>>()?;
+                        if names.is_empty() {
+                            return Err(ctx.err(&path, "the list of metrics is empty"));
+                        }
+                        metrics = MetricSet::parse(names).map_err(|e| ctx.err(&path, e))?;
+                    }
+                    "crack_threshold" | "sample_interval" => {
+                        set_param(&ctx, &mut params, &path, &path, v)?;
+                    }
+                    _ => return Err(ctx.unknown(&path, &METRICS_KEYS)),
+                }
+            }
+        }
+        // [grid]
+        let mut grid = Vec::new();
+        if let Some(t) = table("grid") {
+            // `material.kernel = [...]` is a nested table in TOML; `"material.kernel" = [...]`
+            // a quoted key: both name the same axis.
+            fn flatten<'a>(
+                prefix: &str,
+                t: &'a toml::Table,
+                out: &mut Vec<(String, &'a toml::Value)>,
+            ) {
+                for (k, v) in t {
+                    let key = if prefix.is_empty() {
+                        k.clone()
+                    } else {
+                        format!("{prefix}.{k}")
+                    };
+                    match v {
+                        toml::Value::Table(inner) => flatten(&key, inner, out),
+                        _ => out.push((key, v)),
+                    }
+                }
+            }
+            let mut axes = Vec::new();
+            flatten("", t, &mut axes);
+            for (k, v) in axes {
+                let k = &k;
+                let path = format!("grid.{k}");
+                let arr = v.as_array().ok_or_else(|| {
+                    ctx.err(
+                        &path,
+                        format!("expected a list of values, got {}", type_name(v)),
+                    )
+                })?;
+                if arr.is_empty() {
+                    return Err(ctx.err(&path, "the list of values is empty"));
+                }
+                let pkey = param_key("grid", k);
+                let mut vals = Vec::new();
+                let mut probe = params.clone();
+                for (n, x) in arr.iter().enumerate() {
+                    set_param(&ctx, &mut probe, &format!("{path}[{n}]"), &pkey, x)?;
+                    vals.push(value(x).unwrap_or(Value::Bool(false)));
+                }
+                let canonical = pkey;
+                if grid
+                    .iter()
+                    .any(|(g, _): &(String, Vec<Value>)| *g == canonical)
+                {
+                    return Err(ctx.err(&path, "this parameter is already a grid axis"));
+                }
+                grid.push((canonical, vals));
+            }
+        }
+        // [output]
+        let mut out = OutputOptions {
+            figures: true,
+            snapshots: Vec::new(),
+            vtk: false,
+            confidence_level: 0.95,
+            target_ci: Vec::new(),
+        };
+        if let Some(t) = table("output") {
+            for (k, v) in t {
+                let path = format!("output.{k}");
+                match k.as_str() {
+                    "figures" | "vtk" => {
+                        let b = v.as_bool().ok_or_else(|| {
+                            ctx.err(
+                                &path,
+                                format!("expected true or false, got {}", type_name(v)),
+                            )
+                        })?;
+                        if k == "figures" {
+                            out.figures = b
+                        } else {
+                            out.vtk = b
+                        }
+                    }
+                    "snapshots" => {
+                        let arr = v.as_array().ok_or_else(|| {
+                            ctx.err(&path, "expected a list such as [\"50us\", 1200, \"final\"]")
+                        })?;
+                        for (n, x) in arr.iter().enumerate() {
+                            let text = match x {
+                                toml::Value::String(s) => s.clone(),
+                                toml::Value::Integer(i) if *i >= 0 => i.to_string(),
+                                other => {
+                                    return Err(ctx.err(
+                                        &format!("{path}[{n}]"),
+                                        format!(
+                                            "expected a step or a time, got {}",
+                                            type_name(other)
+                                        ),
+                                    ));
+                                }
+                            };
+                            out.snapshots.push(
+                                SnapshotAt::parse(&text)
+                                    .map_err(|e| ctx.err(&format!("{path}[{n}]"), e))?,
+                            );
+                        }
+                    }
+                    "confidence_level" => {
+                        let c = v
+                            .as_float()
+                            .ok_or_else(|| ctx.err(&path, "expected a number in (0, 1)"))?;
+                        if !(c > 0.0 && c < 1.0) {
+                            return Err(ctx.err(&path, format!("{c} is not in (0, 1)")));
+                        }
+                        out.confidence_level = c;
+                    }
+                    "target_ci" => {
+                        let t = v.as_table().ok_or_else(|| {
+                            ctx.err(&path, "expected a table of metric = half-width")
+                        })?;
+                        for (m, h) in t {
+                            let p = format!("{path}.{m}");
+                            MetricSet::parse([m.as_str()]).map_err(|e| ctx.err(&p, e))?;
+                            let h = h
+                                .as_float()
+                                .or_else(|| h.as_integer().map(|i| i as f64))
+                                .filter(|h| *h > 0.0)
+                                .ok_or_else(|| ctx.err(&p, "expected a positive half-width"))?;
+                            out.target_ci.push((m.clone(), h));
+                        }
+                    }
+                    _ => return Err(ctx.unknown(&path, &OUTPUT_KEYS)),
+                }
+            }
+        }
+        let description = get_str(study, "study", "description")?.unwrap_or_default();
+        Ok(StudyFile {
+            path: PathBuf::from(file),
+            file_hash: crate::study::plan::sha256_hex(text.as_bytes()),
+            name,
+            scene,
+            description,
+            seeds,
+            base_seed,
+            output,
+            run_timeout,
+            params,
+            grid,
+            metrics,
+            output_options: out,
+        })
+    }
+}

@@ -1,0 +1,168 @@
+//! Typed in-memory tables and their Parquet files (`runs.parquet`, `summary.parquet`,
+//! `comparisons.parquet`, SPEC §4).
+//!
+//! A [`Table`] is a list of named, equally long, typed columns with nulls. Non-finite floats
+//! (NaN, ±inf) are stored as null: no NaN reaches any table. [`write_parquet`] writes a table
+//! atomically with file-level key–value metadata; strings are written as plain UTF-8
+//! (`LargeUtf8`), never as Arrow `string_view`, so that old readers (pyarrow < 15, Spark) accept
+//! the files. No function of this module panics on bad input.
+
+mod parquet;
+
+use std::path::PathBuf;
+
+pub use parquet::{read_parquet, write_parquet};
+
+/// One typed column; `None` is null.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Column {
+    /// Float64; non-finite values are written as null.
+    F64(Vec<Option<f64>>),
+    /// Int64.
+    I64(Vec<Option<i64>>),
+    /// Boolean.
+    Bool(Vec<Option<bool>>),
+    /// UTF-8 string.
+    Str(Vec<Option<String>>),
+}
+
+impl Column {
+    /// Number of rows.
+    pub fn len(&self) -> usize {
+        match self {
+            Column::F64(v) => v.len(),
+            Column::I64(v) => v.len(),
+            Column::Bool(v) => v.len(),
+            Column::Str(v) => v.len(),
+        }
+    }
+
+    /// True when the column has no rows.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// Name of the column's type: `f64`, `i64`, `bool` or `str`.
+    pub fn type_name(&self) -> &'static str {
+        match self {
+            Column::F64(_) => "f64",
+            Column::I64(_) => "i64",
+            Column::Bool(_) => "bool",
+            Column::Str(_) => "str",
+        }
+    }
+}
+
+/// Named columns of equal length, in order. Use [`Table::push`], which checks names and
+/// lengths; [`write_parquet`] checks again (the field is public).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Table {
+    pub columns: Vec<(String, Column)>,
+}
+
+impl Table {
+    /// An empty table (no columns, no rows).
+    pub fn new() -> Self {
+        Table::default()
+    }
+
+    /// Append a column. Errors on an empty or repeated name, or a length other than the
+    /// table's (the first column sets it).
+    pub fn push(&mut self, name: &str, col: Column) -> Result<(), TableError> {
+        if name.is_empty() {
+            return Err(TableError::EmptyName);
+        }
+        if self.column(name).is_some() {
+            return Err(TableError::DuplicateName(name.to_string()));
+        }
+        if let Some((_, first)) = self.columns.first()
+            && first.len() != col.len()
+        {
+            return Err(TableError::Ragged {
+                name: name.to_string(),
+                len: col.len(),
+                rows: first.len(),
+            });
+        }
+        self.columns.push((name.to_string(), col));
+        Ok(())
+    }
+
+    /// Number of rows (0 for a table without columns).
+    pub fn rows(&self) -> usize {
+        self.columns.first().map_or(0, |(_, c)| c.len())
+    }
+
+    /// The column of that name.
+    pub fn column(&self, name: &str) -> Option<&Column> {
+        self.columns.iter().find(|(n, _)| n == name).map(|(_, c)| c)
+    }
+
+    /// Check what [`Table::push`] checks, for a table built through the public field.
+    pub fn validate(&self) -> Result<(), TableError> {
+        let rows = self.rows();
+        for (i, (name, col)) in self.columns.iter().enumerate() {
+            if name.is_empty() {
+                return Err(TableError::EmptyName);
+            }
+            if self.columns[..i].iter().any(|(n, _)| n == name) {
+                return Err(TableError::DuplicateName(name.clone()));
+            }
+            if col.len() != rows {
+                return Err(TableError::Ragged {
+                    name: name.clone(),
+                    len: col.len(),
+                    rows,
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// Errors of the table module. Every error about a file names its path.
+#[derive(Debug, thiserror::Error)]
+pub enum TableError {
+    /// A column name is empty.
+    #[error("empty column name")]
+    EmptyName,
+    /// Two columns share a name.
+    #[error("duplicate column name {0:?}")]
+    DuplicateName(String),
+    /// A column's length differs from the table's.
+    #[error("column {name:?} has {len} rows but the table has {rows}")]
+    Ragged {
+        name: String,
+        len: usize,
+        rows: usize,
+    },
+    /// The table given to [`write_parquet`] is invalid (nothing was written).
+    #[error("cannot write {path:?}: {source}")]
+    InvalidTable {
+        path: PathBuf,
+        source: Box<TableError>,
+    },
+    /// A metadata key is empty, repeated, or reserved (`ARROW:schema`).
+    #[error("cannot write {path:?}: metadata key {key:?} is empty, repeated or reserved")]
+    BadMetadataKey { path: PathBuf, key: String },
+    /// A file-system operation failed.
+    #[error("cannot {action} {path:?}: {source}")]
+    Io {
+        action: &'static str,
+        path: PathBuf,
+        source: std::io::Error,
+    },
+    /// Encoding or decoding Parquet failed.
+    #[error("Parquet error in {path:?}: {source}")]
+    Parquet {
+        path: PathBuf,
+        source: polars::error::PolarsError,
+    },
+    /// The file holds a column of a type other than f64, i64, bool or str.
+    #[error("cannot read {path:?}: column {column:?} has unsupported type {dtype}")]
+    UnsupportedType {
+        path: PathBuf,
+        column: String,
+        dtype: String,
+    },
+}

@@ -1,0 +1,249 @@
+//! Parquet write and read of a [`Table`].
+//!
+//! Polars' own `ParquetWriter` (0.55) always converts to the newest Arrow compatibility level,
+//! which stores strings as `Utf8View` (`string_view`) in the file's `ARROW:schema`. So the
+//! writer here converts the frame with [`CompatLevel::oldest`] (strings become `LargeUtf8`)
+//! and drives the lower-level `polars_parquet` file writer itself.
+
+use std::fs::{self, File};
+use std::io::{BufWriter, Write};
+use std::path::{Path, PathBuf};
+
+use polars::error::PolarsError;
+use polars::prelude::{
+    ArrowSchema, CompatLevel, DataFrame, DataType, IntoColumn, NamedFrom, ParquetReader, SchemaExt,
+    SerReader, Series,
+};
+use polars_parquet::parquet::error::ParquetError;
+use polars_parquet::write::{
+    CompressionOptions, DynIter, DynStreamingIterator, FallibleStreamingIterator, FileWriter,
+    KeyValue, RowGroupIterColumns, StatisticsOptions, Version, WriteOptions, array_to_columns,
+    get_dtype_encoding, schema_to_metadata_key,
+};
+
+use super::{Column, Table, TableError};
+
+/// Footer key under which Arrow writers keep the Arrow schema; not a user key.
+const ARROW_SCHEMA_KEY: &str = "ARROW:schema";
+
+/// Write `table` to `path` as Parquet, with `metadata` as file-level key–value metadata.
+///
+/// The file is written to `<path>.tmp` in the same folder, synced, then renamed over `path`,
+/// so a reader sees the old file or the whole new one. Non-finite floats become null.
+pub fn write_parquet(
+    table: &Table,
+    metadata: &[(String, String)],
+    path: &Path,
+) -> Result<(), TableError> {
+    table.validate().map_err(|e| TableError::InvalidTable {
+        path: path.to_path_buf(),
+        source: Box::new(e),
+    })?;
+    for (i, (key, _)) in metadata.iter().enumerate() {
+        if key.is_empty() || key == ARROW_SCHEMA_KEY || metadata[..i].iter().any(|(k, _)| k == key)
+        {
+            return Err(TableError::BadMetadataKey {
+                path: path.to_path_buf(),
+                key: key.clone(),
+            });
+        }
+    }
+    let tmp = tmp_path(path);
+    let result = write_file(table, metadata, &tmp, path).and_then(|()| {
+        fs::rename(&tmp, path).map_err(|source| TableError::Io {
+            action: "rename into place",
+            path: path.to_path_buf(),
+            source,
+        })
+    });
+    if result.is_err() {
+        // Best effort: the temporary file may not exist, or its folder may be unwritable.
+        let _ = fs::remove_file(&tmp);
+        return result;
+    }
+    sync_parent(path);
+    Ok(())
+}
+
+/// Read a Parquet file written by [`write_parquet`] (or any file whose columns are Float64,
+/// Int64, Boolean or UTF-8 strings). Returns the table and the file's key–value metadata,
+/// without the `ARROW:schema` entry and without keys that have no value. Non-finite floats
+/// read as null.
+pub fn read_parquet(path: &Path) -> Result<(Table, Vec<(String, String)>), TableError> {
+    let file = File::open(path).map_err(|source| TableError::Io {
+        action: "open",
+        path: path.to_path_buf(),
+        source,
+    })?;
+    let parquet_err = |source: PolarsError| TableError::Parquet {
+        path: path.to_path_buf(),
+        source,
+    };
+    let mut reader = ParquetReader::new(file).set_rechunk(true);
+    let metadata = reader
+        .get_metadata()
+        .map_err(parquet_err)?
+        .key_value_metadata()
+        .iter()
+        .flatten()
+        .filter(|kv| kv.key != ARROW_SCHEMA_KEY)
+        .filter_map(|kv| Some((kv.key.clone(), kv.value.clone()?)))
+        .collect();
+    let df = reader.finish().map_err(parquet_err)?;
+    let mut table = Table::new();
+    for col in df.columns() {
+        let name = col.name().to_string();
+        let s = col.as_materialized_series();
+        let column = match s.dtype() {
+            DataType::Float64 => {
+                Column::F64(s.f64().map_err(parquet_err)?.iter().map(finite).collect())
+            }
+            DataType::Int64 => Column::I64(s.i64().map_err(parquet_err)?.iter().collect()),
+            DataType::Boolean => Column::Bool(s.bool().map_err(parquet_err)?.iter().collect()),
+            DataType::String => Column::Str(
+                s.str()
+                    .map_err(parquet_err)?
+                    .iter()
+                    .map(|v| v.map(str::to_string))
+                    .collect(),
+            ),
+            other => {
+                return Err(TableError::UnsupportedType {
+                    path: path.to_path_buf(),
+                    column: name,
+                    dtype: other.to_string(),
+                });
+            }
+        };
+        table
+            .push(&name, column)
+            .map_err(|e| TableError::InvalidTable {
+                path: path.to_path_buf(),
+                source: Box::new(e),
+            })?;
+    }
+    Ok((table, metadata))
+}
+
+fn finite(v: Option<f64>) -> Option<f64> {
+    v.filter(|x| x.is_finite())
+}
+
+/// `<path>.tmp`, in the same folder as `path`.
+fn tmp_path(path: &Path) -> PathBuf {
+    let mut s = path.as_os_str().to_owned();
+    s.push(".tmp");
+    PathBuf::from(s)
+}
+
+/// Make the rename durable. Best effort: some file systems cannot sync a folder.
+fn sync_parent(path: &Path) {
+    let parent = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if let Ok(dir) = File::open(parent) {
+        let _ = dir.sync_all();
+    }
+}
+
+/// Encode the whole table into `tmp` and sync it; errors name `path` (the final file)
+/// for Parquet errors and `tmp` for file-system errors.
+fn write_file(
+    table: &Table,
+    metadata: &[(String, String)],
+    tmp: &Path,
+    path: &Path,
+) -> Result<(), TableError> {
+    let parquet_err = |source: PolarsError| TableError::Parquet {
+        path: path.to_path_buf(),
+        source,
+    };
+    let io_err = |action: &'static str| {
+        move |source: std::io::Error| TableError::Io {
+            action,
+            path: tmp.to_path_buf(),
+            source,
+        }
+    };
+
+    let df = to_dataframe(table).map_err(parquet_err)?;
+    let schema: ArrowSchema = df.schema().to_arrow(CompatLevel::oldest());
+    let options = WriteOptions {
+        statistics: StatisticsOptions::default(),
+        version: Version::V1,
+        compression: CompressionOptions::Snappy,
+        data_page_size: None,
+    };
+
+    let file = File::create(tmp).map_err(io_err("create"))?;
+    let mut writer =
+        FileWriter::try_new(BufWriter::new(file), schema, options).map_err(parquet_err)?;
+    if table.rows() > 0 {
+        let row_group = row_group(&df, &writer, options).map_err(parquet_err)?;
+        writer
+            .write(table.rows() as u64, row_group)
+            .map_err(parquet_err)?;
+    }
+    let mut kv = vec![schema_to_metadata_key(writer.schema())];
+    kv.extend(metadata.iter().map(|(key, value)| KeyValue {
+        key: key.clone(),
+        value: Some(value.clone()),
+    }));
+    writer.end(Some(kv)).map_err(parquet_err)?;
+    let mut buf = writer.into_inner();
+    buf.flush().map_err(io_err("write"))?;
+    let file = buf
+        .into_inner()
+        .map_err(|e| io_err("write")(e.into_error()))?;
+    file.sync_all().map_err(io_err("sync"))?;
+    Ok(())
+}
+
+/// One polars column per table column; non-finite floats become null.
+fn to_dataframe(table: &Table) -> Result<DataFrame, PolarsError> {
+    let columns = table
+        .columns
+        .iter()
+        .map(|(name, col)| {
+            let name = name.as_str().into();
+            let series = match col {
+                Column::F64(v) => {
+                    Series::new(name, v.iter().map(|x| finite(*x)).collect::<Vec<_>>())
+                }
+                Column::I64(v) => Series::new(name, v.as_slice()),
+                Column::Bool(v) => Series::new(name, v.as_slice()),
+                Column::Str(v) => Series::new(name, v.as_slice()),
+            };
+            series.into_column()
+        })
+        .collect();
+    DataFrame::new(table.rows(), columns)
+}
+
+/// Encode and compress the frame (one chunk per column) as one row group, with the arrays
+/// converted at the oldest compatibility level to match the writer's schema.
+fn row_group<W: Write>(
+    df: &DataFrame,
+    writer: &FileWriter<W>,
+    options: WriteOptions,
+) -> Result<RowGroupIterColumns<'static, PolarsError>, PolarsError> {
+    let arrays = df.rechunk_to_arrow(CompatLevel::oldest());
+    let fields = writer.parquet_schema().fields();
+    let mut columns = Vec::new();
+    for ((array, field), arrow_field) in
+        arrays.iter().zip(fields).zip(writer.schema().iter_values())
+    {
+        let encoding = get_dtype_encoding(&arrow_field.dtype);
+        for pages in array_to_columns(array, field.clone(), options, &encoding)? {
+            let pages = pages.map(|page| {
+                page.map_err(|e| ParquetError::FeatureNotSupported(format!("polars: {e}")))
+            });
+            let compressed =
+                polars_parquet::write::Compressor::new(pages, options.compression, vec![])
+                    .map_err(PolarsError::from);
+            columns.push(Ok(DynStreamingIterator::new(compressed)));
+        }
+    }
+    Ok(DynIter::new(columns.into_iter()))
+}

@@ -1,0 +1,252 @@
+//! The study runner end to end (issue 5): a tiny study's table read back, 1 thread = 2 threads,
+//! three shards + collect = one run, kill -9 then rerun = uninterrupted, a changed study is not
+//! mixed with old results, an unwritable output folder is refused.
+
+use pdstudy::table::{Column, Table, read_parquet};
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const EXE: &str = env!("CARGO_BIN_EXE_pdstudy");
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("pdstudy-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// A study of `seeds` × 2 × 2 small plate runs (each well under a second).
+fn study(dir: &Path, seeds: u64, resolution: &str) -> PathBuf {
+    let text = format!(
+        "[study]\nname = \"t\"\nscene = \"notched-plate\"\nseeds = {seeds}\noutput = \"{}\"\n\
+         [scene]\nresolution = {resolution}\n[loading]\nend_time = 60e-6\n\
+         [grid]\nheterogeneity = [0.0, 0.05]\nload = [2e6, 4e6]\n",
+        dir.join("out").display()
+    );
+    let p = dir.join("study.toml");
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn pdstudy(args: &[&str]) -> std::process::Output {
+    Command::new(EXE).args(args).output().unwrap()
+}
+
+fn run_ok(args: &[&str]) {
+    let o = pdstudy(args);
+    assert!(
+        o.status.success(),
+        "{args:?}: {}{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+fn table(dir: &Path) -> (Table, Vec<(String, String)>) {
+    read_parquet(&dir.join("out/runs.parquet")).unwrap()
+}
+
+/// The physics columns of a runs table, keyed by run key, as bit patterns (cost columns such as
+/// wall time and threads differ between runs by nature and are left out).
+fn physics(t: &Table) -> Vec<(String, Vec<String>)> {
+    let Some(Column::Str(keys)) = t.column("run_key") else {
+        panic!("run_key")
+    };
+    let cost = ["wall_s", "bond_updates_per_s", "threads", "shard"];
+    let mut rows: Vec<(String, Vec<String>)> = keys
+        .iter()
+        .enumerate()
+        .map(|(i, k)| {
+            let vals = t
+                .columns
+                .iter()
+                .filter(|(n, _)| !cost.contains(&n.as_str()))
+                .map(|(n, c)| match c {
+                    Column::F64(v) => format!("{n}={:?}", v[i].map(f64::to_bits)),
+                    Column::I64(v) => format!("{n}={:?}", v[i]),
+                    Column::Bool(v) => format!("{n}={:?}", v[i]),
+                    Column::Str(v) => format!("{n}={:?}", v[i]),
+                })
+                .collect();
+            (k.clone().unwrap(), vals)
+        })
+        .collect();
+    rows.sort();
+    rows
+}
+
+#[test]
+fn tiny_study_table_is_typed_and_complete() {
+    let d = tmp("e2e");
+    let s = study(&d, 2, "0.25");
+    run_ok(&["run", s.to_str().unwrap()]);
+    let (t, meta) = table(&d);
+    assert_eq!(t.rows(), 8);
+    assert!(matches!(t.column("heterogeneity"), Some(Column::F64(_))));
+    assert!(matches!(t.column("loading.load"), Some(Column::F64(_))));
+    assert!(matches!(t.column("seed_index"), Some(Column::I64(_))));
+    assert!(matches!(t.column("branch_count"), Some(Column::I64(_))));
+    assert!(matches!(t.column("branched"), Some(Column::Bool(_))));
+    let Some(Column::Str(status)) = t.column("status") else {
+        panic!()
+    };
+    assert!(
+        status.iter().all(|s| s.as_deref() == Some("ok")),
+        "{status:?}"
+    );
+    // The beam's peak load is undefined for the plate: null, never NaN.
+    let Some(Column::F64(peak)) = t.column("peak_load") else {
+        panic!()
+    };
+    assert!(peak.iter().all(|p| p.is_none()));
+    // Metadata: the study file's hash and the command line.
+    let (k, v) = &meta[0];
+    assert_eq!(k, "pdstudy");
+    let j: serde_json::Value = serde_json::from_str(v).unwrap();
+    let hash = pdstudy::study::plan::sha256_hex(&std::fs::read(&s).unwrap());
+    assert_eq!(j["study_file_sha256"], hash);
+    assert!(j["command_line"].as_str().unwrap().contains("run"));
+    assert_eq!(j["schema_version"], 1);
+    // A rerun runs nothing and rewrites the same rows.
+    let o = pdstudy(&["run", s.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("8 already stored, 0 run now"));
+    assert_eq!(physics(&table(&d).0), physics(&t));
+}
+
+#[test]
+fn one_thread_equals_two_threads() {
+    let a = tmp("t1");
+    let b = tmp("t2");
+    run_ok(&[
+        "--threads",
+        "1",
+        "run",
+        study(&a, 1, "0.25").to_str().unwrap(),
+    ]);
+    run_ok(&[
+        "--threads",
+        "2",
+        "run",
+        study(&b, 1, "0.25").to_str().unwrap(),
+    ]);
+    assert_eq!(physics(&table(&a).0), physics(&table(&b).0));
+}
+
+#[test]
+fn three_shards_and_collect_equal_one_run() {
+    let whole = tmp("whole");
+    run_ok(&["run", study(&whole, 2, "0.25").to_str().unwrap()]);
+    let sharded = tmp("sharded");
+    let s = study(&sharded, 2, "0.25");
+    for i in 1..=3 {
+        run_ok(&["run", s.to_str().unwrap(), "--shard", &format!("{i}/3")]);
+    }
+    assert!(
+        !sharded.join("out/runs.parquet").exists(),
+        "shards do not write the table"
+    );
+    run_ok(&["collect", sharded.join("out").to_str().unwrap()]);
+    let mut a = physics(&table(&whole).0);
+    let mut b = physics(&table(&sharded).0);
+    a.iter_mut()
+        .chain(b.iter_mut())
+        .for_each(|(_, v)| v.retain(|x| !x.starts_with("stop_reason") && !x.starts_with("study=")));
+    assert_eq!(a, b);
+    // Slurm's variables select the same shards.
+    let o = Command::new(EXE)
+        .args(["run", s.to_str().unwrap()])
+        .env("SLURM_ARRAY_TASK_ID", "5")
+        .env("SLURM_ARRAY_TASK_MIN", "4")
+        .env("SLURM_ARRAY_TASK_COUNT", "3")
+        .output()
+        .unwrap();
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("shard 2/3"),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
+
+#[test]
+fn kill_then_rerun_equals_uninterrupted() {
+    let whole = tmp("nokill");
+    run_ok(&[
+        "--threads",
+        "1",
+        "run",
+        study(&whole, 4, "0.5").to_str().unwrap(),
+    ]);
+    let d = tmp("kill");
+    let s = study(&d, 4, "0.5");
+    let mut child = Command::new(EXE)
+        .args(["--threads", "1", "run", s.to_str().unwrap()])
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let runs = d.join("out/runs");
+    let count = || {
+        std::fs::read_dir(&runs)
+            .map(|r| {
+                r.flatten()
+                    .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+                    .count()
+            })
+            .unwrap_or(0)
+    };
+    let t0 = std::time::Instant::now();
+    while count() < 3 && t0.elapsed().as_secs() < 120 {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    child.kill().unwrap(); // SIGKILL
+    child.wait().unwrap();
+    let stored = count();
+    assert!(
+        (3..16).contains(&stored),
+        "killed after {stored} of 16 runs"
+    );
+    run_ok(&["--threads", "1", "run", s.to_str().unwrap()]);
+    assert_eq!(physics(&table(&d).0), physics(&table(&whole).0));
+}
+
+#[test]
+fn a_changed_study_is_not_mixed_with_old_results() {
+    let d = tmp("changed");
+    let s = study(&d, 1, "0.25");
+    run_ok(&["run", s.to_str().unwrap()]);
+    let text = std::fs::read_to_string(&s)
+        .unwrap()
+        .replace("end_time = 60e-6", "end_time = 50e-6");
+    std::fs::write(&s, text).unwrap();
+    let o = pdstudy(&["run", s.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&o.stderr).contains("0 already stored, 4 run now"));
+    assert_eq!(table(&d).0.rows(), 4, "only the new study's runs");
+    let o = pdstudy(&["collect", d.join("out").to_str().unwrap()]);
+    assert!(
+        String::from_utf8_lossy(&o.stdout).contains("4 stale records"),
+        "{}",
+        String::from_utf8_lossy(&o.stdout)
+    );
+}
+
+#[test]
+fn unwritable_output_is_refused_with_exit_2() {
+    let d = tmp("unwritable");
+    let blocker = d.join("file");
+    std::fs::write(&blocker, "not a folder").unwrap();
+    let text = format!(
+        "[study]\nname = \"t\"\nscene = \"notched-plate\"\noutput = \"{}\"\n",
+        blocker.join("out").display()
+    );
+    let s = d.join("s.toml");
+    std::fs::write(&s, text).unwrap();
+    let o = pdstudy(&["run", s.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("cannot create the folder") && err.contains("file/out"),
+        "{err}"
+    );
+    let o = pdstudy(&["run", d.join("missing.toml").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("missing.toml: -: cannot read the file"));
+}
