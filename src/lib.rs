@@ -10,6 +10,7 @@ pub mod figures;
 pub mod measure;
 pub mod metrics;
 pub mod model;
+pub mod report;
 pub mod scene;
 pub mod solver;
 pub mod stats;

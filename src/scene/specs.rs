@@ -351,7 +351,7 @@ pub(crate) fn defaults(kind: SceneKind) -> Params {
                 f("metrics.crack_threshold", 0.4),
                 f("loading.displacement_increment", 2e-6),
                 f("loading.max_displacement", 1e-3),
-                f("loading.stop_force_fraction", 0.1),
+                f("loading.stop_force_fraction", 0.25),
                 f("solver.adr_tolerance", 1e-3),
                 ("solver.adr_max_iterations", Value::Int(20_000)),
             ]);

@@ -177,14 +177,57 @@ pub fn collect(folder: &Path, command: &str) -> Result<(StudyFile, Plan, Collect
     let path = folder.join("runs.parquet");
     write_parquet(&table, &metadata(&study, command, None), &path).map_err(|e| e.to_string())?;
     let failed = present.iter().filter(|r| r.status != "ok").count();
-    let c = Collected {
+    let mut c = Collected {
         planned: plan.runs.len(),
         stored: present.len(),
         missing: plan.runs.len() - present.len(),
         stale,
         failed,
-        path,
+        path: path.clone(),
     };
     let _ = sha256_hex;
+    c.path = path;
+    write_statistics(folder, &study, &plan, &recs, &c, command)?;
     Ok((study, plan, c))
+}
+
+/// `summary.parquet`, `comparisons.parquet` and `report.md` from the stored runs.
+fn write_statistics(
+    folder: &Path,
+    study: &StudyFile,
+    plan: &Plan,
+    recs: &[Option<RunRecord>],
+    c: &Collected,
+    command: &str,
+) -> Result<(), String> {
+    use crate::report::{comparisons, groups, markdown, summary};
+    let groups = groups::groups(plan, recs);
+    let meta = metadata(study, command, None);
+    let srows = summary::rows(study, &groups);
+    let st = summary::table(study, &groups, &srows).map_err(|e| e.to_string())?;
+    write_parquet(&st, &meta, &folder.join("summary.parquet")).map_err(|e| e.to_string())?;
+    let crows = comparisons::rows(study, &groups);
+    let ct = comparisons::table(study, &crows).map_err(|e| e.to_string())?;
+    write_parquet(&ct, &meta, &folder.join("comparisons.parquet")).map_err(|e| e.to_string())?;
+    let mut statuses: Vec<(String, usize)> = Vec::new();
+    for r in recs.iter().flatten() {
+        match statuses.iter_mut().find(|(s, _)| *s == r.status) {
+            Some(x) => x.1 += 1,
+            None => statuses.push((r.status.clone(), 1)),
+        }
+    }
+    let wall_total = recs.iter().flatten().map(|r| r.cost.wall_s).sum();
+    let text = markdown::render(&markdown::ReportInput {
+        study,
+        collected: c,
+        groups: &groups,
+        summary: &srows,
+        comparisons: &crows,
+        statuses,
+        wall_total,
+        figures: Vec::new(),
+        command,
+    });
+    crate::cli::scene::write_atomic(&folder.join("report.md"), text.as_bytes())
+        .map_err(|e| e.to_string())
 }

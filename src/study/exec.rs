@@ -72,7 +72,7 @@ impl Shard {
     }
 }
 
-fn grid_value(v: &Value) -> GridValue {
+pub(crate) fn grid_value(v: &Value) -> GridValue {
     match v {
         Value::Float(x) => GridValue::Float(*x),
         Value::Int(i) => GridValue::Int(*i),

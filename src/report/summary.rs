@@ -1,0 +1,193 @@
+//! `summary.parquet`: tidy, one row per grid point and metric (SPEC §4–5): n, n_valid, mean,
+//! std, sem, t-based CI at the study's level, median, min, max; proportions (`branched`) with a
+//! Wilson interval; the compute time spent and the seeds needed for a target half-width.
+
+use crate::report::groups::{Group, flag, summarised, value};
+use crate::stats::{describe_at, mc_error, wilson};
+use crate::study::StudyFile;
+use crate::study::store::GridValue;
+use crate::table::{Column, Table, TableError};
+
+/// One summary row.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Row {
+    pub point: usize,
+    pub metric: String,
+    pub kind: &'static str,
+    pub n: usize,
+    pub n_valid: usize,
+    pub mean: Option<f64>,
+    pub std: Option<f64>,
+    pub sem: Option<f64>,
+    pub ci_low: Option<f64>,
+    pub ci_high: Option<f64>,
+    pub median: Option<f64>,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+    pub half_width: Option<f64>,
+    pub wall_s: f64,
+    pub target_half_width: Option<f64>,
+    pub seeds_for_target: Option<u64>,
+    pub seeds_to_halve: Option<u64>,
+}
+
+pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
+    let level = study.output_options.confidence_level;
+    let mut out = Vec::new();
+    for g in groups {
+        let wall: f64 = g.runs.iter().map(|r| r.cost.wall_s).sum();
+        for (metric, is_flag) in summarised(study) {
+            let target = study
+                .output_options
+                .target_ci
+                .iter()
+                .find(|(m, _)| m == metric)
+                .map(|(_, h)| *h);
+            if is_flag {
+                let flags: Vec<bool> = g.runs.iter().filter_map(|r| flag(r, metric)).collect();
+                let k = flags.iter().filter(|b| **b).count() as u64;
+                let p = wilson(k, flags.len() as u64, level);
+                let hw = match (p.ci_low, p.ci_high) {
+                    (Some(a), Some(b)) => Some(0.5 * (b - a)),
+                    _ => None,
+                };
+                out.push(Row {
+                    point: g.point,
+                    metric: metric.to_string(),
+                    kind: "proportion",
+                    n: g.runs.len(),
+                    n_valid: flags.len(),
+                    mean: p.p_hat,
+                    std: None,
+                    sem: None,
+                    ci_low: p.ci_low,
+                    ci_high: p.ci_high,
+                    median: None,
+                    min: None,
+                    max: None,
+                    half_width: hw,
+                    wall_s: wall,
+                    target_half_width: target,
+                    seeds_for_target: None,
+                    seeds_to_halve: None,
+                });
+                continue;
+            }
+            let vals: Vec<f64> = g.runs.iter().filter_map(|r| value(r, metric)).collect();
+            let d = describe_at(&vals, level);
+            let runs: Vec<(f64, f64)> = g
+                .runs
+                .iter()
+                .map(|r| (value(r, metric).unwrap_or(f64::NAN), r.cost.wall_s))
+                .collect();
+            let mc = mc_error(&runs, target, level);
+            out.push(Row {
+                point: g.point,
+                metric: metric.to_string(),
+                kind: "mean",
+                n: g.runs.len(),
+                n_valid: vals.len(),
+                mean: d.mean,
+                std: d.std,
+                sem: d.sem,
+                ci_low: d.ci_low,
+                ci_high: d.ci_high,
+                median: d.median,
+                min: d.min,
+                max: d.max,
+                half_width: d.half_width(),
+                wall_s: wall,
+                target_half_width: target,
+                seeds_for_target: mc.seeds_for_target,
+                seeds_to_halve: mc.seeds_to_halve,
+            });
+        }
+    }
+    out
+}
+
+/// The grid columns of rows that refer to grid points.
+pub fn grid_columns(
+    study: &StudyFile,
+    groups: &[Group],
+    points: &[usize],
+) -> Vec<(String, Column)> {
+    study
+        .grid
+        .iter()
+        .enumerate()
+        .map(|(gi, (key, _))| {
+            let vals = points.iter().map(|&p| {
+                groups
+                    .iter()
+                    .find(|g| g.point == p)
+                    .map(|g| g.grid[gi].1.clone())
+            });
+            let col = match groups.first().map(|g| &g.grid[gi].1) {
+                Some(GridValue::Text(_)) => Column::Str(
+                    vals.map(|v| match v {
+                        Some(GridValue::Text(t)) => Some(t),
+                        _ => None,
+                    })
+                    .collect(),
+                ),
+                Some(GridValue::Bool(_)) => Column::Bool(
+                    vals.map(|v| match v {
+                        Some(GridValue::Bool(b)) => Some(b),
+                        _ => None,
+                    })
+                    .collect(),
+                ),
+                _ => Column::F64(
+                    vals.map(|v| v.as_ref().and_then(crate::report::groups::numeric))
+                        .collect(),
+                ),
+            };
+            (key.clone(), col)
+        })
+        .collect()
+}
+
+pub fn table(study: &StudyFile, groups: &[Group], rows: &[Row]) -> Result<Table, TableError> {
+    let mut t = Table::new();
+    let points: Vec<usize> = rows.iter().map(|r| r.point).collect();
+    t.push(
+        "grid_point",
+        Column::I64(points.iter().map(|p| Some(*p as i64)).collect()),
+    )?;
+    for (k, c) in grid_columns(study, groups, &points) {
+        t.push(&k, c)?;
+    }
+    let f = |g: &dyn Fn(&Row) -> Option<f64>| Column::F64(rows.iter().map(g).collect());
+    let i = |g: &dyn Fn(&Row) -> Option<u64>| {
+        Column::I64(rows.iter().map(|r| g(r).map(|x| x as i64)).collect())
+    };
+    t.push(
+        "metric",
+        Column::Str(rows.iter().map(|r| Some(r.metric.clone())).collect()),
+    )?;
+    t.push(
+        "kind",
+        Column::Str(rows.iter().map(|r| Some(r.kind.to_string())).collect()),
+    )?;
+    t.push("n", i(&|r| Some(r.n as u64)))?;
+    t.push("n_valid", i(&|r| Some(r.n_valid as u64)))?;
+    t.push("mean", f(&|r| r.mean))?;
+    t.push("std", f(&|r| r.std))?;
+    t.push("sem", f(&|r| r.sem))?;
+    t.push("ci_low", f(&|r| r.ci_low))?;
+    t.push("ci_high", f(&|r| r.ci_high))?;
+    t.push(
+        "confidence_level",
+        f(&|_| Some(study.output_options.confidence_level)),
+    )?;
+    t.push("median", f(&|r| r.median))?;
+    t.push("min", f(&|r| r.min))?;
+    t.push("max", f(&|r| r.max))?;
+    t.push("ci_half_width", f(&|r| r.half_width))?;
+    t.push("wall_s", f(&|r| Some(r.wall_s)))?;
+    t.push("target_half_width", f(&|r| r.target_half_width))?;
+    t.push("seeds_for_target", i(&|r| r.seeds_for_target))?;
+    t.push("seeds_to_halve", i(&|r| r.seeds_to_halve))?;
+    Ok(t)
+}
