@@ -22,5 +22,7 @@ run plate-M0-2e6-eq14 notched-plate --set load=2e6 --set material.critical_stret
 run beam-M0 three-point-bending --snapshot 40 --snapshot 60 --snapshot 80 --snapshot final
 # The load-application hypothesis: σ/Δx on each of the three rows (3σ in all) instead of
 # σ/(3Δx): the paper's 1 and 2 MPa would then be this model's 3 and 6 MPa.
+run plate-M0-2e6-dt035 notched-plate --set load=2e6 --set solver.dt_factor=0.35 --snapshot final
+run plate-M0-1.5e6 notched-plate --set load=1.5e6 --snapshot 100us --snapshot final
 run plate-M0-3e6 notched-plate --set load=3e6 "${snap_plate[@]}"
 run plate-M0-6e6 notched-plate --set load=6e6 "${snap_plate[@]}"
