@@ -7,7 +7,7 @@
 //! [`RunMetrics::of`] then turns the outcome and the series into one value per metric.
 
 use crate::metrics::{self, CrackGeometry, CrackMetrics, MirrorAxis};
-use crate::scene::{CrackFrame, Mirror, Observer, RunOutcome, Sample};
+use crate::scene::{CrackFrame, Mirror, Observer, Params, RunOutcome, Sample, SceneKind};
 use crate::solver::DamageField;
 
 /// The metrics' view of a solver damage field: `load_damage` with the point mask.
@@ -52,6 +52,26 @@ pub struct CrackObserver {
 }
 
 impl CrackObserver {
+    /// The observer a run of `kind` needs for `metrics`: None when the scene has no crack or
+    /// no requested metric needs the history. The plate samples every
+    /// `metrics.sample_interval` seconds, the beam at every load increment.
+    pub fn for_run(kind: SceneKind, params: &Params, metrics: &MetricSet) -> Option<CrackObserver> {
+        if !metrics.needs_history() {
+            return None;
+        }
+        match kind {
+            SceneKind::NotchedPlate => Some(CrackObserver::new(
+                params.f64("metrics.crack_threshold"),
+                params.f64("metrics.sample_interval"),
+            )),
+            SceneKind::ThreePointBending => Some(CrackObserver::new(
+                params.f64("metrics.crack_threshold"),
+                0.0,
+            )),
+            SceneKind::TensionPlate | SceneKind::Wave => None,
+        }
+    }
+
     pub fn new(threshold: f64, sample_interval: f64) -> CrackObserver {
         CrackObserver {
             threshold,

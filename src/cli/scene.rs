@@ -48,21 +48,8 @@ pub fn run_scene(args: &SceneArgs) -> anyhow::Result<SceneResult> {
         MetricSet::parse(args.metrics.iter().map(|s| s.as_str()))
             .map_err(|e| anyhow::anyhow!("--metrics: {e}"))?
     };
-    // Crack metrics for the scenes with a crack; sampled at the plate's interval or at
-    // every load increment of the beam, and only when a requested metric needs the history.
     let has_crack = matches!(kind, SceneKind::NotchedPlate | SceneKind::ThreePointBending);
-    let mut observer = match kind {
-        _ if !wanted.needs_history() => None,
-        SceneKind::NotchedPlate => Some(CrackObserver::new(
-            params.f64("metrics.crack_threshold"),
-            params.f64("metrics.sample_interval"),
-        )),
-        SceneKind::ThreePointBending => Some(CrackObserver::new(
-            params.f64("metrics.crack_threshold"),
-            0.0,
-        )),
-        _ => None,
-    };
+    let mut observer = CrackObserver::for_run(kind, &params, &wanted);
     let outcome = scene_run::run(RunRequest {
         scene: kind,
         params: &params,

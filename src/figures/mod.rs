@@ -7,12 +7,17 @@
 mod colormap;
 mod font;
 mod nephogram;
+pub mod study;
 mod vtk;
 
 use std::path::{Path, PathBuf};
 
 pub use colormap::{BACKGROUND_COLOR, ColorMap, NAN_COLOR};
 pub use nephogram::{nephogram, sequence};
+pub use study::{
+    CiPoint, CiSeries, Curve, Group, McSeries, curves, loglog_error, loglog_slope, mc_error,
+    metric_vs_m, probability_vs_load, strip_plot,
+};
 pub use vtk::{VtkFields, VtkLayout, write_vtk};
 
 /// Errors of the figure module (no function of this module panics on bad input).

@@ -4,6 +4,7 @@
 //! unsharded `pdstudy run`) from the stored records only, so it never reruns anything.
 
 pub mod comparisons;
+pub mod figures;
 pub mod groups;
 pub mod markdown;
 pub mod summary;

@@ -229,19 +229,17 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
             && n.is_multiple_of(interval)
             && let Some(o) = observer.as_deref_mut()
         {
-            {
-                damage_evaluations += 1;
-                let s = Sample {
-                    step: n,
-                    time: 0.0,
-                    system: &sys,
-                    load_point: Some((d, force)),
-                    frame: Some(frame),
-                };
-                if let Some(reason) = o.observe(&s) {
-                    stop_reason = reason;
-                    break;
-                }
+            damage_evaluations += 1;
+            let s = Sample {
+                step: n,
+                time: 0.0,
+                system: &sys,
+                load_point: Some((d, force)),
+                frame: Some(frame),
+            };
+            if let Some(reason) = o.observe(&s) {
+                stop_reason = reason;
+                break;
             }
         }
         if peak > 0.0 && force < stop_fraction * peak && d > d_peak {

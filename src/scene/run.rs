@@ -273,19 +273,17 @@ pub(crate) fn drive_dynamic(
             && n.is_multiple_of(interval)
             && let Some(o) = observer.as_deref_mut()
         {
-            {
-                out.damage_evaluations += 1;
-                let s = Sample {
-                    step: n,
-                    time: t,
-                    system: sys,
-                    load_point: None,
-                    frame,
-                };
-                if let Some(reason) = o.observe(&s) {
-                    out.stop_reason = reason;
-                    break;
-                }
+            out.damage_evaluations += 1;
+            let s = Sample {
+                step: n,
+                time: t,
+                system: sys,
+                load_point: None,
+                frame,
+            };
+            if let Some(reason) = o.observe(&s) {
+                out.stop_reason = reason;
+                break;
             }
         }
         if n % 64 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {

@@ -4,7 +4,7 @@
 //! never mixed in.
 
 use crate::study::StudyFile;
-use crate::study::plan::{Plan, sha256_hex};
+use crate::study::plan::Plan;
 use crate::study::store::{GridValue, MetricValue, RunRecord, Store, metric_kind};
 use crate::table::{Column, Table, write_parquet};
 use std::path::{Path, PathBuf};
@@ -43,7 +43,7 @@ fn float(v: Option<&MetricValue>) -> Option<f64> {
 }
 
 /// The runs table (SPEC §4): one row per stored run of the plan.
-pub fn runs_table(study: &StudyFile, plan: &Plan, recs: &[&RunRecord]) -> Result<Table, String> {
+pub fn runs_table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, String> {
     let mut t = Table::new();
     let e = |e: crate::table::TableError| e.to_string();
     let strs =
@@ -141,7 +141,6 @@ pub fn runs_table(study: &StudyFile, plan: &Plan, recs: &[&RunRecord]) -> Result
     t.push("version", strs(&|r| Some(r.version.clone())))
         .map_err(e)?;
     t.push("shard", strs(&|r| r.shard.clone())).map_err(e)?;
-    let _ = plan;
     Ok(t)
 }
 
@@ -173,7 +172,7 @@ pub fn collect(folder: &Path, command: &str) -> Result<(StudyFile, Plan, Collect
     let store = Store::open(folder)?;
     let (recs, stale) = records(&plan, &store);
     let present: Vec<&RunRecord> = recs.iter().flatten().collect();
-    let table = runs_table(&study, &plan, &present)?;
+    let table = runs_table(&study, &present)?;
     let path = folder.join("runs.parquet");
     write_parquet(&table, &metadata(&study, command, None), &path).map_err(|e| e.to_string())?;
     let failed = present.iter().filter(|r| r.status != "ok").count();
@@ -185,7 +184,6 @@ pub fn collect(folder: &Path, command: &str) -> Result<(StudyFile, Plan, Collect
         failed,
         path: path.clone(),
     };
-    let _ = sha256_hex;
     c.path = path;
     write_statistics(folder, &study, &plan, &recs, &c, command)?;
     Ok((study, plan, c))
@@ -217,6 +215,11 @@ fn write_statistics(
         }
     }
     let wall_total = recs.iter().flatten().map(|r| r.cost.wall_s).sum();
+    let figures = if study.output_options.figures {
+        crate::report::figures::write(folder, study, &groups, &srows)?
+    } else {
+        Vec::new()
+    };
     let text = markdown::render(&markdown::ReportInput {
         study,
         collected: c,
@@ -225,7 +228,7 @@ fn write_statistics(
         comparisons: &crows,
         statuses,
         wall_total,
-        figures: Vec::new(),
+        figures,
         command,
     });
     crate::cli::scene::write_atomic(&folder.join("report.md"), text.as_bytes())

@@ -161,14 +161,7 @@ fn execute_inner(study: &StudyFile, run: &PlannedRun) -> RunRecord {
         study.scene,
         SceneKind::NotchedPlate | SceneKind::ThreePointBending
     );
-    let mut observer = (has_crack && study.metrics.needs_history()).then(|| {
-        let interval = if study.scene == SceneKind::NotchedPlate {
-            p.f64("metrics.sample_interval")
-        } else {
-            0.0
-        };
-        CrackObserver::new(p.f64("metrics.crack_threshold"), interval)
-    });
+    let mut observer = CrackObserver::for_run(study.scene, p, &study.metrics);
     let req = RunRequest {
         scene: study.scene,
         params: p,
