@@ -250,3 +250,97 @@ fn unwritable_output_is_refused_with_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("missing.toml: -: cannot read the file"));
 }
+
+// The statistics tables agree with the runs table: the summary mean of a metric is the mean of
+// its values in runs.parquet (to 1e-12 relative), the CI is the t interval, and comparisons
+// hold one pair and one trend row per metric and load.
+#[test]
+fn summary_and_comparisons_agree_with_the_runs() {
+    let d = tmp("stats");
+    let s = study(&d, 3, "0.25");
+    run_ok(&["run", s.to_str().unwrap()]);
+    let (runs, _) = table(&d);
+    let (summary, meta) = read_parquet(&d.join("out/summary.parquet")).unwrap();
+    assert_eq!(meta[0].0, "pdstudy");
+    let (Some(Column::F64(m)), Some(Column::F64(l)), Some(Column::F64(v))) = (
+        runs.column("heterogeneity"),
+        runs.column("loading.load"),
+        runs.column("initial_damage"),
+    ) else {
+        panic!("columns")
+    };
+    let (
+        Some(Column::Str(metric)),
+        Some(Column::F64(sm)),
+        Some(Column::F64(sl)),
+        Some(Column::F64(mean)),
+        Some(Column::F64(lo)),
+        Some(Column::F64(sd)),
+    ) = (
+        summary.column("metric"),
+        summary.column("heterogeneity"),
+        summary.column("loading.load"),
+        summary.column("mean"),
+        summary.column("ci_low"),
+        summary.column("std"),
+    )
+    else {
+        panic!("summary columns")
+    };
+    let mut checked = 0;
+    for k in 0..summary.rows() {
+        if metric[k].as_deref() != Some("initial_damage") {
+            continue;
+        }
+        let vals: Vec<f64> = (0..runs.rows())
+            .filter(|&i| m[i] == sm[k] && l[i] == sl[k])
+            .map(|i| v[i].unwrap())
+            .collect();
+        assert_eq!(vals.len(), 3);
+        let mu = vals.iter().sum::<f64>() / 3.0;
+        assert!((mean[k].unwrap() / mu - 1.0).abs() < 1e-12);
+        // t(0.975, 2) = 4.302652729911275 (scipy.stats.t.ppf(0.975, 2))
+        let hw = 4.302652729911275 * sd[k].unwrap() / 3f64.sqrt();
+        assert!(
+            (mean[k].unwrap() - lo[k].unwrap() - hw).abs() <= 1e-9 * hw.max(1e-300),
+            "{k}"
+        );
+        checked += 1;
+    }
+    assert_eq!(checked, 4);
+    let (cmp, _) = read_parquet(&d.join("out/comparisons.parquet")).unwrap();
+    let Some(Column::Str(kind)) = cmp.column("comparison") else {
+        panic!()
+    };
+    let pairs = kind.iter().filter(|k| k.as_deref() == Some("pair")).count();
+    let trends = kind
+        .iter()
+        .filter(|k| k.as_deref() == Some("trend"))
+        .count();
+    assert_eq!(
+        pairs, trends,
+        "two M levels: one pair and one trend per metric and load"
+    );
+    assert!(d.join("out/report.md").exists());
+    assert!(d.join("out/figures/initial_damage_vs_M.png").exists());
+}
+
+// A per-run wall-time limit stops runs with status `timeout`; the study still finishes.
+#[test]
+fn runs_past_their_time_limit_are_marked_timeout() {
+    let d = tmp("timeout");
+    let s = study(&d, 1, "0.5");
+    let text = std::fs::read_to_string(&s)
+        .unwrap()
+        .replace("[scene]", "run_timeout_s = 0.001\n[scene]");
+    std::fs::write(&s, text).unwrap();
+    run_ok(&["run", s.to_str().unwrap()]);
+    let (t, _) = table(&d);
+    let Some(Column::Str(status)) = t.column("status") else {
+        panic!()
+    };
+    assert!(
+        status.iter().all(|s| s.as_deref() == Some("timeout")),
+        "{status:?}"
+    );
+}

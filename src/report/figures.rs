@@ -77,13 +77,14 @@ pub fn write(
             made.push((title, format!("figures/{name}")));
             Ok(())
         };
+    let ext = study.output_options.figure_format.as_str();
     let level = study.output_options.confidence_level;
     let pct = 100.0 * level;
     for (metric, is_flag) in summarised(study) {
         if let Some(mi) = axis(study, M) {
             let s = series(groups, rows, metric, mi);
             let title = format!("{metric} against M ({pct:.0} % CI)");
-            let name = format!("{metric}_vs_M.png");
+            let name = format!("{metric}_vs_M.{ext}");
             put(
                 title.clone(),
                 name.clone(),
@@ -94,7 +95,7 @@ pub fn write(
             if let Some(li) = axis(study, LOAD) {
                 let s = series(groups, rows, metric, li);
                 let title = format!("{metric}: probability against load (Wilson {pct:.0} % CI)");
-                let name = format!("{metric}_vs_load.png");
+                let name = format!("{metric}_vs_load.{ext}");
                 put(
                     title.clone(),
                     name.clone(),
@@ -117,7 +118,7 @@ pub fn write(
             })
             .collect();
         let title = format!("{metric}: distribution per grid point");
-        let name = format!("{metric}_strip.png");
+        let name = format!("{metric}_strip.{ext}");
         put(
             title.clone(),
             name.clone(),
@@ -147,7 +148,7 @@ pub fn write(
             .find(|(m, _)| m == metric)
             .map(|(_, h)| *h);
         let title = format!("{metric}: Monte-Carlo error against run time");
-        let name = format!("{metric}_mc_error.png");
+        let name = format!("{metric}_mc_error.{ext}");
         put(
             title.clone(),
             name.clone(),
@@ -168,7 +169,7 @@ pub fn write(
         .collect();
     if !curves.is_empty() {
         let title = "force against load-point displacement".to_string();
-        let name = "force_displacement.png".to_string();
+        let name = format!("force_displacement.{ext}");
         put(
             title.clone(),
             name.clone(),

@@ -153,7 +153,7 @@ pub fn metadata(study: &StudyFile, command: &str, shard: Option<&str>) -> Vec<(S
     let json = serde_json::json!({
         "schema_version": 1,
         "pdstudy_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": option_env!("PDSTUDY_GIT_COMMIT").unwrap_or("unknown"),
+        "git_commit": env!("PDSTUDY_GIT_COMMIT"),
         "study": study.name,
         "study_file_sha256": study.file_hash,
         "command_line": command,

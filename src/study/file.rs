@@ -41,6 +41,8 @@ pub struct StudyFile {
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutputOptions {
     pub figures: bool,
+    /// "png" (default) or "svg".
+    pub figure_format: String,
     pub snapshots: Vec<SnapshotAt>,
     pub vtk: bool,
     pub confidence_level: f64,
@@ -346,6 +348,7 @@ impl StudyFile {
         // [output]
         let mut out = OutputOptions {
             figures: true,
+            figure_format: "png".into(),
             snapshots: Vec::new(),
             vtk: false,
             confidence_level: 0.95,
@@ -392,6 +395,10 @@ impl StudyFile {
                             );
                         }
                     }
+                    "figure_format" => match v.as_str() {
+                        Some(f @ ("png" | "svg")) => out.figure_format = f.to_string(),
+                        _ => return Err(ctx.err(&path, "expected \"png\" or \"svg\"")),
+                    },
                     "confidence_level" => {
                         let c = v
                             .as_float()
