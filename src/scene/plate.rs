@@ -7,7 +7,7 @@
 use crate::model::{BondRules, Segment};
 use crate::scene::run::{RunOutcome, RunRequest, SetupError, drive_dynamic, outcome, setup};
 use crate::scene::{CrackFrame, Mirror};
-use crate::solver::{BodyLoad, PdSystem, SystemSpec};
+use crate::solver::{PdSystem, SystemSpec};
 
 /// The plate's system and crack frame.
 pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
@@ -33,24 +33,7 @@ pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
         .into());
     }
     let lattice = setup::lattice(p, nx, ny, dx)?;
-    let b = p.f64("loading.load") / (rows as f64 * dx);
-    let mut loads = Vec::with_capacity(2 * rows * nx);
-    for j in 0..rows {
-        for i in 0..nx {
-            loads.push(BodyLoad {
-                i,
-                j,
-                bx: 0.0,
-                by: -b,
-            });
-            loads.push(BodyLoad {
-                i,
-                j: ny - 1 - j,
-                bx: 0.0,
-                by: b,
-            });
-        }
-    }
+    let loads = setup::edge_traction(nx, ny, rows, p.f64("loading.load"), dx);
     let mut no_fail = Vec::new();
     if p.bool("scene.no_fail") {
         no_fail = vec![false; lattice.cells()];

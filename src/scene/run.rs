@@ -214,6 +214,37 @@ pub(crate) mod setup {
         Ok(())
     }
 
+    /// A traction σ pulling the top and bottom edges outward, as the body force σ/(rows·Δx)
+    /// on the `rows` outermost rows at each end (SPEC §2), so the force per unit length of edge
+    /// is σ.
+    pub fn edge_traction(
+        nx: usize,
+        ny: usize,
+        rows: usize,
+        sigma: f64,
+        dx: f64,
+    ) -> Vec<crate::solver::BodyLoad> {
+        let b = sigma / (rows as f64 * dx);
+        let mut loads = Vec::with_capacity(2 * rows * nx);
+        for j in 0..rows {
+            for i in 0..nx {
+                loads.push(crate::solver::BodyLoad {
+                    i,
+                    j,
+                    bx: 0.0,
+                    by: -b,
+                });
+                loads.push(crate::solver::BodyLoad {
+                    i,
+                    j: ny - 1 - j,
+                    bx: 0.0,
+                    by: b,
+                });
+            }
+        }
+        loads
+    }
+
     pub fn thickness(p: &Params, dx: f64) -> f64 {
         p.opt_f64("scene.thickness").unwrap_or(dx)
     }

@@ -58,24 +58,7 @@ pub fn run_tension(req: RunRequest) -> Result<RunOutcome, SetupError> {
         .into());
     }
     let sigma = p.f64("loading.load");
-    let b = sigma / (rows as f64 * dx);
-    let mut loads = Vec::new();
-    for j in 0..rows {
-        for i in 0..nx {
-            loads.push(BodyLoad {
-                i,
-                j,
-                bx: 0.0,
-                by: -b,
-            });
-            loads.push(BodyLoad {
-                i,
-                j: ny - 1 - j,
-                bx: 0.0,
-                by: b,
-            });
-        }
-    }
+    let loads = setup::edge_traction(nx, ny, rows, sigma, dx);
     let mut sys = homogeneous_system(&req, nx, ny, dx, loads)?;
     let start = Instant::now();
     let mut relax = Relaxation::new(&sys, &[]);
