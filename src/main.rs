@@ -86,7 +86,30 @@ enum Command {
     },
 }
 
+/// Panics are internal errors: print one plain line, no backtrace (RUST_BACKTRACE is set on
+/// the machines this runs on, and a backtrace is not a message). A closed stdout (`| head`)
+/// ends the program quietly, as for any command-line tool.
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(|s| s.as_str())
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("panic");
+        if msg.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!("internal error: {msg}{at}");
+    }));
+}
+
 fn main() -> ExitCode {
+    install_panic_hook();
     let cli = Cli::parse();
     if let Some(n) = cli.threads {
         if n == 0 {

@@ -52,7 +52,16 @@ fn physics(t: &Table) -> Vec<(String, Vec<String>)> {
     let Some(Column::Str(keys)) = t.column("run_key") else {
         panic!("run_key")
     };
-    let cost = ["wall_s", "bond_updates_per_s", "threads", "shard"];
+    let cost = [
+        "wall_s",
+        "setup_s",
+        "solver_s",
+        "sampling_s",
+        "snapshot_s",
+        "bond_updates_per_s",
+        "threads",
+        "shard",
+    ];
     let mut rows: Vec<(String, Vec<String>)> = keys
         .iter()
         .enumerate()

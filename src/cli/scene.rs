@@ -135,6 +135,10 @@ pub fn summary_line(name: &str, o: &RunOutcome) -> String {
         cracked,
         o.energy_error,
     );
+    s += &format!(
+        ", time: setup {:.2} s, solver {:.2} s, sampling {:.2} s, snapshots {:.2} s",
+        o.profile.setup_s, o.profile.solver_s, o.profile.sampling_s, o.profile.snapshot_s
+    );
     if let Some(p) = o.peak_load {
         s += &format!(
             ", peak load {p:.4} N at {:.4e} m",
@@ -248,6 +252,12 @@ fn write_outputs(dir: &Path, name: &str, r: &SceneResult, vtk: bool) -> anyhow::
     let o = &r.outcome;
     write_snapshots(dir, name, o, vtk)?;
     let m = r.metrics.as_ref();
+    let profile = serde_json::json!({
+        "setup": o.profile.setup_s,
+        "solver": o.profile.solver_s,
+        "sampling": o.profile.sampling_s,
+        "snapshots": o.profile.snapshot_s,
+    });
     let summary = serde_json::json!({
         "scene": name,
         "crack_length_m": m.and_then(|m| m.crack_length),
@@ -268,6 +278,7 @@ fn write_outputs(dir: &Path, name: &str, r: &SceneResult, vtk: bool) -> anyhow::
         "dt_critical": o.dt_critical,
         "dt_wave": o.dt_wave,
         "wall_s": o.wall_s,
+        "profile_s": profile,
         "points": o.points,
         "bonds": o.bonds,
         "bond_updates_per_s": o.bond_updates_per_s,

@@ -156,6 +156,7 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
 
 pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
     let p = req.params;
+    let t_setup = Instant::now();
     let Beam {
         system: mut sys,
         frame,
@@ -171,6 +172,10 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
             .into());
         }
     }
+    let mut profile = crate::scene::run::Profile {
+        setup_s: t_setup.elapsed().as_secs_f64(),
+        ..Default::default()
+    };
     let start = Instant::now();
     let thickness = setup::thickness(p, sys.lattice.dx);
     let area = sys.lattice.dx * sys.lattice.dx;
@@ -202,7 +207,9 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
             |k| (k < load_points).then_some(0.0),
             |k| Some(if k < load_points { -d } else { 0.0 }),
         );
+        let t0 = Instant::now();
         let r = relax.relax(&mut sys, tol, max_it);
+        profile.solver_s += t0.elapsed().as_secs_f64();
         if !r.residual.is_finite() {
             status = Status::Unstable;
             message = Some(format!("ADR residual not finite at increment {n}"));
@@ -222,7 +229,9 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
             d_peak = d;
         }
         if pending.due(n, 0.0) {
+            let t0 = Instant::now();
             snapshots.push(Snapshot::take(&sys, n, 0.0));
+            profile.snapshot_s += t0.elapsed().as_secs_f64();
             damage_evaluations += 1;
         }
         if interval > 0
@@ -237,7 +246,10 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
                 load_point: Some((d, force)),
                 frame: Some(frame),
             };
-            if let Some(reason) = o.observe(&s) {
+            let t0 = Instant::now();
+            let stop = o.observe(&s);
+            profile.sampling_s += t0.elapsed().as_secs_f64();
+            if let Some(reason) = stop {
                 stop_reason = reason;
                 break;
             }
@@ -259,7 +271,9 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
         ));
     }
     if pending.want_final {
+        let t0 = Instant::now();
         snapshots.push(Snapshot::take(&sys, n, 0.0));
+        profile.snapshot_s += t0.elapsed().as_secs_f64();
         damage_evaluations += 1;
     }
     let wall_s = start.elapsed().as_secs_f64();
@@ -290,6 +304,7 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
     out.snapshots = snapshots;
     out.damage_evaluations = damage_evaluations;
     out.used_relaxation = true;
+    out.profile = profile;
     out.final_damage = Some(sys.damage());
     Ok(out)
 }

@@ -81,7 +81,9 @@ pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
 }
 
 pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
+    let t0 = std::time::Instant::now();
     let (mut sys, frame) = build(&req)?;
+    let setup_s = t0.elapsed().as_secs_f64();
     let p = req.params;
     let initial_damage = sys.damage().mean_damage();
     let d = drive_dynamic(
@@ -103,6 +105,10 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
     out.message = d.message;
     out.stop_reason = d.stop_reason;
     out.snapshots = d.snapshots;
+    out.profile = crate::scene::run::Profile {
+        setup_s,
+        ..d.profile
+    };
     out.damage_evaluations = d.damage_evaluations;
     out.final_damage = Some(sys.damage());
     Ok(out)

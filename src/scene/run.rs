@@ -68,6 +68,17 @@ pub struct Validation {
     pub error: f64,
 }
 
+/// Where a run's wall time went (issue 8): building the system, time stepping or relaxation
+/// (forces, integration, bond breaking), crack sampling (damage fields and metrics) and
+/// snapshots. `wall_s` of the outcome is their sum less `setup_s`.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Profile {
+    pub setup_s: f64,
+    pub solver_s: f64,
+    pub sampling_s: f64,
+    pub snapshot_s: f64,
+}
+
 /// Everything a run produced.
 #[derive(Debug, Clone)]
 pub struct RunOutcome {
@@ -85,6 +96,7 @@ pub struct RunOutcome {
     /// Δx/c_L.
     pub dt_wave: f64,
     pub wall_s: f64,
+    pub profile: Profile,
     pub points: usize,
     pub bonds: u64,
     pub threads: usize,
@@ -260,6 +272,7 @@ pub(crate) struct Dynamic {
     pub snapshots: Vec<Snapshot>,
     pub damage_evaluations: u64,
     pub wall_s: f64,
+    pub profile: Profile,
 }
 
 pub(crate) fn drive_dynamic(
@@ -283,13 +296,19 @@ pub(crate) fn drive_dynamic(
         snapshots: Vec::new(),
         damage_evaluations: 0,
         wall_s: 0.0,
+        profile: Profile::default(),
     };
     if first == 1 && pending.due(0, 0.0) {
+        let t = Instant::now();
         out.snapshots.push(Snapshot::take(sys, 0, 0.0));
+        out.profile.snapshot_s += t.elapsed().as_secs_f64();
         out.damage_evaluations += 1;
     }
     for n in first..=total {
-        if let Err(e) = sys.step() {
+        let t0 = Instant::now();
+        let stepped = sys.step();
+        out.profile.solver_s += t0.elapsed().as_secs_f64();
+        if let Err(e) = stepped {
             out.status = Status::Unstable;
             out.message = Some(e.to_string());
             out.stop_reason = "unstable".into();
@@ -297,7 +316,9 @@ pub(crate) fn drive_dynamic(
         }
         let t = sys.time();
         if !pending.is_empty() && pending.due(n, t) {
+            let t0 = Instant::now();
             out.snapshots.push(Snapshot::take(sys, n, t));
+            out.profile.snapshot_s += t0.elapsed().as_secs_f64();
             out.damage_evaluations += 1;
         }
         if interval > 0
@@ -312,7 +333,10 @@ pub(crate) fn drive_dynamic(
                 load_point: None,
                 frame,
             };
-            if let Some(reason) = o.observe(&s) {
+            let t0 = Instant::now();
+            let stop = o.observe(&s);
+            out.profile.sampling_s += t0.elapsed().as_secs_f64();
+            if let Some(reason) = stop {
                 out.stop_reason = reason;
                 break;
             }
@@ -363,6 +387,7 @@ pub(crate) fn outcome(
         dt_critical: sys.critical_time_step(),
         dt_wave: sys.wave_transit_step(),
         wall_s,
+        profile: Profile::default(),
         points: sys.point_count(),
         bonds,
         threads: rayon::current_num_threads(),

@@ -56,7 +56,7 @@ impl PdSystem {
     }
 
     pub fn damage(&self) -> DamageField {
-        let w = self.intact_weight();
+        let w = &self.intact;
         let l = &self.lattice;
         let mut d = DamageField {
             nx: l.nx,
@@ -79,5 +79,38 @@ impl PdSystem {
             }
         }
         d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::bench::{BenchConfig, plate_system};
+
+    // The intact weights kept up to date as bonds break equal a fresh count over all bonds
+    // (to round-off: the running sums subtract one weight per broken bond).
+    #[test]
+    fn maintained_weights_equal_a_fresh_count() {
+        let cfg = BenchConfig {
+            nx: 60,
+            ny: 30,
+            horizon_factor: 3.0,
+            steps: 0,
+            ..BenchConfig::default()
+        };
+        let mut sys = plate_system(&cfg).unwrap();
+        // A 60 MPa step load on a 15 mm plate: bonds break within a few hundred steps.
+        for l in sys.loads.iter_mut().flatten() {
+            l.2 *= 60.0;
+        }
+        sys.forces_current = false;
+        sys.run(400).unwrap();
+        assert!(sys.broken_by_load() > 100, "{}", sys.broken_by_load());
+        let fresh = sys.intact_weight();
+        let worst = fresh
+            .iter()
+            .zip(&sys.intact)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max);
+        assert!(worst < 1e-12, "{worst}");
     }
 }

@@ -77,6 +77,8 @@ pub(crate) struct Band {
     /// Energy of the bonds broken in the last force pass, and their number.
     pub dissipated: f64,
     pub broken: u64,
+    /// The pairs broken in the last force pass, (k, l, i), for the damage bookkeeping.
+    pub broken_pairs: Vec<(u32, u32, u32)>,
 }
 
 impl Band {
@@ -90,6 +92,7 @@ impl Band {
             pending: Vec::new(),
             dissipated: 0.0,
             broken: 0,
+            broken_pairs: Vec::new(),
         }
     }
 
@@ -97,12 +100,6 @@ impl Band {
     pub fn state_row(&self, k: usize, l: usize, nx: usize) -> &[u8] {
         let s = (k * self.rows + l) * nx;
         &self.state[s..s + nx]
-    }
-
-    #[inline]
-    pub fn state_row_mut(&mut self, k: usize, l: usize, nx: usize) -> &mut [u8] {
-        let s = (k * self.rows + l) * nx;
-        &mut self.state[s..s + nx]
     }
 }
 
@@ -371,6 +368,7 @@ pub(crate) fn band_forces(
 fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: &mut Band) {
     band.dissipated = 0.0;
     band.broken = 0;
+    band.broken_pairs.clear();
     let nx = grid.nx;
     let pending = std::mem::take(&mut band.pending);
     for &(k, l) in &pending {
@@ -380,7 +378,14 @@ fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: 
         let gq = (gp as isize + (c.b * grid.width) as isize + c.a) as usize;
         let mut energy = 0.0;
         let mut count = 0;
-        for (i, s) in band.state_row_mut(k, l, nx).iter_mut().enumerate() {
+        let Band {
+            state,
+            rows,
+            broken_pairs,
+            ..
+        } = band;
+        let s0 = (k * *rows + l) * nx;
+        for (i, s) in state[s0..s0 + nx].iter_mut().enumerate() {
             if *s != 1 {
                 continue;
             }
@@ -389,6 +394,7 @@ fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: 
             let r = (ex * ex + ey * ey).sqrt();
             if r >= c.rcrit {
                 *s = 0;
+                broken_pairs.push((k as u32, l as u32, i as u32));
                 let st = (r - c.len) / c.len;
                 energy += c.energy * st * st;
                 count += 1;

@@ -75,6 +75,9 @@ pub struct PdSystem {
     /// Per interior cell: Σ v_c over all bonds to present points, and over bonds intact at t = 0.
     pub(crate) family_weight: Vec<f64>,
     pub(crate) initial_weight: Vec<f64>,
+    /// Σ v_c of the intact bonds now, kept up to date as bonds break, so that a damage field
+    /// costs one pass over the points, not over the bonds.
+    pub(crate) intact: Vec<f64>,
 }
 
 impl PdSystem {
@@ -197,12 +200,14 @@ impl PdSystem {
             pair_count,
             family_weight,
             initial_weight: Vec::new(),
+            intact: Vec::new(),
             lattice,
             horizon,
             material,
             law,
         };
         sys.initial_weight = sys.intact_weight();
+        sys.intact = sys.initial_weight.clone();
         sys.dt_critical = sys.compute_critical_time_step();
         sys.dt = super::timestep::DEFAULT_FACTOR * sys.dt_critical;
         Ok(sys)
@@ -372,9 +377,18 @@ impl PdSystem {
             .for_each(|(band, fx, fy)| {
                 force::band_forces(isa, &g, pairs, ux, uy, band, fx, fy);
             });
+        let nx = g.nx;
         for band in &self.bands {
             self.dissipated += band.dissipated;
             self.broken_by_load += band.broken;
+            // In band order: the same sums on any number of threads.
+            for &(k, l, i) in &band.broken_pairs {
+                let c = &self.pairs[k as usize];
+                let (j, i) = (band.j0 + l as usize, i as usize);
+                let q = (j + c.b) * nx + (i as isize + c.a) as usize;
+                self.intact[j * nx + i] -= c.weight;
+                self.intact[q] -= c.weight;
+            }
         }
     }
 

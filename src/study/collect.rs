@@ -126,6 +126,12 @@ pub fn runs_table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, Strin
         Column::I64(recs.iter().map(|r| Some(f(r) as i64)).collect())
     };
     t.push("wall_s", fl(&|r| r.cost.wall_s)).map_err(e)?;
+    t.push("setup_s", fl(&|r| r.cost.setup_s)).map_err(e)?;
+    t.push("solver_s", fl(&|r| r.cost.solver_s)).map_err(e)?;
+    t.push("sampling_s", fl(&|r| r.cost.sampling_s))
+        .map_err(e)?;
+    t.push("snapshot_s", fl(&|r| r.cost.snapshot_s))
+        .map_err(e)?;
     t.push("steps", int(&|r| r.cost.steps)).map_err(e)?;
     t.push("increments", int(&|r| r.cost.increments))
         .map_err(e)?;

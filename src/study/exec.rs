@@ -130,6 +130,10 @@ fn base_record(study: &StudyFile, run: &PlannedRun) -> RunRecord {
             .collect(),
         cost: Cost {
             wall_s: 0.0,
+            setup_s: 0.0,
+            solver_s: 0.0,
+            sampling_s: 0.0,
+            snapshot_s: 0.0,
             steps: 0,
             increments: 0,
             points: 0,
@@ -194,6 +198,10 @@ fn execute_inner(study: &StudyFile, run: &PlannedRun) -> RunRecord {
         .collect();
     r.cost = Cost {
         wall_s: out.wall_s,
+        setup_s: out.profile.setup_s,
+        solver_s: out.profile.solver_s,
+        sampling_s: out.profile.sampling_s,
+        snapshot_s: out.profile.snapshot_s,
         steps: out.steps,
         increments: out.increments,
         points: out.points as u64,

@@ -30,6 +30,15 @@ pub enum GridValue {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cost {
     pub wall_s: f64,
+    /// Where the time went (scene::run::Profile).
+    #[serde(default)]
+    pub setup_s: f64,
+    #[serde(default)]
+    pub solver_s: f64,
+    #[serde(default)]
+    pub sampling_s: f64,
+    #[serde(default)]
+    pub snapshot_s: f64,
     pub steps: u64,
     pub increments: u64,
     pub points: u64,
