@@ -42,6 +42,9 @@ pub fn run_scene(args: &SceneArgs) -> anyhow::Result<SceneResult> {
         .iter()
         .map(|s| SnapshotAt::parse(s).map_err(|e| anyhow::anyhow!("--snapshot: {e}")))
         .collect::<anyhow::Result<Vec<_>>>()?;
+    for w in crate::scene::warnings::warnings(kind, &params) {
+        eprintln!("warning: {w}");
+    }
     let wanted = if args.metrics.is_empty() {
         MetricSet::all()
     } else {

@@ -40,6 +40,7 @@ fn dry_run(study: &StudyFile, plan: &Plan) {
         println!("  grid {k}: {}", vals.join(", "));
     }
     let mut total = 0.0;
+    warn_plan(study, plan);
     for r in plan.runs.iter().filter(|r| r.seed_index == 0) {
         let label: Vec<String> = r
             .grid_values
@@ -65,6 +66,10 @@ fn dry_run(study: &StudyFile, plan: &Plan) {
         }
     }
     // 1e9 bond updates/s per thread is what `pdstudy bench` measures on the reference machine.
+    if let Some(w) = crate::scene::warnings::cost_warning(total, rayon::current_num_threads(), HUGE)
+    {
+        println!("warning: {w}");
+    }
     let threads = rayon::current_num_threads() as f64;
     println!(
         "estimated cost: {:.2e} bond updates ≈ {:.1} min on {} threads at 1e9 bond updates/s per thread (`pdstudy bench` measures this machine)",
@@ -74,9 +79,27 @@ fn dry_run(study: &StudyFile, plan: &Plan) {
     );
 }
 
+/// More bond updates than this (≈ 14 h on 2 threads) earn a warning.
+const HUGE: f64 = 1e14;
+
+/// The scene warnings of every grid point, once each.
+fn warn_plan(study: &StudyFile, plan: &Plan) {
+    let mut seen = std::collections::HashSet::new();
+    for r in plan.runs.iter().filter(|r| r.seed_index == 0) {
+        for w in crate::scene::warnings::warnings(study.scene, &r.params) {
+            if seen.insert(w.clone()) {
+                eprintln!("warning: {w}");
+            }
+        }
+    }
+}
+
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
     let study = StudyFile::load(&args.study)?;
     let plan = Plan::expand(&study)?;
+    if !args.dry_run {
+        warn_plan(&study, &plan);
+    }
     if args.dry_run {
         dry_run(&study, &plan);
         return Ok(());

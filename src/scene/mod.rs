@@ -15,6 +15,7 @@ pub mod run;
 pub mod snapshot;
 pub mod specs;
 pub mod validation;
+pub mod warnings;
 
 pub use params::{ParamError, Params, Value};
 pub use run::{Observer, RunOutcome, RunRequest, Sample, Status};
