@@ -353,3 +353,34 @@ fn runs_past_their_time_limit_are_marked_timeout() {
         "{status:?}"
     );
 }
+
+// Snapshots requested by a study become nephograms of the first seed of every grid point.
+#[test]
+fn study_snapshots_become_field_figures() {
+    let d = tmp("snaps");
+    let s = study(&d, 2, "0.25");
+    let text =
+        std::fs::read_to_string(&s).unwrap() + "[output]\nsnapshots = [\"30us\", \"final\"]\n";
+    std::fs::write(&s, text).unwrap();
+    run_ok(&["run", s.to_str().unwrap()]);
+    let dir = d.join("out/figures/snapshots");
+    let points: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
+    assert_eq!(points.len(), 4, "one folder per grid point");
+    for p in points {
+        let files: Vec<String> = std::fs::read_dir(p.path())
+            .unwrap()
+            .flatten()
+            .map(|e| e.file_name().to_string_lossy().into_owned())
+            .collect();
+        assert_eq!(
+            files.iter().filter(|f| f.starts_with("damage_")).count(),
+            2,
+            "{files:?}"
+        );
+        assert_eq!(
+            files.iter().filter(|f| f.starts_with("ux_")).count(),
+            2,
+            "{files:?}"
+        );
+    }
+}

@@ -1,7 +1,6 @@
 //! `pdstudy scene NAME --set key=value ...`: one run of one scene, a one-line summary, and
 //! (with `--out`) a summary JSON, the force–displacement curve and snapshot figures.
 
-use crate::figures::{self, Field2D, NephogramOptions, VtkFields, VtkLayout};
 use crate::measure::{CrackObserver, MetricSet, RunMetrics};
 use crate::model::HeterogeneitySeed;
 use crate::scene::run::{self as scene_run, RunOutcome};
@@ -184,76 +183,9 @@ pub fn metrics_line(m: &RunMetrics) -> String {
     )
 }
 
-fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
-    Field2D {
-        nx: o.nx,
-        ny: o.ny,
-        dx: o.dx,
-        x0: o.x0,
-        y0: o.y0,
-        values: values.to_vec(),
-        present: present.to_vec(),
-    }
-}
-
-/// Damage and horizontal-displacement nephograms of every snapshot (paper Figs 9–17), and VTK
-/// files when asked.
-fn write_snapshots(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> anyhow::Result<()> {
-    for s in &o.snapshots {
-        let tag = format!("step{:07}", s.step);
-        // Dynamic runs get the time line of the figure; quasi-static ones name the increment.
-        let when = if o.increments > 0 {
-            format!(", load increment {}", s.step)
-        } else {
-            String::new()
-        };
-        let mut d = NephogramOptions::damage(format!("{name}: damage φ{when}"));
-        let mut u = NephogramOptions::displacement(
-            format!("{name}: horizontal displacement{when}"),
-            "uₓ (m)",
-        );
-        if o.increments == 0 {
-            d = d.at_time(s.step, s.time);
-            u = u.at_time(s.step, s.time);
-        }
-        figures::nephogram(
-            &field(o, &s.damage, &s.present),
-            &d,
-            &dir.join(format!("damage_{tag}.png")),
-        )?;
-        figures::nephogram(
-            &field(o, &s.ux, &s.present),
-            &u,
-            &dir.join(format!("ux_{tag}.png")),
-        )?;
-        if vtk {
-            let f = VtkFields {
-                title: format!("{name} step {}", s.step),
-                nx: o.nx,
-                ny: o.ny,
-                dx: o.dx,
-                x0: o.x0,
-                y0: o.y0,
-                present: s.present.clone(),
-                scalars: vec![
-                    ("damage".into(), s.damage.clone()),
-                    ("load_damage".into(), s.load_damage.clone()),
-                ],
-                vectors: vec![(
-                    "displacement".into(),
-                    s.ux.iter().zip(&s.uy).map(|(a, b)| [*a, *b]).collect(),
-                )],
-                layout: VtkLayout::StructuredPoints,
-            };
-            figures::write_vtk(&f, &dir.join(format!("fields_{tag}.vtk")))?;
-        }
-    }
-    Ok(())
-}
-
 fn write_outputs(dir: &Path, name: &str, r: &SceneResult, vtk: bool) -> anyhow::Result<()> {
     let o = &r.outcome;
-    write_snapshots(dir, name, o, vtk)?;
+    crate::report::snapshots::write(dir, name, o, vtk).map_err(|e| anyhow::anyhow!(e))?;
     let m = r.metrics.as_ref();
     let profile = serde_json::json!({
         "setup": o.profile.setup_s,

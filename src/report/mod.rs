@@ -7,4 +7,5 @@ pub mod comparisons;
 pub mod figures;
 pub mod groups;
 pub mod markdown;
+pub mod snapshots;
 pub mod summary;

@@ -180,6 +180,24 @@ fn execute_inner(study: &StudyFile, run: &PlannedRun) -> RunRecord {
         Ok(o) => o,
         Err(e) => return failed(study, run, e.to_string(), start.elapsed().as_secs_f64()),
     };
+    // Field figures of the first seed of every grid point (the paper's nephogram sequences).
+    let o = &study.output_options;
+    if !out.snapshots.is_empty() && run.seed_index == 0 && (o.figures || o.vtk) {
+        let label = crate::report::groups::label(
+            &run.grid_values
+                .iter()
+                .map(|(k, v)| (k.clone(), grid_value(v)))
+                .collect::<Vec<_>>(),
+        );
+        let dir = study
+            .output
+            .join("figures")
+            .join("snapshots")
+            .join(label.replace(", ", "_").replace('=', "-"));
+        if let Err(e) = crate::report::snapshots::write(&dir, study.scene.name(), &out, o.vtk) {
+            eprintln!("warning: snapshot figures of run {}: {e}", run.key);
+        }
+    }
     let threshold = if has_crack {
         p.f64("metrics.crack_threshold")
     } else {
