@@ -625,13 +625,18 @@ fn font(size: f64) -> TextStyle<'static> {
     TextStyle::from((FAMILY, size).into_font()).color(&BLACK)
 }
 
-/// Something that can be drawn on any plotters backend.
-trait Scene {
+/// Something that can be drawn on any plotters backend (nephograms and the study figures).
+pub(super) trait Scene {
     fn size(&self) -> (u32, u32);
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FigureError>;
 }
 
-fn render<S: Scene>(scene: &S, format: ImageFormat, path: &Path) -> Result<(), FigureError> {
+/// Draws a scene into a PNG or SVG file, written atomically.
+pub(super) fn render<S: Scene>(
+    scene: &S,
+    format: ImageFormat,
+    path: &Path,
+) -> Result<(), FigureError> {
     ensure_font()?;
     let (w, h) = scene.size();
     match format {

@@ -16,7 +16,6 @@
 
 use std::path::Path;
 
-use image::ImageEncoder;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use plotters::style::FontTransform;
@@ -25,7 +24,7 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::colormap::ColorMap;
 use super::font::{FAMILY, ensure_font};
 use super::nephogram::fmt_tick;
-use super::{FigureError, ImageFormat, write_atomic};
+use super::{FigureError, ImageFormat};
 
 /// One point of a [`CiSeries`]: a mean with its confidence interval.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -1916,32 +1915,20 @@ impl Canvas {
         Ok(())
     }
 
+    /// The same rendering (PNG/SVG, atomic write) as the nephograms.
     fn render(&self, format: ImageFormat, path: &Path) -> Result<(), FigureError> {
-        let (w, h) = (W as u32, H as u32);
-        match format {
-            ImageFormat::Png => {
-                let mut buf = vec![255u8; w as usize * h as usize * 3];
-                {
-                    let root = BitMapBackend::with_buffer(&mut buf, (w, h)).into_drawing_area();
-                    self.draw(&root)?;
-                    root.present().map_err(draw_err)?;
-                }
-                let mut bytes = Vec::new();
-                image::codecs::png::PngEncoder::new(&mut bytes)
-                    .write_image(&buf, w, h, image::ColorType::Rgb8)
-                    .map_err(|e| FigureError::Encode(e.to_string()))?;
-                write_atomic(path, &bytes)
-            }
-            ImageFormat::Svg => {
-                let mut svg = String::new();
-                {
-                    let root = SVGBackend::with_string(&mut svg, (w, h)).into_drawing_area();
-                    self.draw(&root)?;
-                    root.present().map_err(draw_err)?;
-                }
-                write_atomic(path, svg.as_bytes())
-            }
-        }
+        super::nephogram::render(self, format, path)
+    }
+}
+
+impl super::nephogram::Scene for Canvas {
+    fn size(&self) -> (u32, u32) {
+        (W as u32, H as u32)
+    }
+
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), FigureError> {
+        // The inherent method: the canvas's recorded items onto the backend.
+        Canvas::draw(self, root)
     }
 }
 
