@@ -6,6 +6,24 @@ use pdstudy::model::HeterogeneitySeed;
 use pdstudy::scene::run::run;
 use pdstudy::scene::{Observer, RunOutcome, RunRequest, SceneKind, SnapshotAt};
 
+/// One run without snapshots or observer; the setup error, if any.
+fn try_run(
+    kind: SceneKind,
+    p: &pdstudy::scene::Params,
+) -> Result<RunOutcome, pdstudy::scene::run::SetupError> {
+    run(RunRequest {
+        scene: kind,
+        params: p,
+        seed: HeterogeneitySeed {
+            base_seed: 1,
+            seed_index: 0,
+        },
+        snapshots: vec![],
+        deadline: None,
+        observer: None,
+    })
+}
+
 fn go(kind: SceneKind, sets: &[(&str, &str)], snapshots: Vec<SnapshotAt>) -> RunOutcome {
     let mut p = kind.defaults();
     for (k, v) in sets {
@@ -94,17 +112,7 @@ fn bad_parameters_are_refused_with_their_key() {
     let e = p.set_text("heterogeneity", "1.0").unwrap_err().to_string();
     assert!(e.starts_with("heterogeneity:"), "{e}");
     p.set_text("material.poisson_ratio", "0.2").unwrap();
-    let r = run(RunRequest {
-        scene: SceneKind::NotchedPlate,
-        params: &p,
-        seed: HeterogeneitySeed {
-            base_seed: 1,
-            seed_index: 0,
-        },
-        snapshots: vec![],
-        deadline: None,
-        observer: None,
-    });
+    let r = try_run(SceneKind::NotchedPlate, &p);
     let e = r.expect_err("ν = 0.2 refused").to_string();
     assert!(
         e.contains("material.poisson_ratio") && e.contains("1/3"),
@@ -112,17 +120,7 @@ fn bad_parameters_are_refused_with_their_key() {
     );
     let mut p = SceneKind::NotchedPlate.defaults();
     p.set_text("solver.dt_factor", "1.5").unwrap();
-    let r = run(RunRequest {
-        scene: SceneKind::NotchedPlate,
-        params: &p,
-        seed: HeterogeneitySeed {
-            base_seed: 1,
-            seed_index: 0,
-        },
-        snapshots: vec![],
-        deadline: None,
-        observer: None,
-    });
+    let r = try_run(SceneKind::NotchedPlate, &p);
     let e = r.expect_err("dt above dt_c refused").to_string();
     assert!(
         e.contains("critical") && e.contains("allow_unstable_dt"),

@@ -512,3 +512,44 @@ fn pair_state_is_shared_and_damage_counts_it() {
         "no load damage at t = 0"
     );
 }
+
+// Dissipated energy and the break criterion, bond by bond (SPEC §1.4, §1.8, eq 6): two points
+// Δx apart, m = 2, the pair stretched to 1.5 s0 breaks at the first force evaluation and books
+// exactly its energy ½ c(ξ) |ξ| s² V_i V_j as dissipated (to 1e-12); at 0.99 s0 it holds. Both
+// ends then have damage and load damage 1. (In the loaded-plate balance test above D is 2e-4
+// of W_ext, too small to check D itself.)
+#[test]
+fn a_bond_breaks_at_s0_and_dissipates_its_energy() {
+    let dx = 1e-3;
+    for (factor, breaks) in [(1.5, true), (0.99, false)] {
+        let lattice = pdstudy::model::Lattice::new(2, 1, dx, 2).unwrap();
+        let mut sys = PdSystem::new(SystemSpec {
+            lattice,
+            horizon_factor: 2.0,
+            material: Material::paper_plate(),
+            bonds: homogeneous(),
+            loads: vec![],
+            damping: 0.0,
+        })
+        .unwrap();
+        let law = sys.law;
+        let s = factor * law.s0;
+        // Point (1, 0) sits at x = 1.5 Δx; move it by s·Δx.
+        sys.set_displacement(|x, _| (if x > dx { s * dx } else { 0.0 }, 0.0));
+        sys.step().unwrap();
+        let d = sys.energies().dissipated;
+        // c(Δx) = c0 (1 − 1/2)², v_c = 1 (Δx ≤ δ − Δx/2), V_i = V_j = Δx².
+        let expected = 0.5 * law.micromodulus(dx) * dx * s * s * dx.powi(4);
+        let dmg = sys.damage();
+        if breaks {
+            assert_eq!(sys.broken_by_load(), 1);
+            assert!((d / expected - 1.0).abs() < 1e-12, "{d} vs {expected}");
+            assert_eq!(dmg.damage, vec![1.0, 1.0]);
+            assert_eq!(dmg.load_damage, vec![1.0, 1.0]);
+        } else {
+            assert_eq!(sys.broken_by_load(), 0);
+            assert_eq!(d, 0.0);
+            assert_eq!(dmg.load_damage, vec![0.0, 0.0]);
+        }
+    }
+}
