@@ -79,6 +79,9 @@ pub(crate) struct Band {
     pub broken: u64,
     /// The pairs broken in the last force pass, (k, l, i), for the damage bookkeeping.
     pub broken_pairs: Vec<(u32, u32, u32)>,
+    /// Scratch rows for same-row pairs, kept so the force pass allocates nothing per step.
+    tx: Vec<f64>,
+    ty: Vec<f64>,
 }
 
 impl Band {
@@ -93,6 +96,8 @@ impl Band {
             dissipated: 0.0,
             broken: 0,
             broken_pairs: Vec::new(),
+            tx: vec![0.0; grid.nx],
+            ty: vec![0.0; grid.nx],
         }
     }
 
@@ -250,6 +255,8 @@ fn band_forces_impl(
         halo_x,
         halo_y,
         pending,
+        tx,
+        ty,
         ..
     } = band;
     fx.fill(0.0);
@@ -257,8 +264,6 @@ fn band_forces_impl(
     halo_x.fill(0.0);
     halo_y.fill(0.0);
     pending.clear();
-    let mut tx = vec![0.0; nx];
-    let mut ty = vec![0.0; nx];
     for (k, c) in pairs.iter().enumerate() {
         for l in 0..rows {
             let gp = grid.row_start(j0 + l);
@@ -266,7 +271,7 @@ fn band_forces_impl(
             let st = &state[s0..s0 + nx];
             let lp = l * w + grid.pad;
             let broke = if c.b == 0 {
-                pair_row_same(ux, uy, gp, st, fx, fy, lp, &mut tx, &mut ty, c)
+                pair_row_same(ux, uy, gp, st, fx, fy, lp, tx, ty, c)
             } else {
                 let gq = (gp as isize + (c.b * w) as isize + c.a) as usize;
                 let (uxp, uyp) = (&ux[gp..gp + nx], &uy[gp..gp + nx]);
