@@ -83,6 +83,9 @@ enum Command {
         /// Metrics to compute, comma-separated (default: all).
         #[arg(long, value_delimiter = ',')]
         metrics: Vec<String>,
+        /// Replace the outputs of an earlier run in --out.
+        #[arg(long)]
+        overwrite: bool,
     },
 }
 
@@ -161,6 +164,7 @@ fn main() -> ExitCode {
             out,
             list,
             metrics,
+            overwrite,
         } => {
             let req = pdstudy::cli::scene::SceneArgs {
                 name,
@@ -172,6 +176,7 @@ fn main() -> ExitCode {
                 out,
                 list,
                 metrics,
+                overwrite,
             };
             match pdstudy::cli::scene::run(&req) {
                 Ok(()) => ExitCode::SUCCESS,

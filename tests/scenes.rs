@@ -221,6 +221,37 @@ fn scene_command_writes_outputs_and_refuses_bad_input() {
             "{prefix} missing in {names:?}"
         );
     }
+    // A second run into the same folder is refused unless asked to overwrite.
+    let again = std::process::Command::new(exe)
+        .args([
+            "scene",
+            "notched-plate",
+            "--set",
+            "scene.resolution=0.25",
+            "--set",
+            "loading.end_time=5e-6",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert_eq!(again.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&again.stderr).contains("--overwrite"));
+    let forced = std::process::Command::new(exe)
+        .args([
+            "scene",
+            "notched-plate",
+            "--set",
+            "scene.resolution=0.25",
+            "--set",
+            "loading.end_time=5e-6",
+            "--overwrite",
+            "--out",
+        ])
+        .arg(&dir)
+        .output()
+        .unwrap();
+    assert!(forced.status.success());
     std::fs::remove_dir_all(&dir).ok();
     let bad = std::process::Command::new(exe)
         .args([

@@ -229,6 +229,13 @@ fn a_changed_study_is_not_mixed_with_old_results() {
     let o = pdstudy(&["run", s.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("0 already stored, 4 run now"));
     assert_eq!(table(&d).0.rows(), 4, "only the new study's runs");
+    let kept: Vec<String> = std::fs::read_dir(d.join("out"))
+        .unwrap()
+        .flatten()
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with("study-") && n.ends_with(".toml"))
+        .collect();
+    assert_eq!(kept.len(), 1, "the earlier study file is kept: {kept:?}");
     let o = pdstudy(&["collect", d.join("out").to_str().unwrap()]);
     assert!(
         String::from_utf8_lossy(&o.stdout).contains("4 stale records"),

@@ -7,7 +7,7 @@ cargo build --release --quiet
 bin=target/release/pdstudy
 out=results/scenes
 snap_plate=(--snapshot 50us --snapshot 100us --snapshot 150us --snapshot 200us --snapshot final)
-run() { local name=$1; shift; echo "== $name"; "$bin" scene "$@" --out "$out/$name" | tee "$out/$name.txt"; }
+run() { local name=$1; shift; echo "== $name"; "$bin" scene "$@" --overwrite --out "$out/$name" | tee "$out/$name.txt"; }
 for load in 0.5e6 1e6 2e6; do
   run plate-M0-$load notched-plate --set load=$load "${snap_plate[@]}"
 done

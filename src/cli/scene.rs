@@ -19,6 +19,8 @@ pub struct SceneArgs {
     pub list: bool,
     /// Metric names (empty: all).
     pub metrics: Vec<String>,
+    /// Replace the outputs of an earlier run in `out`.
+    pub overwrite: bool,
 }
 
 /// A run with its metrics.
@@ -89,6 +91,12 @@ pub fn run(args: &SceneArgs) -> anyhow::Result<()> {
         return Ok(());
     }
     if let Some(dir) = &args.out {
+        if dir.join("summary.json").exists() && !args.overwrite {
+            anyhow::bail!(
+                "--out {}: holds the outputs of an earlier run; choose another folder or pass --overwrite",
+                dir.display()
+            );
+        }
         fs::create_dir_all(dir).map_err(|e| {
             anyhow::anyhow!("--out {}: cannot create the folder: {e}", dir.display())
         })?;

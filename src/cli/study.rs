@@ -145,8 +145,21 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 fn keep_study_file(src: &Path, output: &Path) -> Result<(), CliError> {
     let bytes = std::fs::read(src).map_err(|e| format!("{}: {e}", src.display()))?;
     let dst = kept_study(output);
-    if std::fs::read(&dst).ok().as_deref() == Some(&bytes[..]) {
+    let previous = std::fs::read(&dst).ok();
+    if previous.as_deref() == Some(&bytes[..]) {
         return Ok(());
+    }
+    // Keep the study file the folder's earlier runs belong to, so its tables can still be
+    // rebuilt (`pdstudy collect` on a copy with it as study.toml); nothing is lost.
+    if let Some(old) = previous {
+        let hash = crate::study::plan::sha256_hex(&old);
+        let keep = output.join(format!("study-{}.toml", &hash[..12]));
+        std::fs::write(&keep, &old).map_err(|e| format!("{}: {e}", keep.display()))?;
+        eprintln!(
+            "note: {} holds runs of a different version of this study file; its study file is kept as {}",
+            output.display(),
+            keep.display()
+        );
     }
     let tmp = dst.with_extension(format!("toml.{}.tmp", std::process::id()));
     std::fs::write(&tmp, &bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
