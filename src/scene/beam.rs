@@ -185,6 +185,7 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
     let max_d = p.f64("loading.max_displacement");
     let tol = p.f64("solver.adr_tolerance");
     let max_it = p.int("solver.adr_max_iterations") as u64;
+    let extrapolate = p.bool("solver.adr_extrapolate");
     let stop_fraction = p.f64("loading.stop_force_fraction");
     let mut observer = req.observer;
     let interval = observer.as_ref().map_or(0, |o| o.interval(1.0));
@@ -202,6 +203,9 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
     while (n as f64 + 1.0) * step <= max_d * (1.0 + 1e-12) {
         n += 1;
         let d = n as f64 * step;
+        if extrapolate {
+            relax.predict(&mut sys);
+        }
         relax.prescribe(
             &mut sys,
             |k| (k < load_points).then_some(0.0),

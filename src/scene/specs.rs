@@ -228,6 +228,12 @@ const BEAM: &[ParamSpec] = &[
             max: 100_000_000,
         },
     ),
+    spec(
+        "solver.adr_extrapolate",
+        "",
+        "start an increment from the linear extrapolation of the last two equilibria while no bond breaks",
+        Kind::Bool,
+    ),
 ];
 
 const TENSION: &[ParamSpec] = &[
@@ -354,6 +360,7 @@ pub(crate) fn defaults(kind: SceneKind) -> Params {
                 f("loading.stop_force_fraction", 0.25),
                 f("solver.adr_tolerance", 1e-3),
                 ("solver.adr_max_iterations", Value::Int(20_000)),
+                ("solver.adr_extrapolate", Value::Bool(true)),
             ]);
             d
         }

@@ -40,6 +40,9 @@ pub struct Relaxation {
     /// (padded index, prescribed ux, prescribed uy).
     fixed: Vec<(usize, Option<f64>, Option<f64>)>,
     started: bool,
+    /// The displacements of the last equilibrium and the bonds broken by then, for
+    /// [`Relaxation::predict`].
+    last: Option<(Vec<f64>, Vec<f64>, u64)>,
     /// Iterations done so far, over all increments.
     pub iterations: u64,
 }
@@ -71,8 +74,41 @@ impl Relaxation {
                 .map(|p| (l.index(p.i, p.j), p.ux, p.uy))
                 .collect(),
             started: false,
+            last: None,
             iterations: 0,
         }
+    }
+
+    /// Starts the next increment from a linear extrapolation of the last two equilibria,
+    /// u ← uⁿ + (uⁿ − uⁿ⁻¹), when no bond broke between them, and remembers uⁿ.
+    ///
+    /// Why: in the elastic part of a displacement-controlled loading, u is proportional to the
+    /// prescribed displacement, so the extrapolation is the next equilibrium up to the previous
+    /// increment's residual and ADR converges in a few iterations instead of the ~1000 a
+    /// disturbance of the load patch needs to diffuse across the body. Once bonds break the
+    /// response is no longer linear and an extrapolated field could over-stretch bonds that the
+    /// relaxed path never would, so from then on an increment starts from uⁿ as before.
+    /// Call it after an increment converged and before [`Relaxation::prescribe`] of the next.
+    pub fn predict(&mut self, sys: &mut PdSystem) {
+        let broken = sys.broken_by_load();
+        if let Some((px, py, b)) = &self.last
+            && *b == broken
+        {
+            let mut nx = sys.ux.clone();
+            let mut ny = sys.uy.clone();
+            for p in 0..nx.len() {
+                nx[p] += sys.ux[p] - px[p];
+                ny[p] += sys.uy[p] - py[p];
+            }
+            let current = (
+                std::mem::replace(&mut sys.ux, nx),
+                std::mem::replace(&mut sys.uy, ny),
+            );
+            self.last = Some((current.0, current.1, broken));
+            sys.forces_current = false;
+            return;
+        }
+        self.last = Some((sys.ux.clone(), sys.uy.clone(), broken));
     }
 
     /// Changes the prescribed values (same points, same components), e.g. the next increment.

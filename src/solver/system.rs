@@ -40,8 +40,36 @@ pub struct Instability {
 /// instability: physically K ≤ K₀ + U₀ + W_ext (SPEC §1.8).
 const BLOW_UP: f64 = 10.0;
 
-/// Height of a band in rows (at least the horizon radius, so a halo reaches one band only).
-const BAND_ROWS: usize = 16;
+/// Band heights tried by [`band_rows`]: from a few horizon radii up to what keeps a band's
+/// displacement and force rows in a 1 MB L2 cache on the plate lattice.
+const BAND_ROWS_MIN: usize = 12;
+const BAND_ROWS_MAX: usize = 28;
+
+/// Height of a band in rows, chosen from the lattice height alone (never the thread count, so
+/// results stay bit-identical on any number of threads). At least the horizon radius, so a halo
+/// reaches one band only. Among the heights in range it picks the one whose bands split most
+/// evenly over 2 and 4 threads (the busiest thread's rows against the ideal share), ties going
+/// to the taller band (fewer halos): 200 rows make 10 bands of 20, 100 rows 4 of 25. Fixed
+/// 16-row bands made 12.5 bands of 200 rows, and one of two threads carried 7 of them.
+pub(crate) fn band_rows(ny: usize, radius: usize) -> usize {
+    let lo = BAND_ROWS_MIN.max(radius);
+    let hi = BAND_ROWS_MAX.max(lo);
+    let imbalance = |h: usize| -> f64 {
+        let bands = ny.div_ceil(h);
+        [2usize, 4]
+            .iter()
+            .map(|&t| {
+                // The busiest thread gets ⌈bands/t⌉ bands, full ones first.
+                let rows = (bands.div_ceil(t) * h).min(ny) as f64;
+                rows / (ny as f64 / t as f64).max(1.0)
+            })
+            .fold(0.0, f64::max)
+    };
+    (lo..=hi)
+        .rev()
+        .min_by(|&a, &b| imbalance(a).total_cmp(&imbalance(b)))
+        .unwrap_or(lo)
+}
 
 pub struct PdSystem {
     pub lattice: Lattice,
@@ -136,7 +164,7 @@ impl PdSystem {
             pad: lattice.pad,
             width,
             radius: horizon.radius,
-            band_rows: BAND_ROWS.max(horizon.radius),
+            band_rows: band_rows(lattice.ny, horizon.radius),
         };
         let mut bands: Vec<Band> = (0..lattice.ny)
             .step_by(grid.band_rows)
@@ -586,6 +614,25 @@ pub(crate) fn for_each_present_pair(
                 if lattice.is_present(lattice.index(qi as usize, qj)) {
                     f(j * lattice.nx + i, qj * lattice.nx + qi as usize, c);
                 }
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::band_rows;
+
+    #[test]
+    fn band_heights_split_the_paper_lattices_evenly() {
+        // Plate: 200 rows → 8 bands of 25 (4 : 4 on 2 threads); beam: 100 rows → 4 of 25.
+        assert_eq!(band_rows(200, 6), 25);
+        assert_eq!(band_rows(100, 6), 25);
+        // Never below the horizon radius, whatever the lattice.
+        for ny in 1..400 {
+            for r in [1, 3, 6, 10, 30] {
+                let h = band_rows(ny, r);
+                assert!(h >= r && h >= 12, "ny {ny}, r {r}: {h}");
             }
         }
     }
