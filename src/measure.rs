@@ -51,6 +51,29 @@ pub struct CrackObserver {
     pub samples: u64,
 }
 
+/// Fraction of a continuous disc family (radius δ = mΔx) beyond a straight line at distance
+/// Δx/2 from its centre: the damage of a point beside a straight crack that runs between two
+/// rows of points. 0.447 at m = 6, 0.394 at m = 3, 0.460 at m = 8.
+fn beside_crack_damage(m: f64) -> f64 {
+    let h = (0.5 / m).min(1.0);
+    (h.acos() - h * (1.0 - h * h).sqrt()) / std::f64::consts::PI
+}
+
+/// The load-damage threshold of crack points for a run: `metrics.crack_threshold` is stated
+/// for m = 6 (the paper's) and scaled by the damage a point beside a straight crack has at the
+/// run's m against m = 6, so that the same crack is found at every m. A fixed 0.4 would lose
+/// every crack below m ≈ 3.2, where that damage is under 0.4 (found by studies/convergence.toml).
+/// At m = 6 it is the parameter itself.
+pub fn crack_threshold(params: &Params) -> f64 {
+    let m = params.f64("scene.horizon_factor");
+    let t = params.f64("metrics.crack_threshold");
+    if m == 6.0 {
+        t
+    } else {
+        (t * beside_crack_damage(m) / beside_crack_damage(6.0)).min(1.0)
+    }
+}
+
 impl CrackObserver {
     /// The observer a run of `kind` needs for `metrics`: None when the scene has no crack or
     /// no requested metric needs the history. The plate samples every
@@ -61,11 +84,11 @@ impl CrackObserver {
         }
         match kind {
             SceneKind::NotchedPlate => Some(CrackObserver::new(
-                params.f64("metrics.crack_threshold"),
+                crack_threshold(params),
                 params.f64("metrics.sample_interval"),
             )),
             SceneKind::ThreePointBending => Some(CrackObserver::new(
-                params.f64("metrics.crack_threshold"),
+                crack_threshold(params),
                 0.0,
             )),
             SceneKind::TensionPlate | SceneKind::Wave => None,
@@ -132,7 +155,7 @@ impl Observer for CrackObserver {
 }
 
 /// Every metric a study can ask for (SPEC §3), by its column name.
-pub const METRICS: [&str; 22] = [
+pub const METRICS: [&str; 26] = [
     "crack_length",
     "crack_tip_x",
     "crack_tip_y",
@@ -155,6 +178,10 @@ pub const METRICS: [&str; 22] = [
     "initial_damage",
     "final_damage",
     "rayleigh_speed",
+    "max_displacement",
+    "non_finite",
+    "validation_value",
+    "validation_error",
 ];
 
 /// Metrics that need the crack sampled during the run (a time history), not just at the end.
@@ -241,6 +268,13 @@ pub struct RunMetrics {
     pub initial_damage: f64,
     /// Mean `damage` at the end.
     pub final_damage: Option<f64>,
+    /// Largest |u| at the end, m.
+    pub max_displacement: f64,
+    /// Any NaN or infinity in the final state or energies.
+    pub non_finite: bool,
+    /// Validation scenes: the measured quantity (strain, wave speed) and measured/expected − 1.
+    pub validation_value: Option<f64>,
+    pub validation_error: Option<f64>,
 }
 
 impl RunMetrics {
@@ -303,6 +337,10 @@ impl RunMetrics {
             energy_error: out.energy_error.is_finite().then_some(out.energy_error),
             initial_damage: out.initial_damage,
             final_damage: out.final_damage.as_ref().map(|d| d.mean_damage()),
+            max_displacement: out.max_displacement,
+            non_finite: out.non_finite,
+            validation_value: out.validation.as_ref().map(|v| v.measured),
+            validation_error: out.validation.as_ref().map(|v| v.error),
         }
     }
 }

@@ -175,6 +175,36 @@ fn homogeneous_plate_cracks_straight_and_symmetric() {
     );
 }
 
+// The crack threshold follows m (measure::crack_threshold): beside a straight crack between two
+// rows a point has lost the bonds of the disc cap beyond Δx/2, 0.394 of its family at m = 3 and
+// 0.447 at m = 6, so a fixed 0.4 found no crack at m = 3 (studies/convergence.toml, plate-m).
+// The same plate at m = 3 and at m = 6 (Δx 0.5 mm, 4 MPa, 80 µs) must both show a crack run
+// across most of the 50 mm ligament.
+#[test]
+fn a_crack_is_found_at_small_m_too() {
+    let mut p = SceneKind::NotchedPlate.defaults();
+    assert!((pdstudy::measure::crack_threshold(&p) - 0.4).abs() < 1e-15);
+    p.set_text("scene.horizon_factor", "3").unwrap();
+    let t3 = pdstudy::measure::crack_threshold(&p);
+    // 0.4 × 0.3942/0.4470, the disc-cap fractions at h = 1/6 and 1/12.
+    assert!((t3 - 0.4 * 0.39425 / 0.44699).abs() < 2e-4, "{t3}");
+    for m in ["3", "6"] {
+        let mut p = SceneKind::NotchedPlate.defaults();
+        for (k, v) in [
+            ("scene.resolution", "0.5"),
+            ("scene.horizon_factor", m),
+            ("load", "4e6"),
+            ("loading.end_time", "80e-6"),
+        ] {
+            p.set_text(k, v).unwrap();
+        }
+        let o = try_run(SceneKind::NotchedPlate, &p).unwrap();
+        let mt = RunMetrics::of(&o, None, pdstudy::measure::crack_threshold(&p));
+        let len = mt.crack_length.unwrap();
+        assert!(len > 0.03, "m = {m}: crack length {len}");
+    }
+}
+
 // The command line: a scene run writes its figures and summary, and bad input is a plain
 // message with exit code 2, no backtrace.
 #[test]

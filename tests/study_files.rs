@@ -36,8 +36,14 @@ fn the_good_file_expands_to_the_full_factorial() {
     // Common random numbers: seed index i is the same random field at every grid point.
     let seeds: Vec<u64> = p.runs.iter().map(|r| r.seed_index).collect();
     assert_eq!(seeds, vec![0, 1, 0, 1, 0, 1, 0, 1]);
+    // Keys are unique, except that the seeds of an M = 0 point share one: nothing is random
+    // there, so the run is done once (2 M = 0 points × 2 seeds → 2 keys, plus 4 for M > 0).
     let keys: std::collections::HashSet<&str> = p.runs.iter().map(|r| r.key.as_str()).collect();
-    assert_eq!(keys.len(), 8, "keys are unique");
+    assert_eq!(keys.len(), 6, "keys");
+    for pair in p.runs.chunks(2) {
+        let m0 = pair[0].params.f64("heterogeneity") == 0.0;
+        assert_eq!(pair[0].key == pair[1].key, m0, "{:?}", pair[0].grid_values);
+    }
     // The same file gives the same keys; a changed parameter gives new keys.
     let again = Plan::expand(&StudyFile::parse(GOOD, "good.toml").unwrap()).unwrap();
     assert_eq!(again.runs[3].key, p.runs[3].key);

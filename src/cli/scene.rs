@@ -71,7 +71,7 @@ pub fn run_scene(args: &SceneArgs) -> anyhow::Result<SceneResult> {
         RunMetrics::of(
             &outcome,
             observer.as_ref(),
-            params.f64("metrics.crack_threshold"),
+            crate::measure::crack_threshold(&params),
         )
     });
     Ok(SceneResult { outcome, metrics })

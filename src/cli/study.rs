@@ -3,6 +3,7 @@
 use crate::study::collect::{collect, kept_study};
 use crate::study::exec::{Shard, run_plan};
 use crate::study::store::Store;
+use crate::study::suite::Suite;
 use crate::study::{Plan, StudyFile};
 use std::path::{Path, PathBuf};
 
@@ -95,6 +96,9 @@ fn warn_plan(study: &StudyFile, plan: &Plan) {
 }
 
 pub fn run(args: &RunArgs) -> Result<(), CliError> {
+    if crate::study::suite::is_suite(&args.study) {
+        return run_suite(args);
+    }
     let study = StudyFile::load(&args.study)?;
     let plan = Plan::expand(&study)?;
     if !args.dry_run {
@@ -167,7 +171,107 @@ fn keep_study_file(src: &Path, output: &Path) -> Result<(), CliError> {
     Ok(())
 }
 
+/// The copy of a suite file kept beside its results.
+fn kept_suite(folder: &Path) -> PathBuf {
+    folder.join("suite.toml")
+}
+
+/// `pdstudy run` on a suite file (study::suite): every case, then its tables and report.
+fn run_suite(args: &RunArgs) -> Result<(), CliError> {
+    let suite = Suite::load(&args.study)?;
+    if args.shard.is_some() {
+        return Err(CliError::User(format!(
+            "{}: --shard: a suite runs on one machine; shard its cases as separate studies",
+            args.study.display()
+        )));
+    }
+    let mut seen = std::collections::HashSet::new();
+    for case in &suite.cases {
+        if let Ok((study, plan)) = &case.planned {
+            for r in plan.runs.iter().filter(|r| r.seed_index == 0) {
+                for w in crate::scene::warnings::warnings(study.scene, &r.params) {
+                    if seen.insert(w.clone()) {
+                        eprintln!("warning: {}: {w}", case.name);
+                    }
+                }
+            }
+        }
+    }
+    if args.dry_run {
+        println!(
+            "suite {} ({}): {} cases, output {}",
+            suite.name,
+            match suite.kind {
+                crate::study::suite::SuiteKind::Convergence => "convergence",
+                crate::study::suite::SuiteKind::Stability => "stability",
+            },
+            suite.cases.len(),
+            suite.output.display()
+        );
+        for case in &suite.cases {
+            match &case.planned {
+                Ok((study, plan)) => {
+                    let est = plan
+                        .runs
+                        .first()
+                        .and_then(|r| crate::scene::run::estimate(study.scene, &r.params).ok());
+                    let what = est.map_or(String::new(), |e| {
+                        if e.points > 0 {
+                            format!(", {} points, ≈ {} {}", e.points, e.steps, e.unit)
+                        } else {
+                            String::new()
+                        }
+                    });
+                    let level = case
+                        .level
+                        .as_ref()
+                        .map_or(String::new(), |(k, v)| format!(" {k} = {v}"));
+                    println!(
+                        "  {}: {}{level}, {} run(s){what}",
+                        case.name,
+                        case.scene,
+                        plan.runs.len()
+                    );
+                }
+                Err(e) => println!("  {}: refused before running: {e}", case.name),
+            }
+        }
+        return Ok(());
+    }
+    std::fs::create_dir_all(&suite.output)
+        .map_err(|e| format!("{}: cannot create the folder: {e}", suite.output.display()))?;
+    let bytes = std::fs::read(&args.study).map_err(|e| format!("{}: {e}", args.study.display()))?;
+    crate::cli::scene::write_atomic(&kept_suite(&suite.output), &bytes)
+        .map_err(|e| e.to_string())?;
+    let (ran, failed) = suite.execute().map_err(CliError::Failed)?;
+    eprintln!("{}: {ran} runs run now ({failed} not ok)", suite.name);
+    write_suite(&suite, &args.command_line)
+}
+
+fn write_suite(suite: &Suite, command_line: &str) -> Result<(), CliError> {
+    let results = suite.results().map_err(CliError::Failed)?;
+    let w = crate::report::suite::write(suite, &results, command_line).map_err(CliError::Failed)?;
+    for t in &w.tables {
+        println!("wrote {}", t.display());
+    }
+    println!("wrote {}", w.report.display());
+    if suite.kind == crate::study::suite::SuiteKind::Stability {
+        println!(
+            "{} of {} rows have the outcome their case requires",
+            w.rows - w.failed_checks,
+            w.rows
+        );
+    }
+    Ok(())
+}
+
 pub fn collect_cmd(folder: &Path, command_line: &str) -> Result<(), CliError> {
+    let kept = kept_suite(folder);
+    if kept.exists() {
+        // The folder is where the results are, wherever the suite file said.
+        let suite = Suite::load_at(&kept, Some(folder))?;
+        return write_suite(&suite, command_line);
+    }
     let (_, _, c) = collect(folder, command_line).map_err(CliError::User)?;
     println!(
         "wrote {}: {} of {} planned runs ({} missing, {} not ok, {} stale records of an older study left out)",

@@ -8,4 +8,5 @@ pub mod figures;
 pub mod groups;
 pub mod markdown;
 pub mod snapshots;
+pub mod suite;
 pub mod summary;

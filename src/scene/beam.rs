@@ -204,7 +204,12 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
         n += 1;
         let d = n as f64 * step;
         if extrapolate {
-            relax.predict(&mut sys);
+            // While the force rises (SPEC §1.7 path before the peak); never after it.
+            let rising = match curve.as_slice() {
+                [.., (_, a), (_, b)] => b > a && d_peak == curve[curve.len() - 1].0,
+                _ => true,
+            };
+            relax.predict(&mut sys, rising);
         }
         relax.prescribe(
             &mut sys,

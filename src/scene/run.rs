@@ -111,6 +111,10 @@ pub struct RunOutcome {
     pub peak_load: Option<f64>,
     pub displacement_at_peak: Option<f64>,
     pub validation: Option<Validation>,
+    /// Largest |u| over the points at the end, m (over the finite values).
+    pub max_displacement: f64,
+    /// Whether any displacement, velocity or energy was NaN or infinite at the end.
+    pub non_finite: bool,
     pub snapshots: Vec<Snapshot>,
     /// Damage-field evaluations the run made (snapshots and samples): 0 when none requested.
     pub damage_evaluations: u64,
@@ -376,6 +380,19 @@ pub(crate) fn outcome(
     let steps = sys.steps();
     let bonds = sys.directed_bonds();
     let finite = |x: f64| if x.is_finite() { x } else { f64::NAN };
+    let (mut max_displacement, mut non_finite) = (0.0f64, false);
+    for p in 0..sys.ux.len() {
+        let u = sys.ux[p].hypot(sys.uy[p]);
+        if u.is_finite() {
+            max_displacement = max_displacement.max(u);
+        } else {
+            non_finite = true;
+        }
+        non_finite |= !(sys.vx[p].is_finite() && sys.vy[p].is_finite());
+    }
+    non_finite |= ![e.kinetic, e.elastic, e.external_work, e.dissipated]
+        .iter()
+        .all(|v| v.is_finite());
     RunOutcome {
         status: Status::Ok,
         message: None,
@@ -404,6 +421,8 @@ pub(crate) fn outcome(
         peak_load: None,
         displacement_at_peak: None,
         validation: None,
+        max_displacement,
+        non_finite,
         snapshots: Vec::new(),
         damage_evaluations: 0,
         used_relaxation: false,

@@ -123,7 +123,7 @@ const COMMON: &[ParamSpec] = &[
 const CRACK: [ParamSpec; 1] = [spec(
     "metrics.crack_threshold",
     "",
-    "load damage from which a point is a crack point",
+    "load damage from which a point is a crack point, at m = 6 (scaled with m: see measure::crack_threshold)",
     FRACTION,
 )];
 
@@ -231,7 +231,7 @@ const BEAM: &[ParamSpec] = &[
     spec(
         "solver.adr_extrapolate",
         "",
-        "start an increment from the linear extrapolation of the last two equilibria while no bond breaks",
+        "start an increment from the linear extrapolation of the last two equilibria while the force rises (up to the peak)",
         Kind::Bool,
     ),
 ];

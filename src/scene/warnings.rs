@@ -34,7 +34,18 @@ pub fn warnings(kind: SceneKind, p: &Params) -> Vec<String> {
             ));
         }
     }
-    if let (SceneKind::NotchedPlate | SceneKind::Wave, Ok(mat)) = (kind, setup::material(p)) {
+    if kind == SceneKind::NotchedPlate && p.f64("scene.notch_length") > 0.0 {
+        let rows = (p.f64("scene.height") / dx).round();
+        if rows % 2.0 == 1.0 {
+            w.push(format!(
+                "scene.height / Δx gives {rows} rows, an odd number: the notch at mid-height runs \
+                 through the middle row of points, whose bonds to both sides are not cut (a bond \
+                 is cut only when it crosses the notch), so the notch is much weaker; choose Δx \
+                 so that the plate has an even number of rows"
+            ));
+        }
+    }
+    if let (SceneKind::NotchedPlate, Ok(mat)) = (kind, setup::material(p)) {
         let transit = p.f64("scene.length") / mat.longitudinal_wave_speed();
         let end = p.f64("loading.end_time");
         if end < transit {

@@ -40,9 +40,8 @@ pub struct Relaxation {
     /// (padded index, prescribed ux, prescribed uy).
     fixed: Vec<(usize, Option<f64>, Option<f64>)>,
     started: bool,
-    /// The displacements of the last equilibrium and the bonds broken by then, for
-    /// [`Relaxation::predict`].
-    last: Option<(Vec<f64>, Vec<f64>, u64)>,
+    /// The displacements of the last equilibrium, for [`Relaxation::predict`].
+    last: Option<(Vec<f64>, Vec<f64>)>,
     /// Iterations done so far, over all increments.
     pub iterations: u64,
 }
@@ -80,20 +79,18 @@ impl Relaxation {
     }
 
     /// Starts the next increment from a linear extrapolation of the last two equilibria,
-    /// u ← uⁿ + (uⁿ − uⁿ⁻¹), when no bond broke between them, and remembers uⁿ.
+    /// u ← uⁿ + (uⁿ − uⁿ⁻¹), when `extrapolate`, and remembers uⁿ either way.
     ///
-    /// Why: in the elastic part of a displacement-controlled loading, u is proportional to the
-    /// prescribed displacement, so the extrapolation is the next equilibrium up to the previous
-    /// increment's residual and ADR converges in a few iterations instead of the ~1000 a
-    /// disturbance of the load patch needs to diffuse across the body. Once bonds break the
-    /// response is no longer linear and an extrapolated field could over-stretch bonds that the
-    /// relaxed path never would, so from then on an increment starts from uⁿ as before.
-    /// Call it after an increment converged and before [`Relaxation::prescribe`] of the next.
-    pub fn predict(&mut self, sys: &mut PdSystem) {
-        let broken = sys.broken_by_load();
-        if let Some((px, py, b)) = &self.last
-            && *b == broken
-        {
+    /// Why: while the response of a displacement-controlled loading is close to linear, u is
+    /// nearly proportional to the prescribed displacement, so the extrapolation is the next
+    /// equilibrium up to second-order terms and ADR converges in tens of iterations instead of
+    /// the ~1000 a disturbance of the load patch needs to diffuse across the body. The caller
+    /// decides when that holds; the beam extrapolates while its force still rises (up to the
+    /// peak, scattered bond breaks of a heterogeneous beam included) and not after it, where the
+    /// crack grows and the path must be relaxed from the last equilibrium. Call it after an
+    /// increment converged and before [`Relaxation::prescribe`] of the next.
+    pub fn predict(&mut self, sys: &mut PdSystem, extrapolate: bool) {
+        if extrapolate && let Some((px, py)) = &self.last {
             let mut nx = sys.ux.clone();
             let mut ny = sys.uy.clone();
             for p in 0..nx.len() {
@@ -104,11 +101,17 @@ impl Relaxation {
                 std::mem::replace(&mut sys.ux, nx),
                 std::mem::replace(&mut sys.uy, ny),
             );
-            self.last = Some((current.0, current.1, broken));
+            self.last = Some(current);
             sys.forces_current = false;
             return;
         }
-        self.last = Some((sys.ux.clone(), sys.uy.clone(), broken));
+        match &mut self.last {
+            Some((px, py)) => {
+                px.copy_from_slice(&sys.ux);
+                py.copy_from_slice(&sys.uy);
+            }
+            None => self.last = Some((sys.ux.clone(), sys.uy.clone())),
+        }
     }
 
     /// Changes the prescribed values (same points, same components), e.g. the next increment.

@@ -36,9 +36,13 @@ pub struct Instability {
     pub reason: String,
 }
 
-/// Kinetic energy above this multiple of the energy put in can only come from a numerical
-/// instability: physically K ≤ K₀ + U₀ + W_ext (SPEC §1.8).
-const BLOW_UP: f64 = 10.0;
+/// Kinetic plus dissipated energy above this multiple of the energy put in can only come from
+/// a numerical instability: physically K + U + D = K₀ + U₀ + W_ext (SPEC §1.8) and U ≥ 0, so
+/// K + D ≤ K₀ + U₀ + W_ext up to the O(Δt²) integration error (below 1 % in every stable case
+/// of studies/stability.toml). D must be counted: with breakable bonds an unstable mode
+/// breaks the bonds it stretches, and its energy goes into D, not K (a plate at 2 Δt_c
+/// shatters with K below the energy put in). U is not needed, so the check costs nothing.
+const BLOW_UP: f64 = 1.5;
 
 /// Band heights tried by [`band_rows`]: from a few horizon radii up to what keeps a band's
 /// displacement and force rows in a 1 MB L2 cache on the plate lattice.
@@ -423,12 +427,14 @@ impl PdSystem {
     /// One velocity-Verlet step (eq 19). Stops with [`Instability`] when values are no longer
     /// finite or the kinetic energy exceeds what was put in (SPEC §1.7).
     pub fn step(&mut self) -> Result<(), Instability> {
-        if !self.forces_current {
-            self.compute_forces();
-        }
+        // E₀ = K₀ + U₀ before the first force pass, which may break over-stretched bonds of
+        // the initial state (their energy then goes to D, and E₀ must include it).
         if self.start_energy.is_none() {
             self.kinetic = self.kinetic_energy();
             self.start_energy = Some(self.kinetic + self.elastic_energy());
+        }
+        if !self.forces_current {
+            self.compute_forces();
         }
         let g = self.grid;
         let chunk = g.band_rows * g.width;
@@ -495,10 +501,11 @@ impl PdSystem {
         if !self.kinetic.is_finite() {
             return Err(self.instability("a displacement or velocity is no longer finite".into()));
         }
-        if self.kinetic > BLOW_UP * input {
+        if self.kinetic + self.dissipated > BLOW_UP * input {
             return Err(self.instability(format!(
-                "kinetic energy {:.3e} J/m exceeds {BLOW_UP} × the energy put in ({input:.3e} J/m)",
-                self.kinetic
+                "kinetic plus dissipated energy {:.3e} J/m exceeds {BLOW_UP} × the energy put in \
+                 ({input:.3e} J/m): the integration is unstable",
+                self.kinetic + self.dissipated
             )));
         }
         Ok(())

@@ -27,10 +27,21 @@ pub struct Collected {
 
 /// Records of the plan, in plan order (None where a run is missing).
 pub fn records(plan: &Plan, store: &Store) -> (Vec<Option<RunRecord>>, usize) {
-    let (mut all, _) = store.all();
+    let (all, _) = store.all();
     let keys: std::collections::HashSet<&str> = plan.runs.iter().map(|r| r.key.as_str()).collect();
     let stale = all.keys().filter(|k| !keys.contains(k.as_str())).count();
-    let recs = plan.runs.iter().map(|r| all.remove(&r.key)).collect();
+    // Runs that share a key (every seed of an M = 0 grid point, plan.rs) share its record.
+    let recs = plan
+        .runs
+        .iter()
+        .map(|r| {
+            all.get(&r.key).cloned().map(|mut rec| {
+                rec.index = r.index as u64;
+                rec.seed_index = r.seed_index;
+                rec
+            })
+        })
+        .collect();
     (recs, stale)
 }
 

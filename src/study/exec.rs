@@ -199,7 +199,7 @@ fn execute_inner(study: &StudyFile, run: &PlannedRun) -> RunRecord {
         }
     }
     let threshold = if has_crack {
-        p.f64("metrics.crack_threshold")
+        crate::measure::crack_threshold(p)
     } else {
         0.4
     };
@@ -256,10 +256,13 @@ pub fn run_plan(
         .iter()
         .filter(|r| shard.is_none_or(|s| r.shard(s.count) == s.index))
         .collect();
+    // One run per key: the seeds of an M = 0 grid point share theirs (plan.rs).
+    let mut keys = std::collections::HashSet::new();
     let todo: Vec<&PlannedRun> = mine
         .iter()
         .copied()
         .filter(|r| done.get(&r.key).is_none_or(|d| d.status == "timeout"))
+        .filter(|r| keys.insert(r.key.as_str()))
         .collect();
     let label = match shard {
         Some(s) => format!("{} shard {}", study.name, s.label()),
@@ -287,7 +290,10 @@ pub fn run_plan(
         .count();
     Ok(Executed {
         in_shard: mine.len(),
-        already_done: mine.len() - todo.len(),
+        already_done: mine
+            .iter()
+            .filter(|r| done.get(&r.key).is_some_and(|d| d.status != "timeout"))
+            .count(),
         ran: todo.len(),
         failed,
     })

@@ -73,13 +73,15 @@ const OUTPUT_KEYS: [&str; 5] = [
 
 struct Ctx<'a> {
     file: &'a str,
+    /// Put before every key path: `case.<name>.` for a case of a suite (study::suite).
+    prefix: &'a str,
 }
 
 impl Ctx<'_> {
     fn err(&self, key: &str, reason: impl Into<String>) -> StudyError {
         StudyError {
             file: self.file.to_string(),
-            key: key.to_string(),
+            key: format!("{}{key}", self.prefix),
             reason: reason.into(),
         }
     }
@@ -154,10 +156,31 @@ fn set_param(
     })
 }
 
+/// Parses TOML text; a syntax error names its line.
+pub fn parse_toml(text: &str, file: &str) -> Result<toml::Table, StudyError> {
+    text.parse().map_err(|e: toml::de::Error| {
+        let at = e
+            .span()
+            .map(|s| {
+                let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+                format!("line {line}")
+            })
+            .unwrap_or_else(|| "syntax".into());
+        StudyError {
+            file: file.to_string(),
+            key: at,
+            reason: format!("TOML syntax error: {}", e.message()),
+        }
+    })
+}
+
 impl StudyFile {
     pub fn load(path: &Path) -> Result<StudyFile, StudyError> {
         let file = path.display().to_string();
-        let ctx = Ctx { file: &file };
+        let ctx = Ctx {
+            file: &file,
+            prefix: "",
+        };
         let bytes =
             std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
         let text =
@@ -170,18 +193,20 @@ impl StudyFile {
 
     /// Parses a study from text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<StudyFile, StudyError> {
-        let ctx = Ctx { file };
-        let doc: toml::Table = text.parse().map_err(|e: toml::de::Error| {
-            let at = e
-                .span()
-                .map(|s| {
-                    let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-                    format!("line {line}")
-                })
-                .unwrap_or_else(|| "syntax".into());
-            ctx.err(&at, format!("TOML syntax error: {}", e.message()))
-        })?;
-        for (k, v) in &doc {
+        let doc = parse_toml(text, file)?;
+        StudyFile::from_doc(&doc, file, "", crate::study::plan::sha256_hex(text.as_bytes()))
+    }
+
+    /// A study from a parsed TOML document; `prefix` goes before every key path in errors
+    /// (a suite's case: `case.<name>.`), `file_hash` identifies the file it came from.
+    pub fn from_doc(
+        doc: &toml::Table,
+        file: &str,
+        prefix: &str,
+        file_hash: String,
+    ) -> Result<StudyFile, StudyError> {
+        let ctx = Ctx { file, prefix };
+        for (k, v) in doc {
             if !SECTIONS.contains(&k.as_str()) {
                 return Err(ctx.unknown(k, &SECTIONS));
             }
@@ -430,7 +455,7 @@ impl StudyFile {
         let description = get_str(study, "study", "description")?.unwrap_or_default();
         Ok(StudyFile {
             path: PathBuf::from(file),
-            file_hash: crate::study::plan::sha256_hex(text.as_bytes()),
+            file_hash,
             name,
             scene,
             description,

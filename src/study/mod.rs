@@ -11,6 +11,7 @@ pub mod file;
 pub mod plan;
 pub mod progress;
 pub mod store;
+pub mod suite;
 
 pub use file::{StudyError, StudyFile};
 pub use plan::{Plan, PlannedRun};

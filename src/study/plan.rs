@@ -76,12 +76,24 @@ impl Plan {
                     })?;
             }
             preflight(study, &params)?;
+            // With M = 0 nothing is drawn, so every seed gives the same run bit for bit: all
+            // seeds share the key of seed 0 and it runs once (the records of the other seeds
+            // are copies, see collect::records).
+            let random = params.f64("heterogeneity") > 0.0;
             for seed_index in 0..study.seeds {
                 let seed = HeterogeneitySeed {
                     base_seed: study.base_seed,
                     seed_index,
                 };
-                let key = run_key(study, &params, seed);
+                let key_seed = if random {
+                    seed
+                } else {
+                    HeterogeneitySeed {
+                        seed_index: 0,
+                        ..seed
+                    }
+                };
+                let key = run_key(study, &params, key_seed);
                 runs.push(PlannedRun {
                     index: runs.len(),
                     point,

@@ -108,6 +108,10 @@ pub fn metric_value(m: &RunMetrics, name: &str) -> Option<MetricValue> {
         "initial_damage" => f(Some(m.initial_damage)),
         "final_damage" => f(m.final_damage),
         "rayleigh_speed" => f(m.rayleigh_speed),
+        "max_displacement" => f(Some(m.max_displacement)),
+        "non_finite" => Some(MetricValue::Bool(m.non_finite)),
+        "validation_value" => f(m.validation_value),
+        "validation_error" => f(m.validation_error),
         _ => None,
     }
 }
@@ -116,7 +120,7 @@ pub fn metric_value(m: &RunMetrics, name: &str) -> Option<MetricValue> {
 pub fn metric_kind(name: &str) -> &'static str {
     match name {
         "branch_count" => "int",
-        "branched" => "bool",
+        "branched" | "non_finite" => "bool",
         _ => "float",
     }
 }
