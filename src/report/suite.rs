@@ -298,6 +298,8 @@ fn orders_table(rows: &[OrderRow]) -> Result<Table, String> {
     Ok(t)
 }
 
+/// Figures: for the validation series together and for each crack series alone, error against
+/// wall time and against the refined parameter (log–log, fitted slopes in the legend).
 fn convergence_figures(
     folder: &Path,
     suite: &Suite,
@@ -306,51 +308,97 @@ fn convergence_figures(
     let dir = folder.join("figures");
     std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     let mut written = Vec::new();
-    let series_of = |x: &dyn Fn(&ConvergenceRow) -> f64, filter: &dyn Fn(&str) -> bool| -> Vec<McSeries> {
-        let mut out = Vec::new();
-        for s in suite.series.iter().filter(|s| filter(&s.refine)) {
-            for q in &s.quantities {
-                let points: Vec<(f64, f64)> = rows
-                    .iter()
-                    .filter(|r| r.series == s.name && r.quantity == *q && !r.is_reference && r.status == "ok")
-                    .filter_map(|r| r.error.map(|e| (x(r), e)))
-                    .collect();
-                if !points.is_empty() {
-                    out.push(McSeries {
-                        label: format!("{}: {q}", s.name),
-                        points,
-                    });
-                }
-            }
-        }
-        out
+    let points = |s: &str, q: &str, x: &dyn Fn(&ConvergenceRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter(|r| r.series == s && r.quantity == q && !r.is_reference && r.status == "ok")
+            .filter_map(|r| r.error.map(|e| (x(r), e)))
+            .collect()
     };
-    let figs: [(&str, &str, &str, Vec<McSeries>); 3] = [
-        (
-            "error_vs_wall",
-            "Error against run time",
-            "wall time per run (s)",
-            series_of(&|r| r.wall_s, &|_| true),
-        ),
-        (
-            "error_vs_spacing",
-            "Error against Δx (m fixed)",
-            "Δx (m)",
-            series_of(&|r| r.spacing, &|k| k == "scene.spacing"),
-        ),
-        (
-            "error_vs_m",
-            "Error against m",
-            "m = δ/Δx",
-            series_of(&|r| r.horizon_factor, &|k| k == "scene.horizon_factor"),
-        ),
-    ];
+    let wall = |r: &ConvergenceRow| r.wall_s;
+    let refined = |r: &ConvergenceRow| {
+        if r.refine == "scene.spacing" {
+            r.spacing
+        } else {
+            r.horizon_factor
+        }
+    };
+    let x_name = |refine: &str| {
+        if refine == "scene.spacing" {
+            ("dx", "Δx (m), m fixed")
+        } else {
+            ("m", "m = δ/Δx, δ fixed")
+        }
+    };
+    // (file stem, title, x label, series)
+    let mut figs: Vec<(String, String, String, Vec<McSeries>)> = Vec::new();
+    let validation: Vec<_> = suite
+        .series
+        .iter()
+        .filter(|s| s.quantities.iter().any(|q| q == "validation"))
+        .collect();
+    if !validation.is_empty() {
+        let mk = |x: &dyn Fn(&ConvergenceRow) -> f64, only: Option<&str>| -> Vec<McSeries> {
+            validation
+                .iter()
+                .filter(|s| only.is_none_or(|o| s.refine == o))
+                .map(|s| McSeries {
+                    label: s.name.clone(),
+                    points: points(&s.name, "validation", x),
+                })
+                .filter(|m| !m.points.is_empty())
+                .collect()
+        };
+        figs.push((
+            "error_vs_wall_validation".into(),
+            "Validation error against run time".into(),
+            "wall time per run (s)".into(),
+            mk(&wall, None),
+        ));
+        for refine in ["scene.spacing", "scene.horizon_factor"] {
+            let (stem, xl) = x_name(refine);
+            figs.push((
+                format!("error_vs_{stem}_validation"),
+                "Validation error against the refined parameter".into(),
+                xl.into(),
+                mk(&refined, Some(refine)),
+            ));
+        }
+    }
+    for s in &suite.series {
+        let metrics: Vec<&String> = s.quantities.iter().filter(|q| *q != "validation").collect();
+        if metrics.is_empty() {
+            continue;
+        }
+        let mk = |x: &dyn Fn(&ConvergenceRow) -> f64| -> Vec<McSeries> {
+            metrics
+                .iter()
+                .map(|q| McSeries {
+                    label: q.to_string(),
+                    points: points(&s.name, q, x),
+                })
+                .filter(|m| !m.points.is_empty())
+                .collect()
+        };
+        figs.push((
+            format!("error_vs_wall_{}", s.name),
+            format!("{}: error against the finest level, vs run time", s.name),
+            "wall time per run (s)".into(),
+            mk(&wall),
+        ));
+        let (stem, xl) = x_name(&s.refine);
+        figs.push((
+            format!("error_vs_{stem}_{}", s.name),
+            format!("{}: error against the finest level", s.name),
+            xl.into(),
+            mk(&refined),
+        ));
+    }
     for (name, title, xl, series) in figs {
         if series.is_empty() {
             continue;
         }
         let path = dir.join(format!("{name}.png"));
-        loglog_error(&series, title, xl, "error", &path).map_err(|e| e.to_string())?;
+        loglog_error(&series, &title, &xl, "error", &path).map_err(|e| e.to_string())?;
         written.push(path);
     }
     Ok(written)
