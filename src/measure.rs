@@ -87,10 +87,7 @@ impl CrackObserver {
                 crack_threshold(params),
                 params.f64("metrics.sample_interval"),
             )),
-            SceneKind::ThreePointBending => Some(CrackObserver::new(
-                crack_threshold(params),
-                0.0,
-            )),
+            SceneKind::ThreePointBending => Some(CrackObserver::new(crack_threshold(params), 0.0)),
             SceneKind::TensionPlate | SceneKind::Wave => None,
         }
     }

@@ -59,7 +59,10 @@ fn ints(t: &Table, name: &str) -> Vec<Option<i64>> {
 fn no_nan(t: &Table) {
     for (name, c) in &t.columns {
         if let Column::F64(v) = c {
-            assert!(v.iter().flatten().all(|x| x.is_finite()), "{name} has a non-finite value");
+            assert!(
+                v.iter().flatten().all(|x| x.is_finite()),
+                "{name} has a non-finite value"
+            );
         }
     }
 }
@@ -98,7 +101,9 @@ fn bad_suite_files_name_the_key_and_the_reason() {
         "not one of stable, refused, unstable, conserves",
     );
     refused(
-        &format!("{HEAD}[[case]]\nname = \"a\"\nscene = \"wave\"\n[[case]]\nname = \"a\"\nscene = \"wave\"\n"),
+        &format!(
+            "{HEAD}[[case]]\nname = \"a\"\nscene = \"wave\"\n[[case]]\nname = \"a\"\nscene = \"wave\"\n"
+        ),
         "case.a",
         "used twice",
     );
@@ -139,12 +144,16 @@ fn bad_suite_files_name_the_key_and_the_reason() {
         "not [[case]]",
     );
     refused(
-        &format!("{conv}[[series]]\nname = \"a\"\nscene = \"wave\"\nrefine = \"loading.load\"\nvalues = [1, 2]\n"),
+        &format!(
+            "{conv}[[series]]\nname = \"a\"\nscene = \"wave\"\nrefine = \"loading.load\"\nvalues = [1, 2]\n"
+        ),
         "series.a.refine",
         "not scene.spacing or scene.horizon_factor",
     );
     refused(
-        &format!("{conv}[[series]]\nname = \"a\"\nscene = \"wave\"\nrefine = \"scene.spacing\"\nvalues = [1e-3]\n"),
+        &format!(
+            "{conv}[[series]]\nname = \"a\"\nscene = \"wave\"\nrefine = \"scene.spacing\"\nvalues = [1e-3]\n"
+        ),
         "series.a.values",
         "at least two levels",
     );
@@ -175,12 +184,22 @@ fn bad_suite_files_name_the_key_and_the_reason() {
 fn bad_suite_file_exits_2_with_a_plain_message() {
     let d = tmp("bad");
     let p = d.join("s.toml");
-    std::fs::write(&p, format!("{HEAD}[[case]]\nname = \"a\"\nscene = \"wave\"\nexpext = 1\n")).unwrap();
+    std::fs::write(
+        &p,
+        format!("{HEAD}[[case]]\nname = \"a\"\nscene = \"wave\"\nexpext = 1\n"),
+    )
+    .unwrap();
     let o = run(&["run", p.to_str().unwrap()]);
     assert_eq!(o.status.code(), Some(2));
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("case.a.expext") && err.contains("s.toml"), "{err}");
-    assert!(!err.contains("panicked") && !err.contains("stack backtrace"), "{err}");
+    assert!(
+        err.contains("case.a.expext") && err.contains("s.toml"),
+        "{err}"
+    );
+    assert!(
+        !err.contains("panicked") && !err.contains("stack backtrace"),
+        "{err}"
+    );
 }
 
 /// A stability suite on small lattices: one case of each required outcome.
@@ -203,7 +222,10 @@ fn a_stability_suite_gives_every_case_its_required_outcome() {
     let stdout = run_ok(&["run", p.to_str().unwrap()]);
     assert!(stdout.contains("5 of 5 rows have the outcome"), "{stdout}");
     let (t, meta) = read_parquet(&out.join("stability.parquet")).unwrap();
-    assert!(meta.iter().any(|(k, v)| k == "pdstudy" && v.contains("suite_file_sha256")));
+    assert!(
+        meta.iter()
+            .any(|(k, v)| k == "pdstudy" && v.contains("suite_file_sha256"))
+    );
     no_nan(&t);
     let case = strs(&t, "case");
     let row = |name: &str| case.iter().position(|c| c == name).unwrap();
@@ -221,7 +243,11 @@ fn a_stability_suite_gives_every_case_its_required_outcome() {
     assert!((ratio[row("stiff")].unwrap() - 0.7).abs() < 1e-12);
     // The undamaged, undamped wave holds K + U to 1e-3 (the solver tests' bound).
     let energy = floats(&t, "energy_error");
-    assert!(energy[row("energy")].unwrap() <= 1e-3, "{:?}", energy[row("energy")]);
+    assert!(
+        energy[row("energy")].unwrap() <= 1e-3,
+        "{:?}",
+        energy[row("energy")]
+    );
     match t.column("non_finite") {
         Some(Column::Bool(v)) => {
             assert_eq!(v[row("stiff")], Some(false));
@@ -255,7 +281,10 @@ fn a_convergence_suite_fits_the_order_and_recommends_the_cheapest_level() {
     run_ok(&["run", p.to_str().unwrap()]);
     let (t, _) = read_parquet(&out.join("convergence.parquet")).unwrap();
     no_nan(&t);
-    let err: Vec<f64> = floats(&t, "error").into_iter().map(|e| e.unwrap()).collect();
+    let err: Vec<f64> = floats(&t, "error")
+        .into_iter()
+        .map(|e| e.unwrap())
+        .collect();
     assert_eq!(err.len(), 3);
     assert!(err[0] > err[1] && err[1] > err[2], "{err:?}");
     let (o, _) = read_parquet(&out.join("orders.parquet")).unwrap();
@@ -265,15 +294,20 @@ fn a_convergence_suite_fits_the_order_and_recommends_the_cheapest_level() {
     let dx = [4e-3f64, 2e-3, 1e-3];
     let (lx, ly): (Vec<f64>, Vec<f64>) = dx.iter().zip(&err).map(|(x, e)| (x.ln(), e.ln())).unzip();
     let (mx, my) = (lx.iter().sum::<f64>() / 3.0, ly.iter().sum::<f64>() / 3.0);
-    let slope = lx.iter().zip(&ly).map(|(x, y)| (x - mx) * (y - my)).sum::<f64>()
+    let slope = lx
+        .iter()
+        .zip(&ly)
+        .map(|(x, y)| (x - mx) * (y - my))
+        .sum::<f64>()
         / lx.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
     assert!((order - slope).abs() < 1e-9, "{order} vs {slope}");
     let cheapest = (0..3).filter(|&k| err[k] <= 0.04).min_by(|&a, &b| {
-        floats(&t, "wall_s")[a].unwrap().total_cmp(&floats(&t, "wall_s")[b].unwrap())
+        floats(&t, "wall_s")[a]
+            .unwrap()
+            .total_cmp(&floats(&t, "wall_s")[b].unwrap())
     });
     assert_eq!(ints(&o, "recommended_level")[0], cheapest.map(|k| k as i64));
     assert!(out.join("figures/error_vs_wall.png").exists());
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("wave-dx") && report.contains("order"));
 }
-

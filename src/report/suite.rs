@@ -157,7 +157,9 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                     let reference = finest.and_then(|(_, fr)| float(fr, q));
                     let is_ref = finest.is_some_and(|(fk, _)| fk == *k);
                     let (error, kind) = match (v, reference) {
-                        (Some(v), Some(rf)) if rf != 0.0 => (Some((v - rf).abs() / rf.abs()), "relative"),
+                        (Some(v), Some(rf)) if rf != 0.0 => {
+                            (Some((v - rf).abs() / rf.abs()), "relative")
+                        }
                         (Some(v), Some(rf)) => (Some((v - rf).abs()), "absolute"),
                         _ => (None, "relative"),
                     };
@@ -223,7 +225,15 @@ pub fn order_rows(suite: &Suite, rows: &[ConvergenceRow]) -> Vec<OrderRow> {
                 .iter()
                 .filter(|r| !r.is_reference && r.error.is_some_and(|e| e <= series.target_error))
                 .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
-                .map(|r| (r.level, r.spacing, r.horizon_factor, r.wall_s, r.error.unwrap_or(0.0)));
+                .map(|r| {
+                    (
+                        r.level,
+                        r.spacing,
+                        r.horizon_factor,
+                        r.wall_s,
+                        r.error.unwrap_or(0.0),
+                    )
+                });
             out.push(OrderRow {
                 series: series.name.clone(),
                 quantity: q.clone(),
@@ -242,17 +252,23 @@ pub fn order_rows(suite: &Suite, rows: &[ConvergenceRow]) -> Vec<OrderRow> {
 fn convergence_table(rows: &[ConvergenceRow]) -> Result<Table, String> {
     let mut t = Table::new();
     let e = |e: crate::table::TableError| e.to_string();
-    let s = |f: &dyn Fn(&ConvergenceRow) -> String| Column::Str(rows.iter().map(|r| Some(f(r))).collect());
+    let s = |f: &dyn Fn(&ConvergenceRow) -> String| {
+        Column::Str(rows.iter().map(|r| Some(f(r))).collect())
+    };
     let fl = |f: &dyn Fn(&ConvergenceRow) -> Option<f64>| Column::F64(rows.iter().map(f).collect());
-    let int = |f: &dyn Fn(&ConvergenceRow) -> u64| Column::I64(rows.iter().map(|r| Some(f(r) as i64)).collect());
+    let int = |f: &dyn Fn(&ConvergenceRow) -> u64| {
+        Column::I64(rows.iter().map(|r| Some(f(r) as i64)).collect())
+    };
     t.push("series", s(&|r| r.series.clone())).map_err(e)?;
     t.push("scene", s(&|r| r.scene.clone())).map_err(e)?;
     t.push("quantity", s(&|r| r.quantity.clone())).map_err(e)?;
     t.push("refine", s(&|r| r.refine.clone())).map_err(e)?;
     t.push("level", int(&|r| r.level as u64)).map_err(e)?;
     t.push("spacing", fl(&|r| Some(r.spacing))).map_err(e)?;
-    t.push("horizon_factor", fl(&|r| Some(r.horizon_factor))).map_err(e)?;
-    t.push("horizon", fl(&|r| Some(r.spacing * r.horizon_factor))).map_err(e)?;
+    t.push("horizon_factor", fl(&|r| Some(r.horizon_factor)))
+        .map_err(e)?;
+    t.push("horizon", fl(&|r| Some(r.spacing * r.horizon_factor)))
+        .map_err(e)?;
     t.push("points", int(&|r| r.points)).map_err(e)?;
     t.push("bonds", int(&|r| r.bonds)).map_err(e)?;
     t.push("steps", int(&|r| r.steps)).map_err(e)?;
@@ -261,7 +277,8 @@ fn convergence_table(rows: &[ConvergenceRow]) -> Result<Table, String> {
     t.push("value", fl(&|r| r.value)).map_err(e)?;
     t.push("reference", fl(&|r| r.reference)).map_err(e)?;
     t.push("error", fl(&|r| r.error)).map_err(e)?;
-    t.push("error_kind", s(&|r| r.error_kind.to_string())).map_err(e)?;
+    t.push("error_kind", s(&|r| r.error_kind.to_string()))
+        .map_err(e)?;
     t.push(
         "is_reference",
         Column::Bool(rows.iter().map(|r| Some(r.is_reference)).collect()),
@@ -273,7 +290,8 @@ fn convergence_table(rows: &[ConvergenceRow]) -> Result<Table, String> {
 fn orders_table(rows: &[OrderRow]) -> Result<Table, String> {
     let mut t = Table::new();
     let e = |e: crate::table::TableError| e.to_string();
-    let s = |f: &dyn Fn(&OrderRow) -> String| Column::Str(rows.iter().map(|r| Some(f(r))).collect());
+    let s =
+        |f: &dyn Fn(&OrderRow) -> String| Column::Str(rows.iter().map(|r| Some(f(r))).collect());
     let fl = |f: &dyn Fn(&OrderRow) -> Option<f64>| Column::F64(rows.iter().map(f).collect());
     t.push("series", s(&|r| r.series.clone())).map_err(e)?;
     t.push("quantity", s(&|r| r.quantity.clone())).map_err(e)?;
@@ -285,16 +303,28 @@ fn orders_table(rows: &[OrderRow]) -> Result<Table, String> {
         Column::I64(rows.iter().map(|r| Some(r.fitted_levels as i64)).collect()),
     )
     .map_err(e)?;
-    t.push("target_error", fl(&|r| Some(r.target_error))).map_err(e)?;
+    t.push("target_error", fl(&|r| Some(r.target_error)))
+        .map_err(e)?;
     t.push(
         "recommended_level",
-        Column::I64(rows.iter().map(|r| r.recommended.map(|x| x.0 as i64)).collect()),
+        Column::I64(
+            rows.iter()
+                .map(|r| r.recommended.map(|x| x.0 as i64))
+                .collect(),
+        ),
     )
     .map_err(e)?;
-    t.push("recommended_spacing", fl(&|r| r.recommended.map(|x| x.1))).map_err(e)?;
-    t.push("recommended_horizon_factor", fl(&|r| r.recommended.map(|x| x.2))).map_err(e)?;
-    t.push("recommended_wall_s", fl(&|r| r.recommended.map(|x| x.3))).map_err(e)?;
-    t.push("recommended_error", fl(&|r| r.recommended.map(|x| x.4))).map_err(e)?;
+    t.push("recommended_spacing", fl(&|r| r.recommended.map(|x| x.1)))
+        .map_err(e)?;
+    t.push(
+        "recommended_horizon_factor",
+        fl(&|r| r.recommended.map(|x| x.2)),
+    )
+    .map_err(e)?;
+    t.push("recommended_wall_s", fl(&|r| r.recommended.map(|x| x.3)))
+        .map_err(e)?;
+    t.push("recommended_error", fl(&|r| r.recommended.map(|x| x.4)))
+        .map_err(e)?;
     Ok(t)
 }
 
@@ -450,7 +480,9 @@ fn convergence_report(
     let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- |");
     for o in orders {
         let rec = match o.recommended {
-            Some((k, dx, m, w, e)) => format!("level {k}: Δx = {dx:.3e} m, m = {m}, {w:.2} s, error {e:.2e}"),
+            Some((k, dx, m, w, e)) => {
+                format!("level {k}: Δx = {dx:.3e} m, m = {m}, {w:.2} s, error {e:.2e}")
+            }
             None => "none of the levels (refine further)".into(),
         };
         let _ = writeln!(
@@ -471,7 +503,10 @@ fn convergence_report(
         s,
         "| series | quantity | level | Δx m | m | points | bonds | steps | wall s | status | value | reference | error |"
     );
-    let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(
+        s,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
     for r in rows {
         let _ = writeln!(
             s,
@@ -489,7 +524,11 @@ fn convergence_report(
             r.status,
             fmt(r.value),
             fmt(r.reference),
-            if r.is_reference { "–".into() } else { fmt(r.error) },
+            if r.is_reference {
+                "–".into()
+            } else {
+                fmt(r.error)
+            },
         );
     }
     for sr in &suite.series {
@@ -578,7 +617,11 @@ pub fn stability_rows(suite: &Suite, results: &[CaseResult]) -> Vec<StabilityRow
                     if ok {
                         format!("ok, ended by: {}", r.stop_reason)
                     } else {
-                        format!("status {} ({})", r.status, r.message.clone().unwrap_or_default())
+                        format!(
+                            "status {} ({})",
+                            r.status,
+                            r.message.clone().unwrap_or_default()
+                        )
                     },
                 ),
                 Expect::Conserves => {
@@ -606,7 +649,10 @@ pub fn stability_rows(suite: &Suite, results: &[CaseResult]) -> Vec<StabilityRow
                         },
                     )
                 }
-                Expect::Refused => (false, format!("ran (status {}) although it should be refused", r.status)),
+                Expect::Refused => (
+                    false,
+                    format!("ran (status {}) although it should be refused", r.status),
+                ),
             };
             rows.push(StabilityRow {
                 case: c.name.clone(),
@@ -645,10 +691,13 @@ fn stability_table(rows: &[StabilityRow]) -> Result<Table, String> {
     t.push("case", s(&|r| Some(r.case.clone()))).map_err(e)?;
     t.push("scene", s(&|r| Some(r.scene.clone()))).map_err(e)?;
     t.push("about", s(&|r| Some(r.about.clone()))).map_err(e)?;
-    t.push("expect", s(&|r| Some(r.expect.to_string()))).map_err(e)?;
+    t.push("expect", s(&|r| Some(r.expect.to_string())))
+        .map_err(e)?;
     t.push("seed_index", int(&|r| r.seed_index)).map_err(e)?;
-    t.push("status", s(&|r| Some(r.status.clone()))).map_err(e)?;
-    t.push("stop_reason", s(&|r| Some(r.stop_reason.clone()))).map_err(e)?;
+    t.push("status", s(&|r| Some(r.status.clone())))
+        .map_err(e)?;
+    t.push("stop_reason", s(&|r| Some(r.stop_reason.clone())))
+        .map_err(e)?;
     t.push("message", s(&|r| r.message.clone())).map_err(e)?;
     t.push("steps", int(&|r| r.steps)).map_err(e)?;
     t.push("increments", int(&|r| r.increments)).map_err(e)?;
@@ -664,7 +713,8 @@ fn stability_table(rows: &[StabilityRow]) -> Result<Table, String> {
     .map_err(e)?;
     t.push("wall_s", fl(&|r| r.wall_s)).map_err(e)?;
     t.push("energy_error", fl(&|r| r.energy_error)).map_err(e)?;
-    t.push("max_displacement", fl(&|r| r.max_displacement)).map_err(e)?;
+    t.push("max_displacement", fl(&|r| r.max_displacement))
+        .map_err(e)?;
     t.push(
         "non_finite",
         Column::Bool(rows.iter().map(|r| r.non_finite).collect()),
@@ -712,7 +762,10 @@ fn stability_report(suite: &Suite, rows: &[StabilityRow], command: &str) -> Stri
         s,
         "| case | scene | expect | status | stop | steps | Δt/Δt_c | energy error | max \\|u\\| m | non-finite | verdict | why |"
     );
-    let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |");
+    let _ = writeln!(
+        s,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
     for r in rows {
         let ratio = match (r.dt, r.dt_critical) {
             (Some(a), Some(b)) if b > 0.0 => Some(a / b),
@@ -784,7 +837,12 @@ pub fn write(suite: &Suite, results: &[CaseResult], command: &str) -> Result<Wri
             let rows = stability_rows(suite, results);
             let a = put(&stability_table(&rows)?, "stability.parquet")?;
             let failed = rows.iter().filter(|r| !r.pass).count();
-            (vec![a], stability_report(suite, &rows, command), failed, rows.len())
+            (
+                vec![a],
+                stability_report(suite, &rows, command),
+                failed,
+                rows.len(),
+            )
         }
     };
     let report = folder.join("report.md");

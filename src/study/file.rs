@@ -194,7 +194,12 @@ impl StudyFile {
     /// Parses a study from text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<StudyFile, StudyError> {
         let doc = parse_toml(text, file)?;
-        StudyFile::from_doc(&doc, file, "", crate::study::plan::sha256_hex(text.as_bytes()))
+        StudyFile::from_doc(
+            &doc,
+            file,
+            "",
+            crate::study::plan::sha256_hex(text.as_bytes()),
+        )
     }
 
     /// A study from a parsed TOML document; `prefix` goes before every key path in errors

@@ -168,8 +168,7 @@ pub fn is_suite(path: &Path) -> bool {
 
 fn valid_name(s: &str) -> bool {
     !s.is_empty()
-        && s
-            .chars()
+        && s.chars()
             .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
 }
 
@@ -214,7 +213,13 @@ impl Ctx<'_> {
         }
     }
 
-    fn positive(&self, t: &toml::Table, at: &str, k: &str, default: f64) -> Result<f64, StudyError> {
+    fn positive(
+        &self,
+        t: &toml::Table,
+        at: &str,
+        k: &str,
+        default: f64,
+    ) -> Result<f64, StudyError> {
         match t.get(k) {
             None => Ok(default),
             Some(v) => number(v)
@@ -223,7 +228,12 @@ impl Ctx<'_> {
         }
     }
 
-    fn strings(&self, t: &toml::Table, at: &str, k: &str) -> Result<Option<Vec<String>>, StudyError> {
+    fn strings(
+        &self,
+        t: &toml::Table,
+        at: &str,
+        k: &str,
+    ) -> Result<Option<Vec<String>>, StudyError> {
         let Some(v) = t.get(k) else { return Ok(None) };
         let path = format!("{at}.{k}");
         let arr = v
@@ -296,16 +306,27 @@ fn case_doc(spec: &CaseSpec, output: &Path) -> toml::Table {
 
 /// The `set` table of a case: full parameter keys, one value each (a quoted dotted key or a
 /// nested table, as in a study's `[grid]`).
-fn set_table(ctx: &Ctx, t: &toml::Table, at: &str) -> Result<Vec<(String, toml::Value)>, StudyError> {
+fn set_table(
+    ctx: &Ctx,
+    t: &toml::Table,
+    at: &str,
+) -> Result<Vec<(String, toml::Value)>, StudyError> {
     let Some(v) = t.get("set") else {
         return Ok(Vec::new());
     };
-    let tab = v
-        .as_table()
-        .ok_or_else(|| ctx.err(&format!("{at}.set"), "expected a table of parameter = value"))?;
+    let tab = v.as_table().ok_or_else(|| {
+        ctx.err(
+            &format!("{at}.set"),
+            "expected a table of parameter = value",
+        )
+    })?;
     fn flatten(prefix: &str, t: &toml::Table, out: &mut Vec<(String, toml::Value)>) {
         for (k, v) in t {
-            let key = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+            let key = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
             match v {
                 toml::Value::Table(inner) => flatten(&key, inner, out),
                 _ => out.push((key, v.clone())),
@@ -316,7 +337,8 @@ fn set_table(ctx: &Ctx, t: &toml::Table, at: &str) -> Result<Vec<(String, toml::
     flatten("", tab, &mut out);
     for (k, _) in &out {
         let sec = k.split('.').next().unwrap_or("");
-        if k.contains('.') && !["scene", "material", "loading", "solver", "metrics"].contains(&sec) {
+        if k.contains('.') && !["scene", "material", "loading", "solver", "metrics"].contains(&sec)
+        {
             return Err(ctx.err(
                 &format!("{at}.set.{k}"),
                 "not a parameter key: they start with scene., material., loading., solver. or metrics.",
@@ -392,7 +414,9 @@ impl Suite {
         };
         let target_error = ctx.positive(suite, "suite", "target_error", 0.01)?;
         let energy_tolerance = ctx.positive(suite, "suite", "energy_tolerance", 1e-3)?;
-        let unstable_within = ctx.positive(suite, "suite", "unstable_within", 50.0)?.round() as u64;
+        let unstable_within = ctx
+            .positive(suite, "suite", "unstable_within", 50.0)?
+            .round() as u64;
         let base_seed = match suite.get("base_seed") {
             None => 1,
             Some(toml::Value::Integer(i)) if *i >= 0 => *i,
@@ -474,7 +498,9 @@ impl Suite {
         let scene = ctx
             .text(t, at, "scene")?
             .ok_or_else(|| ctx.err(&format!("{at}.scene"), "is required"))?;
-        let expect_text = ctx.text(t, at, "expect")?.unwrap_or_else(|| "stable".into());
+        let expect_text = ctx
+            .text(t, at, "expect")?
+            .unwrap_or_else(|| "stable".into());
         let expect = Expect::parse(&expect_text).ok_or_else(|| {
             ctx.err(
                 &format!("{at}.expect"),
@@ -535,9 +561,12 @@ impl Suite {
         let scene = ctx
             .text(t, at, "scene")?
             .ok_or_else(|| ctx.err(&format!("{at}.scene"), "is required"))?;
-        let refine = ctx
-            .text(t, at, "refine")?
-            .ok_or_else(|| ctx.err(&format!("{at}.refine"), "is required: scene.spacing or scene.horizon_factor"))?;
+        let refine = ctx.text(t, at, "refine")?.ok_or_else(|| {
+            ctx.err(
+                &format!("{at}.refine"),
+                "is required: scene.spacing or scene.horizon_factor",
+            )
+        })?;
         if !REFINABLE.contains(&refine.as_str()) {
             return Err(ctx.err(
                 &format!("{at}.refine"),
@@ -557,20 +586,19 @@ impl Suite {
                     .ok_or_else(|| ctx.err(&vpath, "expected positive numbers"))
             })
             .collect::<Result<_, _>>()?;
-        let horizon = match t.get("horizon") {
-            None => None,
-            Some(_) if refine != "scene.horizon_factor" => {
-                return Err(ctx.err(
+        let horizon =
+            match t.get("horizon") {
+                None => None,
+                Some(_) if refine != "scene.horizon_factor" => {
+                    return Err(ctx.err(
                     &format!("{at}.horizon"),
                     "holds δ fixed while m is refined: only with refine = \"scene.horizon_factor\"",
                 ));
-            }
-            Some(v) => Some(
-                number(v)
-                    .filter(|x| x.is_finite() && *x > 0.0)
-                    .ok_or_else(|| ctx.err(&format!("{at}.horizon"), "expected a positive length in m"))?,
-            ),
-        };
+                }
+                Some(v) => Some(number(v).filter(|x| x.is_finite() && *x > 0.0).ok_or_else(
+                    || ctx.err(&format!("{at}.horizon"), "expected a positive length in m"),
+                )?),
+            };
         let quantities = ctx
             .strings(t, at, "quantities")?
             .unwrap_or_else(|| vec!["validation".into()]);
@@ -579,7 +607,8 @@ impl Suite {
             if q == "validation" {
                 metrics.extend(["validation_value".into(), "validation_error".into()]);
             } else {
-                MetricSet::parse([q.as_str()]).map_err(|e| ctx.err(&format!("{at}.quantities"), e))?;
+                MetricSet::parse([q.as_str()])
+                    .map_err(|e| ctx.err(&format!("{at}.quantities"), e))?;
                 metrics.push(q.clone());
             }
         }
@@ -589,7 +618,10 @@ impl Suite {
             }
         }
         let set = set_table(ctx, t, at)?;
-        if set.iter().any(|(k, _)| *k == refine || (horizon.is_some() && k == "scene.spacing")) {
+        if set
+            .iter()
+            .any(|(k, _)| *k == refine || (horizon.is_some() && k == "scene.spacing"))
+        {
             return Err(ctx.err(
                 &format!("{at}.set"),
                 format!("sets `{refine}`, which the series refines"),
