@@ -134,7 +134,7 @@ def run_lammps(m):
 
 def run_pdstudy(m):
     cmd = [PDSTUDY, "bench", "--nx", str(NX), "--ny", str(NY), "--m", str(m),
-           "--steps", str(STEPS), "--json", "--kernel", "constant"]
+           "--steps", str(STEPS), "--json", "--kernel", "constant", "--rounds", "1"]  # one timing, like LAMMPS
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"pdstudy failed: {' '.join(cmd)}\n{p.stdout}{p.stderr}")

@@ -16,8 +16,14 @@ pub struct BenchReport {
     pub steps: u64,
     pub threads: usize,
     pub isa: String,
+    /// Rounds of alternating 1-thread and all-thread timings.
+    pub rounds: u64,
+    /// Best round (least disturbed by other load on a shared machine), and the median.
     pub bups_single: f64,
     pub bups_all: f64,
+    pub bups_single_median: f64,
+    pub bups_all_median: f64,
+    /// Best all-thread round over best 1-thread round, divided by the threads.
     pub parallel_efficiency: f64,
     /// Bond state bytes per directed bond.
     pub bytes_per_bond: f64,
@@ -32,6 +38,7 @@ pub struct BenchConfig {
     pub horizon_factor: f64,
     pub steps: u64,
     pub kernel: Kernel,
+    pub rounds: u64,
 }
 
 impl Default for BenchConfig {
@@ -42,6 +49,7 @@ impl Default for BenchConfig {
             horizon_factor: 6.0,
             steps: 100,
             kernel: Kernel::Quadratic,
+            rounds: 5,
         }
     }
 }
@@ -100,6 +108,9 @@ fn time_steps(sys: &mut PdSystem, steps: u64) -> f64 {
     t.elapsed().as_secs_f64()
 }
 
+/// Times `rounds` pairs of measurements, alternating one thread and all threads so that both
+/// see the same machine load; reports the best round of each (the least disturbed on a shared
+/// machine, the usual estimator of a loop's speed) and the median.
 pub fn run(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
     let threads = rayon::current_num_threads();
     let single = rayon::ThreadPoolBuilder::new()
@@ -108,21 +119,76 @@ pub fn run(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         .expect("a one-thread pool");
     let mut sys = plate_system(cfg)?;
     sys.run(3).ok(); // warm up caches and page in the arrays
-    let t1 = single.install(|| time_steps(&mut sys, cfg.steps));
-    let tn = time_steps(&mut sys, cfg.steps);
+    let rounds = cfg.rounds.max(1);
+    let (mut t1, mut tn) = (Vec::new(), Vec::new());
+    for _ in 0..rounds {
+        t1.push(single.install(|| time_steps(&mut sys, cfg.steps)));
+        tn.push(time_steps(&mut sys, cfg.steps));
+    }
+    let best = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
+    let median = |v: &mut Vec<f64>| {
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            0.5 * (v[n / 2 - 1] + v[n / 2])
+        }
+    };
     let bonds = sys.directed_bonds();
     let work = bonds as f64 * cfg.steps as f64;
     let (state, total) = sys.memory_bytes();
+    let (b1, bn) = (best(&t1), best(&tn));
     Ok(BenchReport {
         points: sys.point_count(),
         bonds,
         steps: cfg.steps,
         threads,
         isa: sys.isa().name().to_string(),
-        bups_single: work / t1,
-        bups_all: work / tn,
-        parallel_efficiency: t1 / tn / threads as f64,
+        rounds,
+        bups_single: work / b1,
+        bups_all: work / bn,
+        bups_single_median: work / median(&mut t1),
+        bups_all_median: work / median(&mut tn),
+        parallel_efficiency: b1 / bn / threads as f64,
         bytes_per_bond: state as f64 / bonds as f64,
         total_bytes_per_bond: total as f64 / bonds as f64,
     })
+}
+
+/// Builds and runs the C half-stencil reference of `dir` (`shared/bench/halfstencil.c`) on the
+/// same lattice, right after pdstudy's own rounds: its bond updates per second on one thread.
+pub fn reference(dir: &std::path::Path, cfg: &BenchConfig) -> Result<f64, String> {
+    let src = dir.join("halfstencil.c");
+    if !src.exists() {
+        return Err(format!("{}: no such file", src.display()));
+    }
+    let exe = std::env::temp_dir().join(format!("pdstudy-halfstencil-{}", std::process::id()));
+    let out = std::process::Command::new("gcc")
+        .args(["-O3", "-march=native", "-fopenmp-simd", "-o"])
+        .arg(&exe)
+        .arg(&src)
+        .arg("-lm")
+        .output()
+        .map_err(|e| format!("gcc: {e}"))?;
+    if !out.status.success() {
+        return Err(format!("gcc: {}", String::from_utf8_lossy(&out.stderr)));
+    }
+    let steps = (cfg.steps / 2).max(10);
+    let run = std::process::Command::new(&exe)
+        .args([
+            cfg.nx.to_string(),
+            cfg.ny.to_string(),
+            cfg.horizon_factor.to_string(),
+            steps.to_string(),
+        ])
+        .output()
+        .map_err(|e| format!("{}: {e}", exe.display()))?;
+    let _ = std::fs::remove_file(&exe);
+    let text = String::from_utf8_lossy(&run.stdout);
+    text.split_whitespace()
+        .skip_while(|w| *w != "bond_evals_per_s")
+        .nth(1)
+        .and_then(|v| v.parse::<f64>().ok())
+        .ok_or_else(|| format!("no bond_evals_per_s in the reference's output: {text}"))
 }

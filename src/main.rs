@@ -38,6 +38,13 @@ enum Command {
         /// Micromodulus kernel: quadratic, constant (PMB) or conical.
         #[arg(long, default_value = "quadratic")]
         kernel: String,
+        /// Alternating 1-thread / all-thread rounds; the best of each is reported.
+        #[arg(long, default_value_t = 5)]
+        rounds: u64,
+        /// Also build and time the C half-stencil reference in this folder (../shared/bench)
+        /// right after, and print the ratio.
+        #[arg(long)]
+        reference: Option<std::path::PathBuf>,
     },
     /// Run a study: every run of its grid, in parallel, resumable (skips stored runs).
     Run {
@@ -193,6 +200,8 @@ fn main() -> ExitCode {
             m,
             json,
             kernel,
+            rounds,
+            reference,
         } => {
             let Some(kernel) = pdstudy::model::Kernel::parse(&kernel) else {
                 eprintln!("error: --kernel: `{kernel}` is not one of quadratic, constant, conical");
@@ -204,10 +213,27 @@ fn main() -> ExitCode {
                 horizon_factor: m,
                 steps,
                 kernel,
+                rounds,
             };
-            match bench::run(&cfg) {
+            let result = bench::run(&cfg);
+            let c_ref = match (&result, &reference) {
+                (Ok(_), Some(dir)) => match bench::reference(dir, &cfg) {
+                    Ok(b) => Some(b),
+                    Err(e) => {
+                        eprintln!("error: --reference: {e}");
+                        return ExitCode::from(2);
+                    }
+                },
+                _ => None,
+            };
+            match result {
                 Ok(r) if json => {
-                    println!("{}", serde_json::to_string(&r).expect("plain data"));
+                    let mut v = serde_json::to_value(&r).expect("plain data");
+                    if let Some(c) = c_ref {
+                        v["reference_bups"] = c.into();
+                        v["ratio_to_reference"] = (r.bups_single / c).into();
+                    }
+                    println!("{v}");
                     ExitCode::SUCCESS
                 }
                 Ok(r) => {
@@ -215,14 +241,25 @@ fn main() -> ExitCode {
                         "plate lattice {}x{} m={} ({} points, {} directed bonds/step), {} steps, isa {}",
                         nx, ny, m, r.points, r.bonds, r.steps, r.isa
                     );
-                    println!("  1 thread : {:.3e} bond updates/s", r.bups_single);
                     println!(
-                        "  {} threads: {:.3e} bond updates/s  (speed-up {:.2}, parallel efficiency {:.0} %)",
+                        "  1 thread : {:.3e} bond updates/s (best of {} rounds; median {:.3e})",
+                        r.bups_single, r.rounds, r.bups_single_median
+                    );
+                    println!(
+                        "  {} threads: {:.3e} bond updates/s (median {:.3e}); speed-up {:.2} best/best, {:.2} median/median, parallel efficiency {:.0} %",
                         r.threads,
                         r.bups_all,
+                        r.bups_all_median,
                         r.bups_all / r.bups_single,
+                        r.bups_all_median / r.bups_single_median,
                         100.0 * r.parallel_efficiency
                     );
+                    if let Some(c) = c_ref {
+                        println!(
+                            "  C half-stencil reference, same lattice, just after: {c:.3e} bond updates/s; pdstudy 1 thread / C = {:.2}",
+                            r.bups_single / c
+                        );
+                    }
                     println!(
                         "  memory   : {:.2} bytes of bond state per bond, {:.2} bytes of all solver arrays per bond",
                         r.bytes_per_bond, r.total_bytes_per_bond
