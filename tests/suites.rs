@@ -118,7 +118,28 @@ fn bad_suite_files_name_the_key_and_the_reason() {
     refused(
         &format!("{HEAD}[[case]]\nname = \"a\"\nscene = \"plate\"\n"),
         "case.a.scene",
+        "plate",
+    );
+    // A misspelt key is a file error even in a case that expects a refusal.
+    refused(
+        &format!(
+            "{HEAD}[[case]]\nname = \"a\"\nscene = \"wave\"\nexpect = \"refused\"\nset = {{ \"solver.dt_factr\" = 1.1 }}\n"
+        ),
+        "case.a.set.solver.dt_factr",
+        "did you mean `solver.dt_factor`",
+    );
+    // Short names come back as written; bare keys other than them are refused.
+    refused(
+        &format!("{HEAD}[[case]]\nname = \"a\"\nscene = \"notched-plate\"\nset = {{ M = 1.5 }}\n"),
+        "case.a.set.M",
         "",
+    );
+    refused(
+        &format!(
+            "{HEAD}[[case]]\nname = \"a\"\nscene = \"notched-plate\"\nset = {{ seeds = 3 }}\n"
+        ),
+        "case.a.set.seeds",
+        "not a parameter key",
     );
     // Δt above Δt_c without opting in is refused, and is a file error unless the case expects it.
     refused(
@@ -135,7 +156,12 @@ fn bad_suite_files_name_the_key_and_the_reason() {
         "suite.toml",
     )
     .unwrap();
-    assert!(ok.cases[0].planned.is_err());
+    let refusal = ok.cases[0].planned.as_ref().expect_err("refused");
+    assert_eq!(refusal.key, "case.a.set.solver.dt_factor");
+    assert!(
+        refusal.reason.contains("above the critical time step"),
+        "{refusal:?}"
+    );
     // Convergence series.
     let conv = "[suite]\nname = \"c\"\nkind = \"convergence\"\n";
     refused(
@@ -177,6 +203,21 @@ fn bad_suite_files_name_the_key_and_the_reason() {
         ),
         "series.a.set",
         "which the series refines",
+    );
+    // A bad level names its index; a bad shared key names `set`.
+    refused(
+        &format!(
+            "{conv}[[series]]\nname = \"a\"\nscene = \"wave\"\nrefine = \"scene.horizon_factor\"\nvalues = [3, 2000]\n"
+        ),
+        "series.a.values[1]",
+        "",
+    );
+    refused(
+        &format!(
+            "{conv}[[series]]\nname = \"a\"\nscene = \"wave\"\nrefine = \"scene.spacing\"\nvalues = [1e-3, 2e-3]\nset = {{ \"loading.pulse_widht\" = 1e-3 }}\n"
+        ),
+        "series.a.set.loading.pulse_widht",
+        "did you mean `loading.pulse_width`",
     );
 }
 
@@ -301,13 +342,11 @@ fn a_convergence_suite_fits_the_order_and_recommends_the_cheapest_level() {
         .sum::<f64>()
         / lx.iter().map(|x| (x - mx).powi(2)).sum::<f64>();
     assert!((order - slope).abs() < 1e-9, "{order} vs {slope}");
-    let cheapest = (0..3).filter(|&k| err[k] <= 0.04).min_by(|&a, &b| {
-        floats(&t, "wall_s")[a]
-            .unwrap()
-            .total_cmp(&floats(&t, "wall_s")[b].unwrap())
-    });
-    assert_eq!(ints(&o, "recommended_level")[0], cheapest.map(|k| k as i64));
-    assert!(out.join("figures/error_vs_wall.png").exists());
+    // Δx = 4 and 2 mm miss 4 % (about 8 % and 5.5 %), 1 mm meets it (3.3 %): level 2.
+    assert!(err[1] > 0.04 && err[2] <= 0.04, "{err:?}");
+    assert_eq!(ints(&o, "recommended_level")[0], Some(2));
+    assert!(out.join("figures/error_vs_wall_validation.png").exists());
+    assert!(out.join("figures/error_vs_dx_validation.png").exists());
     let report = std::fs::read_to_string(out.join("report.md")).unwrap();
     assert!(report.contains("wave-dx") && report.contains("order"));
 }

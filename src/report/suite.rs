@@ -3,8 +3,9 @@
 //! Convergence: one row per series level and quantity (Δx, m, points, bonds, steps, wall s,
 //! value, reference, error) in `convergence.parquet`; per series and quantity the observed
 //! order (least-squares slope of log error against log of the refined parameter, and against
-//! log wall time) and the recommendation — the cheapest level whose error meets the suite's
-//! `target_error` — in `orders.parquet`; the log–log figures; `report.md`.
+//! log wall time) and the recommendation — the cheapest level (bonds × steps) that meets the
+//! target (the series' `target_error`, else the suite's), with every costlier level meeting it
+//! too — in `orders.parquet`; the log–log figures; `report.md`.
 //!
 //! Stability: one row per case and seed in `stability.parquet` with its status, Δt/Δt_c,
 //! energy error, max displacement, the non-finite flag, and whether the case has the outcome
@@ -127,10 +128,12 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                 Err(_) => (f64::NAN, f64::NAN),
             }
         };
-        // The finest level: most points, then the largest m.
+        // The finest level: most points, then the largest m; only a run that ended `ok` can
+        // be the reference (none: no errors against it, never a silent fallback).
         let finest = levels
             .iter()
             .filter_map(|(k, cr)| cr.records.first().map(|r| (*k, r, geometry(cr).1)))
+            .filter(|(_, r, _)| r.status == "ok")
             .max_by(|a, b| {
                 a.1.cost
                     .points
@@ -142,6 +145,25 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
             for (k, cr) in &levels {
                 let (spacing, m) = geometry(cr);
                 let Some(r) = cr.records.first() else {
+                    rows.push(ConvergenceRow {
+                        series: series.name.clone(),
+                        scene: series.scene.clone(),
+                        quantity: q.clone(),
+                        refine: series.refine.clone(),
+                        level: *k,
+                        spacing,
+                        horizon_factor: m,
+                        points: 0,
+                        bonds: 0,
+                        steps: 0,
+                        wall_s: 0.0,
+                        status: "missing".into(),
+                        value: None,
+                        reference: None,
+                        error: None,
+                        error_kind: "relative",
+                        is_reference: false,
+                    });
                     continue;
                 };
                 let (value, reference, error, kind, is_ref) = if q == "validation" {
@@ -221,10 +243,23 @@ pub fn order_rows(suite: &Suite, rows: &[ConvergenceRow]) -> Vec<OrderRow> {
                     .map(|r| (r.wall_s, r.error.unwrap_or(0.0)))
                     .collect::<Vec<_>>(),
             );
-            let recommended = mine
+            // The cheapest level (by work, bonds × steps: deterministic, unlike wall time on a
+            // shared machine) that meets the target and from which every costlier level meets
+            // it too: an error that dips below the target once, e.g. where it changes sign, is
+            // not a setting to trust.
+            let work = |r: &ConvergenceRow| r.bonds as f64 * r.steps as f64;
+            let measured: Vec<&&ConvergenceRow> = mine.iter().filter(|r| !r.is_reference).collect();
+            let meets = |r: &ConvergenceRow| r.error.is_some_and(|e| e <= series.target_error);
+            let recommended = measured
                 .iter()
-                .filter(|r| !r.is_reference && r.error.is_some_and(|e| e <= series.target_error))
-                .min_by(|a, b| a.wall_s.total_cmp(&b.wall_s))
+                .filter(|r| meets(r))
+                .filter(|r| {
+                    measured
+                        .iter()
+                        .filter(|o| work(o) > work(r))
+                        .all(|o| meets(o))
+                })
+                .min_by(|a, b| work(a).total_cmp(&work(b)))
                 .map(|r| {
                     (
                         r.level,
@@ -470,12 +505,13 @@ fn convergence_report(
          of its series (which is the reference and has no error of its own). `order` is the \
          least-squares slope of log error against log Δx (error ∝ Δx^order) or against log m; \
          `order vs wall` the slope against log wall time (how fast the error falls per unit of compute). \
-         The recommendation is the cheapest level whose error meets the target.\n"
+         The recommendation is the cheapest level (by bonds × steps) whose error meets the \
+         target and from which every costlier level meets it too.\n"
     );
     let _ = writeln!(s, "## Orders and recommendations\n");
     let _ = writeln!(
         s,
-        "| series | quantity | refined | order | order vs wall | levels fitted | target | cheapest level meeting the target |"
+        "| series | quantity | refined | order | order vs wall | levels fitted | target | recommended (cheapest level from which on the target holds) |"
     );
     let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- |");
     for o in orders {
@@ -606,6 +642,30 @@ pub fn stability_rows(suite: &Suite, results: &[CaseResult]) -> Vec<StabilityRow
                 },
             });
             continue;
+        }
+        let planned_runs = c.planned.as_ref().map_or(0, |(_, p)| p.runs.len());
+        for seed in cr.records.len()..planned_runs {
+            rows.push(StabilityRow {
+                case: c.name.clone(),
+                scene: c.scene.clone(),
+                about: c.about.clone(),
+                expect: expect.name(),
+                seed_index: Some(seed as u64),
+                status: "missing".into(),
+                stop_reason: "not run yet".into(),
+                message: None,
+                steps: None,
+                increments: None,
+                dt: None,
+                dt_critical: None,
+                wall_s: None,
+                energy_error: None,
+                max_displacement: None,
+                non_finite: None,
+                final_damage: None,
+                pass: false,
+                why: "no stored run (run the suite, then collect)".into(),
+            });
         }
         for r in &cr.records {
             let non_finite = flag(r, "non_finite");

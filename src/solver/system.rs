@@ -53,7 +53,7 @@ const BAND_ROWS_MAX: usize = 28;
 /// results stay bit-identical on any number of threads). At least the horizon radius, so a halo
 /// reaches one band only. Among the heights in range it picks the one whose bands split most
 /// evenly over 2 and 4 threads (the busiest thread's rows against the ideal share), ties going
-/// to the taller band (fewer halos): 200 rows make 10 bands of 20, 100 rows 4 of 25. Fixed
+/// to the taller band (fewer halos): 200 rows make 8 bands of 25, 100 rows 4 of 25. Fixed
 /// 16-row bands made 12.5 bands of 200 rows, and one of two threads carried 7 of them.
 pub(crate) fn band_rows(ny: usize, radius: usize) -> usize {
     let lo = BAND_ROWS_MIN.max(radius);

@@ -30,14 +30,31 @@ pub fn records(plan: &Plan, store: &Store) -> (Vec<Option<RunRecord>>, usize) {
     let (all, _) = store.all();
     let keys: std::collections::HashSet<&str> = plan.runs.iter().map(|r| r.key.as_str()).collect();
     let stale = all.keys().filter(|k| !keys.contains(k.as_str())).count();
-    // Runs that share a key (every seed of an M = 0 grid point, plan.rs) share its record.
+    // Runs that share a key (every seed of an M = 0 grid point, plan.rs) share its record: the
+    // first planned run with the key owns it, the others are copies without compute time.
+    let mut first: std::collections::HashMap<&str, u64> = std::collections::HashMap::new();
     let recs = plan
         .runs
         .iter()
         .map(|r| {
             all.get(&r.key).cloned().map(|mut rec| {
                 rec.index = r.index as u64;
+                rec.point = r.point as u64;
                 rec.seed_index = r.seed_index;
+                rec.grid = r
+                    .grid_values
+                    .iter()
+                    .map(|(k, v)| (k.clone(), crate::study::exec::grid_value(v)))
+                    .collect();
+                let owner = *first.entry(r.key.as_str()).or_insert(r.index as u64);
+                if owner != r.index as u64 {
+                    rec.copy_of = Some(owner);
+                    rec.cost.wall_s = 0.0;
+                    rec.cost.setup_s = 0.0;
+                    rec.cost.solver_s = 0.0;
+                    rec.cost.sampling_s = 0.0;
+                    rec.cost.snapshot_s = 0.0;
+                }
                 rec
             })
         })
@@ -158,6 +175,11 @@ pub fn runs_table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, Strin
     t.push("version", strs(&|r| Some(r.version.clone())))
         .map_err(e)?;
     t.push("shard", strs(&|r| r.shard.clone())).map_err(e)?;
+    t.push(
+        "copy_of",
+        Column::I64(recs.iter().map(|r| r.copy_of.map(|i| i as i64)).collect()),
+    )
+    .map_err(e)?;
     Ok(t)
 }
 

@@ -147,6 +147,7 @@ fn base_record(study: &StudyFile, run: &PlannedRun) -> RunRecord {
         curve: Vec::new(),
         version: env!("CARGO_PKG_VERSION").to_string(),
         shard: None,
+        copy_of: None,
     }
 }
 

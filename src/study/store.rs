@@ -68,6 +68,10 @@ pub struct RunRecord {
     pub curve: Vec<(f64, f64)>,
     pub version: String,
     pub shard: Option<String>,
+    /// Set on the copies of a shared run (the seeds of an M = 0 grid point, study::plan): the
+    /// plan index of the run that was done. Copies carry no compute time.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub copy_of: Option<u64>,
 }
 
 impl RunRecord {

@@ -281,9 +281,9 @@ fn case_doc(spec: &CaseSpec, output: &Path) -> toml::Table {
     for (k, v) in &spec.set {
         let (sec, key) = match k.split_once('.') {
             Some((s, rest)) => (s.to_string(), rest.to_string()),
-            // Study files' shorthands: `heterogeneity`, `load`.
+            // Study files' short names (set_table allows only these bare keys).
             None if k == "load" => ("loading".into(), "load".into()),
-            None => ("material".into(), k.clone()),
+            None => ("material".into(), "heterogeneity".into()),
         };
         let tab = d
             .entry(sec)
@@ -292,15 +292,20 @@ fn case_doc(spec: &CaseSpec, output: &Path) -> toml::Table {
             tab.insert(key, v.clone());
         }
     }
-    let mut m = toml::Table::new();
+    // Added to what `set` put there (e.g. `metrics.crack_threshold`), never replacing it.
     let names: Vec<toml::Value> = spec.metrics.iter().map(|n| n.clone().into()).collect();
-    m.insert("names".into(), names.into());
-    d.insert("metrics".into(), m.into());
-    let mut o = toml::Table::new();
-    if let Some(s) = spec.snapshots {
-        o.insert("snapshots".into(), s.clone());
+    if let Some(m) = d
+        .entry("metrics")
+        .or_insert_with(|| toml::Value::Table(toml::Table::new()))
+        .as_table_mut()
+    {
+        m.insert("names".into(), names.into());
     }
-    d.insert("output".into(), o.into());
+    if let Some(s) = spec.snapshots {
+        let mut o = toml::Table::new();
+        o.insert("snapshots".into(), s.clone());
+        d.insert("output".into(), o.into());
+    }
     d
 }
 
@@ -337,6 +342,12 @@ fn set_table(
     flatten("", tab, &mut out);
     for (k, _) in &out {
         let sec = k.split('.').next().unwrap_or("");
+        if !k.contains('.') && !["load", "M", "heterogeneity"].contains(&k.as_str()) {
+            return Err(ctx.err(
+                &format!("{at}.set.{k}"),
+                "not a parameter key: a full key such as scene.spacing, or one of the short names load, M, heterogeneity",
+            ));
+        }
         if k.contains('.') && !["scene", "material", "loading", "solver", "metrics"].contains(&sec)
         {
             return Err(ctx.err(
@@ -530,7 +541,7 @@ impl Suite {
             metrics,
             snapshots: t.get("snapshots"),
         };
-        let planned = plan_case(ctx, &spec, &self.output, at);
+        let planned = plan_case(ctx, &spec, &self.output, at, None)?;
         if let Err(e) = &planned
             && expect != Expect::Refused
         {
@@ -645,8 +656,12 @@ impl Suite {
                 metrics: metrics.clone(),
                 snapshots: t.get("snapshots"),
             };
-            let planned = plan_case(ctx, &spec, &self.output, &format!("{at}.values[{k}]"));
-            let planned = Ok(planned?);
+            let level = Level {
+                index: k,
+                refine: &refine,
+                horizon: horizon.is_some(),
+            };
+            let planned = Ok(plan_case(ctx, &spec, &self.output, at, Some(level))??);
             levels.push(self.cases.len());
             self.cases.push(Case {
                 name: spec.dir.clone(),
@@ -745,29 +760,59 @@ impl Suite {
     }
 }
 
-/// Builds and plans a case's study; errors name the case.
+/// Where a series level's generated keys came from, for error paths.
+struct Level<'a> {
+    index: usize,
+    refine: &'a str,
+    /// δ fixed: `scene.spacing` came from the series' `horizon`.
+    horizon: bool,
+}
+
+/// Builds and plans a case's study. The outer error is a mistake in the file (always
+/// reported); the inner one a refusal of the planned run before it starts (Δt above Δt_c
+/// without opting in, a material the model rejects), which a `refused` case expects. Errors
+/// name the key as the suite file writes it (`case.<name>.set.<key>`, `series.<name>.values[k]`).
 fn plan_case(
     ctx: &Ctx,
     spec: &CaseSpec,
     output: &Path,
     at: &str,
-) -> Result<(StudyFile, Plan), StudyError> {
+    level: Option<Level>,
+) -> Result<Result<(StudyFile, Plan), StudyError>, StudyError> {
     let doc = case_doc(spec, output);
     let rename = |mut e: StudyError| {
         e.file = ctx.file.to_string();
-        e.key = if let Some(rest) = e.key.strip_prefix("study.") {
+        let key = e.key.clone();
+        let param = key.split('[').next().unwrap_or(&key).to_string();
+        e.key = if let Some(rest) = key.strip_prefix("study.") {
             format!("{at}.{rest}")
-        } else if e.key.starts_with("metrics.names") {
+        } else if key.starts_with("metrics.names") {
             format!("{at}.metrics")
-        } else if e.key.starts_with("output.snapshots") {
+        } else if key.starts_with("output.snapshots") {
             format!("{at}.snapshots")
+        } else if let Some(l) = level.as_ref().filter(|l| param == l.refine) {
+            format!("{at}.values[{}]", l.index)
+        } else if level.as_ref().is_some_and(|l| l.horizon) && param == "scene.spacing" {
+            format!("{at}.horizon")
         } else {
-            format!("{at}.set.{}", e.key)
+            // Back to the short name the file used, if it used one.
+            let short = match param.as_str() {
+                "loading.load" => Some("load"),
+                "heterogeneity" | "material.heterogeneity" => spec
+                    .set
+                    .iter()
+                    .find(|(k, _)| k == "M" || k == "heterogeneity")
+                    .map(|(k, _)| k.as_str()),
+                _ => None,
+            }
+            .filter(|s| spec.set.iter().any(|(k, _)| k == s));
+            format!("{at}.set.{}", short.unwrap_or(&key))
         };
         e
     };
     let mut study = StudyFile::from_doc(&doc, ctx.file, "", String::new()).map_err(rename)?;
     study.path = PathBuf::from(ctx.file);
-    let plan = Plan::expand(&study).map_err(rename)?;
-    Ok((study, plan))
+    Ok(Plan::expand(&study)
+        .map_err(rename)
+        .map(|plan| (study, plan)))
 }
