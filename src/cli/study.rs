@@ -51,7 +51,14 @@ fn dry_run(study: &StudyFile, plan: &Plan) {
         match crate::scene::run::estimate(study.scene, &r.params) {
             Ok(e) => {
                 let work = e.bonds as f64 * e.steps as f64;
-                total += work * study.seeds as f64;
+                // Distinct runs of the point: the seeds of an M = 0 point share one.
+                let distinct: std::collections::HashSet<&str> = plan
+                    .runs
+                    .iter()
+                    .filter(|x| x.point == r.point)
+                    .map(|x| x.key.as_str())
+                    .collect();
+                total += work * distinct.len() as f64;
                 println!(
                     "  [{}] {} points, {} bonds, dt {:.3e} s, ≈ {} {}, ≈ {:.2e} bond updates per run",
                     label.join(", "),

@@ -81,6 +81,14 @@ pub fn write(
     let level = study.output_options.confidence_level;
     let pct = 100.0 * level;
     for (metric, is_flag) in summarised(study) {
+        // A metric the scene never defines (e.g. the beam's peak load in a plate study) gets
+        // no empty figures.
+        if !groups
+            .iter()
+            .any(|g| g.runs.iter().any(|r| r.metric(metric).is_some()))
+        {
+            continue;
+        }
         if let Some(mi) = axis(study, M) {
             let s = series(groups, rows, metric, mi);
             let title = format!("{metric} against M ({pct:.0} % CI)");

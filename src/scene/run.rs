@@ -471,14 +471,18 @@ pub fn estimate(kind: SceneKind, params: &Params) -> Result<Estimate, SetupError
         }
         SceneKind::ThreePointBending => {
             let b = crate::scene::beam::build(&req)?;
-            // ~1000 ADR iterations per increment at the paper's resolution (measured).
-            let inc = (params.f64("loading.max_displacement")
+            // Measured at the paper's resolution (results/paper-beam): the force falls below a
+            // quarter of its peak after 98–112 increments of 2 µm, at 400–480 ADR iterations per
+            // increment with the elastic extrapolation (solver::adr). Increments scale with
+            // 2 µm / displacement_increment; the stop comes at about 0.22 mm.
+            let inc_all = (params.f64("loading.max_displacement")
                 / params.f64("loading.displacement_increment"))
             .ceil() as u64;
+            let inc = inc_all.min((0.22e-3 / params.f64("loading.displacement_increment")).ceil() as u64);
             (
                 b.system,
-                inc * 1000,
-                "ADR iterations (rough: the run stops when the crack crosses)",
+                inc.max(1) * 450,
+                "ADR iterations (rough: measured on the paper's beam; the run stops when the force drops)",
             )
         }
         SceneKind::TensionPlate | SceneKind::Wave => {
