@@ -93,15 +93,24 @@ pub fn render(r: &ReportInput) -> String {
         st.join(", "),
         c.missing
     );
-    let per = if c.stored > 0 {
-        r.wall_total / c.stored as f64
+    // Copies (the seeds of an M = 0 point share one run) cost nothing: count runs done.
+    let done = r
+        .groups
+        .iter()
+        .flat_map(|g| g.runs.iter())
+        .filter(|x| x.copy_of.is_none())
+        .count();
+    let per = if done > 0 {
+        r.wall_total / done as f64
     } else {
         0.0
     };
     let _ = writeln!(
         o,
-        "- compute: {:.1} s of run wall time in all, {:.2} s per run",
-        r.wall_total, per
+        "- compute: {:.1} s of run wall time in all, {done} runs done ({} shared by the seeds of M = 0), {:.2} s per run done",
+        r.wall_total,
+        c.stored.saturating_sub(done),
+        per
     );
     let _ = writeln!(
         o,

@@ -478,7 +478,8 @@ pub fn estimate(kind: SceneKind, params: &Params) -> Result<Estimate, SetupError
             let inc_all = (params.f64("loading.max_displacement")
                 / params.f64("loading.displacement_increment"))
             .ceil() as u64;
-            let inc = inc_all.min((0.22e-3 / params.f64("loading.displacement_increment")).ceil() as u64);
+            let inc =
+                inc_all.min((0.22e-3 / params.f64("loading.displacement_increment")).ceil() as u64);
             (
                 b.system,
                 inc.max(1) * 450,
