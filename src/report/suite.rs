@@ -87,6 +87,8 @@ pub struct ConvergenceRow {
     /// |value − reference| / |reference| (relative) or |value − reference| (absolute, when the
     /// reference is 0); for `validation` |measured/expected − 1|.
     pub error: Option<f64>,
+    /// The same with its sign: (value − reference)/|reference| (or unscaled), measured/expected − 1.
+    pub signed_error: Option<f64>,
     pub error_kind: &'static str,
     /// The finest level of a quantity measured against the finest level.
     pub is_reference: bool,
@@ -161,32 +163,32 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                         value: None,
                         reference: None,
                         error: None,
+                        signed_error: None,
                         error_kind: "relative",
                         is_reference: false,
                     });
                     continue;
                 };
-                let (value, reference, error, kind, is_ref) = if q == "validation" {
+                let (value, reference, signed, kind, is_ref) = if q == "validation" {
                     let v = float(r, "validation_value");
                     let e = float(r, "validation_error");
                     let reference = match (v, e) {
                         (Some(v), Some(e)) if e > -1.0 => Some(v / (1.0 + e)),
                         _ => None,
                     };
-                    (v, reference, e.map(f64::abs), "relative", false)
+                    (v, reference, e, "relative", false)
                 } else {
                     let v = float(r, q);
                     let reference = finest.and_then(|(_, fr)| float(fr, q));
                     let is_ref = finest.is_some_and(|(fk, _)| fk == *k);
-                    let (error, kind) = match (v, reference) {
-                        (Some(v), Some(rf)) if rf != 0.0 => {
-                            (Some((v - rf).abs() / rf.abs()), "relative")
-                        }
-                        (Some(v), Some(rf)) => (Some((v - rf).abs()), "absolute"),
+                    let (signed, kind) = match (v, reference) {
+                        (Some(v), Some(rf)) if rf != 0.0 => (Some((v - rf) / rf.abs()), "relative"),
+                        (Some(v), Some(rf)) => (Some(v - rf), "absolute"),
                         _ => (None, "relative"),
                     };
-                    (v, reference, error, kind, is_ref)
+                    (v, reference, signed, kind, is_ref)
                 };
+                let error = signed.map(f64::abs);
                 rows.push(ConvergenceRow {
                     series: series.name.clone(),
                     scene: series.scene.clone(),
@@ -203,6 +205,7 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                     value,
                     reference,
                     error,
+                    signed_error: signed,
                     error_kind: kind,
                     is_reference: is_ref,
                 });
@@ -312,6 +315,7 @@ fn convergence_table(rows: &[ConvergenceRow]) -> Result<Table, String> {
     t.push("value", fl(&|r| r.value)).map_err(e)?;
     t.push("reference", fl(&|r| r.reference)).map_err(e)?;
     t.push("error", fl(&|r| r.error)).map_err(e)?;
+    t.push("signed_error", fl(&|r| r.signed_error)).map_err(e)?;
     t.push("error_kind", s(&|r| r.error_kind.to_string()))
         .map_err(e)?;
     t.push(
@@ -537,7 +541,7 @@ fn convergence_report(
     let _ = writeln!(s, "\n## Levels\n");
     let _ = writeln!(
         s,
-        "| series | quantity | level | Δx m | m | points | bonds | steps | wall s | status | value | reference | error |"
+        "| series | quantity | level | Δx m | m | points | bonds | steps | wall s | status | value | reference | error (signed) |"
     );
     let _ = writeln!(
         s,
@@ -563,7 +567,7 @@ fn convergence_report(
             if r.is_reference {
                 "–".into()
             } else {
-                fmt(r.error)
+                fmt(r.signed_error)
             },
         );
     }
