@@ -26,3 +26,6 @@ run plate-M0-2e6-dt035 notched-plate --set load=2e6 --set solver.dt_factor=0.35 
 run plate-M0-1.5e6 notched-plate --set load=1.5e6 --snapshot 100us --snapshot final
 run plate-M0-3e6 notched-plate --set load=3e6 "${snap_plate[@]}"
 run plate-M0-6e6 notched-plate --set load=6e6 "${snap_plate[@]}"
+# Does a longer beam crack deflect more? Seed 5 of the paper-beam study's M = 5 % (base seed
+# 2024), run on to a force of 10 % of the peak, until the crack reaches the load region.
+run beam-M0.05-s5-long three-point-bending --set heterogeneity=0.05 --seed 5 --base-seed 2024 --set loading.stop_force_fraction=0.1 --snapshot final
