@@ -154,27 +154,33 @@ pub fn run(args: &RunArgs) -> Result<(), CliError> {
 /// Keeps the study file beside the results, for `collect`. A different study under the same
 /// folder replaces it: its runs have other keys, so old records are then ignored, not mixed.
 fn keep_study_file(src: &Path, output: &Path) -> Result<(), CliError> {
+    keep_file(src, &kept_study(output), "study")
+}
+
+/// Copies `src` to `dst` (atomically); a different file already at `dst` is kept as
+/// `<stem>-<hash>.toml` beside it, so the tables of the runs it made can still be rebuilt.
+fn keep_file(src: &Path, dst: &Path, stem: &str) -> Result<(), CliError> {
+    let output = dst.parent().unwrap_or(Path::new("."));
     let bytes = std::fs::read(src).map_err(|e| format!("{}: {e}", src.display()))?;
-    let dst = kept_study(output);
-    let previous = std::fs::read(&dst).ok();
+    let previous = std::fs::read(dst).ok();
     if previous.as_deref() == Some(&bytes[..]) {
         return Ok(());
     }
-    // Keep the study file the folder's earlier runs belong to, so its tables can still be
-    // rebuilt (`pdstudy collect` on a copy with it as study.toml); nothing is lost.
+    // Keep the file the folder's earlier runs belong to, so its tables can still be rebuilt
+    // (`pdstudy collect` on a copy with it as <stem>.toml); nothing is lost.
     if let Some(old) = previous {
         let hash = crate::study::plan::sha256_hex(&old);
-        let keep = output.join(format!("study-{}.toml", &hash[..12]));
+        let keep = output.join(format!("{stem}-{}.toml", &hash[..12]));
         std::fs::write(&keep, &old).map_err(|e| format!("{}: {e}", keep.display()))?;
         eprintln!(
-            "note: {} holds runs of a different version of this study file; its study file is kept as {}",
+            "note: {} holds runs of a different version of this {stem} file; that file is kept as {}",
             output.display(),
             keep.display()
         );
     }
     let tmp = dst.with_extension(format!("toml.{}.tmp", std::process::id()));
     std::fs::write(&tmp, &bytes).map_err(|e| format!("{}: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, &dst).map_err(|e| format!("{}: {e}", dst.display()))?;
+    std::fs::rename(&tmp, dst).map_err(|e| format!("{}: {e}", dst.display()))?;
     Ok(())
 }
 
@@ -247,9 +253,7 @@ fn run_suite(args: &RunArgs) -> Result<(), CliError> {
     }
     std::fs::create_dir_all(&suite.output)
         .map_err(|e| format!("{}: cannot create the folder: {e}", suite.output.display()))?;
-    let bytes = std::fs::read(&args.study).map_err(|e| format!("{}: {e}", args.study.display()))?;
-    crate::cli::scene::write_atomic(&kept_suite(&suite.output), &bytes)
-        .map_err(|e| e.to_string())?;
+    keep_file(&args.study, &kept_suite(&suite.output), "suite")?;
     let (ran, failed) = suite.execute().map_err(CliError::Failed)?;
     eprintln!("{}: {ran} runs run now ({failed} not ok)", suite.name);
     write_suite(&suite, &args.command_line)

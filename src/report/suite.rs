@@ -35,20 +35,29 @@ fn flag(r: &RunRecord, name: &str) -> Option<bool> {
 
 /// Table metadata, as the study tables carry it.
 fn metadata(suite: &Suite, command: &str) -> Vec<(String, String)> {
-    let created = std::time::SystemTime::now()
-        .duration_since(std::time::UNIX_EPOCH)
-        .map(|d| d.as_secs())
-        .unwrap_or(0);
-    let json = serde_json::json!({
-        "schema_version": 1,
-        "pdstudy_version": env!("CARGO_PKG_VERSION"),
-        "git_commit": env!("PDSTUDY_GIT_COMMIT"),
-        "suite": suite.name,
-        "suite_file_sha256": suite.file_hash,
-        "command_line": command,
-        "created_unix_s": created,
-    });
-    vec![("pdstudy".to_string(), json.to_string())]
+    crate::study::collect::table_metadata(
+        [
+            ("suite", suite.name.as_str().into()),
+            ("suite_file_sha256", suite.file_hash.as_str().into()),
+        ],
+        command,
+    )
+}
+
+/// The head of a suite's report: title, description, provenance, compute, one more line.
+fn header(s: &mut String, kind: &str, suite: &Suite, command: &str, wall: f64, last: &str) {
+    let _ = writeln!(s, "# {kind} suite `{}`\n", suite.name);
+    if !suite.description.is_empty() {
+        let _ = writeln!(s, "{}\n", suite.description);
+    }
+    let _ = writeln!(
+        s,
+        "- suite file: `{}` (sha256 {})\n- command: `{command}`\n- pdstudy {} ({})\n- compute: {wall:.1} s of run wall time in all\n- {last}\n",
+        suite.path.display(),
+        &suite.file_hash[..suite.file_hash.len().min(12)],
+        env!("CARGO_PKG_VERSION"),
+        env!("PDSTUDY_GIT_COMMIT"),
+    );
 }
 
 fn fmt(x: Option<f64>) -> String {
@@ -489,18 +498,16 @@ fn convergence_report(
             .map(|r| r.wall_s)
             .sum()
     };
-    let _ = writeln!(s, "# Convergence suite `{}`\n", suite.name);
-    if !suite.description.is_empty() {
-        let _ = writeln!(s, "{}\n", suite.description);
-    }
-    let _ = writeln!(
-        s,
-        "- suite file: `{}` (sha256 {})\n- command: `{command}`\n- pdstudy {} ({})\n- compute: {wall:.1} s of run wall time in all\n- target error of the recommendation: {} unless a series sets its own\n",
-        suite.path.display(),
-        &suite.file_hash[..suite.file_hash.len().min(12)],
-        env!("CARGO_PKG_VERSION"),
-        env!("PDSTUDY_GIT_COMMIT"),
-        suite.target_error
+    header(
+        &mut s,
+        "Convergence",
+        suite,
+        command,
+        wall,
+        &format!(
+            "target error of the recommendation: {} unless a series sets its own",
+            suite.target_error
+        ),
     );
     let _ = writeln!(
         s,
@@ -798,18 +805,16 @@ fn stability_report(suite: &Suite, rows: &[StabilityRow], command: &str) -> Stri
     let mut s = String::new();
     let wall: f64 = rows.iter().filter_map(|r| r.wall_s).sum();
     let passed = rows.iter().filter(|r| r.pass).count();
-    let _ = writeln!(s, "# Stability suite `{}`\n", suite.name);
-    if !suite.description.is_empty() {
-        let _ = writeln!(s, "{}\n", suite.description);
-    }
-    let _ = writeln!(
-        s,
-        "- suite file: `{}` (sha256 {})\n- command: `{command}`\n- pdstudy {} ({})\n- compute: {wall:.1} s of run wall time in all\n- **{passed} of {} rows have the outcome their case requires**\n",
-        suite.path.display(),
-        &suite.file_hash[..suite.file_hash.len().min(12)],
-        env!("CARGO_PKG_VERSION"),
-        env!("PDSTUDY_GIT_COMMIT"),
-        rows.len()
+    header(
+        &mut s,
+        "Stability",
+        suite,
+        command,
+        wall,
+        &format!(
+            "**{passed} of {} rows have the outcome their case requires**",
+            rows.len()
+        ),
     );
     let _ = writeln!(
         s,

@@ -71,14 +71,50 @@ const OUTPUT_KEYS: [&str; 5] = [
     "target_ci",
 ];
 
-struct Ctx<'a> {
-    file: &'a str,
-    /// Put before every key path: `case.<name>.` for a case of a suite (study::suite).
-    prefix: &'a str,
+/// Names a key path in errors: the file and a prefix put before every key. Shared with the
+/// suite files (study::suite), which add their own checks to it.
+pub(crate) struct Ctx<'a> {
+    pub(crate) file: &'a str,
+    /// Put before every key path (empty for a study file).
+    pub(crate) prefix: &'a str,
+}
+
+/// A name that can be a folder: letters, digits, '-', '_' or '.', starting with a letter or
+/// digit (so never `.` or `..`, which would put results outside their folder).
+pub(crate) fn valid_name(s: &str) -> bool {
+    s.chars().next().is_some_and(|c| c.is_ascii_alphanumeric())
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+}
+
+/// Why a name is not [`valid_name`].
+pub(crate) fn name_rule(name: &str) -> String {
+    format!("`{name}` must be letters, digits, '-', '_' or '.', starting with a letter or digit")
+}
+
+/// The leaves of a TOML table as dotted keys: `"material.kernel" = x` and
+/// `material = { kernel = x }` both give `material.kernel`.
+pub(crate) fn flatten_keys(t: &toml::Table) -> Vec<(String, &toml::Value)> {
+    fn walk<'a>(prefix: &str, t: &'a toml::Table, out: &mut Vec<(String, &'a toml::Value)>) {
+        for (k, v) in t {
+            let key = if prefix.is_empty() {
+                k.clone()
+            } else {
+                format!("{prefix}.{k}")
+            };
+            match v {
+                toml::Value::Table(inner) => walk(&key, inner, out),
+                _ => out.push((key, v)),
+            }
+        }
+    }
+    let mut out = Vec::new();
+    walk("", t, &mut out);
+    out
 }
 
 impl Ctx<'_> {
-    fn err(&self, key: &str, reason: impl Into<String>) -> StudyError {
+    pub(crate) fn err(&self, key: &str, reason: impl Into<String>) -> StudyError {
         StudyError {
             file: self.file.to_string(),
             key: format!("{}{key}", self.prefix),
@@ -86,7 +122,7 @@ impl Ctx<'_> {
         }
     }
 
-    fn unknown(&self, key: &str, valid: &[&str]) -> StudyError {
+    pub(crate) fn unknown(&self, key: &str, valid: &[&str]) -> StudyError {
         let tail = key.rsplit('.').next().unwrap_or(key);
         let hint = nearest(tail, valid.iter().copied())
             .map(|n| format!("; did you mean `{n}`?"))
@@ -254,15 +290,8 @@ impl StudyFile {
             };
         let name =
             get_str(study, "study", "name")?.ok_or_else(|| ctx.err("study.name", "is required"))?;
-        if name.is_empty()
-            || !name
-                .chars()
-                .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-        {
-            return Err(ctx.err(
-                "study.name",
-                format!("`{name}` must be non-empty letters, digits, '-', '_' or '.'"),
-            ));
+        if !valid_name(&name) {
+            return Err(ctx.err("study.name", name_rule(&name)));
         }
         let scene_name = get_str(study, "study", "scene")?
             .ok_or_else(|| ctx.err("study.scene", "is required"))?;
@@ -327,25 +356,7 @@ impl StudyFile {
         if let Some(t) = table("grid") {
             // `material.kernel = [...]` is a nested table in TOML; `"material.kernel" = [...]`
             // a quoted key: both name the same axis.
-            fn flatten<'a>(
-                prefix: &str,
-                t: &'a toml::Table,
-                out: &mut Vec<(String, &'a toml::Value)>,
-            ) {
-                for (k, v) in t {
-                    let key = if prefix.is_empty() {
-                        k.clone()
-                    } else {
-                        format!("{prefix}.{k}")
-                    };
-                    match v {
-                        toml::Value::Table(inner) => flatten(&key, inner, out),
-                        _ => out.push((key, v)),
-                    }
-                }
-            }
-            let mut axes = Vec::new();
-            flatten("", t, &mut axes);
+            let axes = flatten_keys(t);
             for (k, v) in axes {
                 let k = &k;
                 let path = format!("grid.{k}");

@@ -10,7 +10,7 @@
 
 use crate::measure::MetricSet;
 use crate::study::exec::execute;
-use crate::study::file::parse_toml;
+use crate::study::file::{Ctx, flatten_keys, name_rule, parse_toml, valid_name};
 use crate::study::progress::Progress;
 use crate::study::store::{RunRecord, Store};
 use crate::study::{Plan, StudyError, StudyFile};
@@ -166,38 +166,13 @@ pub fn is_suite(path: &Path) -> bool {
         .is_some_and(|d| d.contains_key("suite"))
 }
 
-fn valid_name(s: &str) -> bool {
-    !s.is_empty()
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-}
-
 fn number(v: &toml::Value) -> Option<f64> {
     v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
 }
 
-/// Key checks shared by the suite's tables; errors name the file and the key path.
-struct Ctx<'a> {
-    file: &'a str,
-}
-
+/// The suite's checks on top of the study file's key-path errors (study::file::Ctx; a suite's
+/// key paths are written out in full, so its prefix is empty).
 impl Ctx<'_> {
-    fn err(&self, key: &str, reason: impl Into<String>) -> StudyError {
-        StudyError {
-            file: self.file.to_string(),
-            key: key.to_string(),
-            reason: reason.into(),
-        }
-    }
-
-    fn unknown(&self, key: &str, valid: &[&str]) -> StudyError {
-        let tail = key.rsplit('.').next().unwrap_or(key);
-        let hint = crate::scene::params::nearest(tail, valid.iter().copied())
-            .map(|n| format!("; did you mean `{n}`?"))
-            .unwrap_or_default();
-        self.err(key, format!("unknown key{hint}"))
-    }
-
     fn keys(&self, t: &toml::Table, at: &str, valid: &[&str]) -> Result<(), StudyError> {
         match t.keys().find(|k| !valid.contains(&k.as_str())) {
             Some(k) => Err(self.unknown(&format!("{at}.{k}"), valid)),
@@ -325,21 +300,10 @@ fn set_table(
             "expected a table of parameter = value",
         )
     })?;
-    fn flatten(prefix: &str, t: &toml::Table, out: &mut Vec<(String, toml::Value)>) {
-        for (k, v) in t {
-            let key = if prefix.is_empty() {
-                k.clone()
-            } else {
-                format!("{prefix}.{k}")
-            };
-            match v {
-                toml::Value::Table(inner) => flatten(&key, inner, out),
-                _ => out.push((key, v.clone())),
-            }
-        }
-    }
-    let mut out = Vec::new();
-    flatten("", tab, &mut out);
+    let out: Vec<(String, toml::Value)> = flatten_keys(tab)
+        .into_iter()
+        .map(|(k, v)| (k, v.clone()))
+        .collect();
     for (k, _) in &out {
         let sec = k.split('.').next().unwrap_or("");
         if !k.contains('.') && !["load", "M", "heterogeneity"].contains(&k.as_str()) {
@@ -368,7 +332,10 @@ impl Suite {
     /// by `pdstudy collect`), whatever the file's `output` says.
     pub fn load_at(path: &Path, folder: Option<&Path>) -> Result<Suite, StudyError> {
         let file = path.display().to_string();
-        let ctx = Ctx { file: &file };
+        let ctx = Ctx {
+            file: &file,
+            prefix: "",
+        };
         let bytes =
             std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
         let text =
@@ -390,7 +357,7 @@ impl Suite {
     }
 
     pub fn from_doc(doc: &toml::Table, file: &str, file_hash: String) -> Result<Suite, StudyError> {
-        let ctx = Ctx { file };
+        let ctx = Ctx { file, prefix: "" };
         ctx.keys(doc, "", &["suite", "case", "series"])
             .map_err(|mut e| {
                 e.key = e.key.trim_start_matches('.').to_string();
@@ -405,10 +372,7 @@ impl Suite {
             .text(suite, "suite", "name")?
             .ok_or_else(|| ctx.err("suite.name", "is required"))?;
         if !valid_name(&name) {
-            return Err(ctx.err(
-                "suite.name",
-                format!("`{name}` must be non-empty letters, digits, '-', '_' or '.'"),
-            ));
+            return Err(ctx.err("suite.name", name_rule(&name)));
         }
         let kind = match ctx.text(suite, "suite", "kind")?.as_deref() {
             Some("convergence") => SuiteKind::Convergence,
@@ -479,10 +443,7 @@ impl Suite {
                 .text(t, &format!("{list}[{n}]"), "name")?
                 .ok_or_else(|| ctx.err(&format!("{list}[{n}].name"), "is required"))?;
             if !valid_name(&cname) {
-                return Err(ctx.err(
-                    &format!("{list}[{n}].name"),
-                    format!("`{cname}` must be non-empty letters, digits, '-', '_' or '.'"),
-                ));
+                return Err(ctx.err(&format!("{list}[{n}].name"), name_rule(&cname)));
             }
             if !names.insert(cname.clone()) {
                 return Err(ctx.err(&format!("{list}.{cname}"), "the name is used twice"));
