@@ -90,28 +90,21 @@ impl Relaxation {
     /// crack grows and the path must be relaxed from the last equilibrium. Call it after an
     /// increment converged and before [`Relaxation::prescribe`] of the next.
     pub fn predict(&mut self, sys: &mut PdSystem, extrapolate: bool) {
-        if extrapolate && let Some((px, py)) = &self.last {
-            let mut nx = sys.ux.clone();
-            let mut ny = sys.uy.clone();
-            for p in 0..nx.len() {
-                nx[p] += sys.ux[p] - px[p];
-                ny[p] += sys.uy[p] - py[p];
-            }
-            let current = (
-                std::mem::replace(&mut sys.ux, nx),
-                std::mem::replace(&mut sys.uy, ny),
-            );
-            self.last = Some(current);
-            sys.forces_current = false;
+        let Some((px, py)) = &mut self.last else {
+            self.last = Some((sys.ux.clone(), sys.uy.clone()));
             return;
-        }
-        match &mut self.last {
-            Some((px, py)) => {
-                px.copy_from_slice(&sys.ux);
-                py.copy_from_slice(&sys.uy);
+        };
+        // In place: the previous equilibrium becomes uⁿ, the field 2uⁿ − uⁿ⁻¹ (or stays uⁿ).
+        for (u, prev) in [(&mut sys.ux, px), (&mut sys.uy, py)] {
+            for (u, prev) in u.iter_mut().zip(prev.iter_mut()) {
+                let now = *u;
+                if extrapolate {
+                    *u = now + (now - *prev);
+                }
+                *prev = now;
             }
-            None => self.last = Some((sys.ux.clone(), sys.uy.clone())),
         }
+        sys.forces_current = false;
     }
 
     /// Changes the prescribed values (same points, same components), e.g. the next increment.
