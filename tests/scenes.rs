@@ -205,6 +205,57 @@ fn a_crack_is_found_at_small_m_too() {
     }
 }
 
+// The quasi-static beam starts each increment up to the peak from the linear extrapolation of
+// the last two equilibria (solver::adr). In the elastic range (10 increments of 2 µm, a fifth of
+// the peak displacement, no bond breaks) the response is linear, so the secant stiffness F/d
+// must be the same at every increment, and the same with and without extrapolation. With an
+// ADR tolerance of 1e-5 both hold to 2e-3 (measured: below 4e-4 each); at the default 1e-3
+// the forces scatter by up to 4 % without extrapolation, which is why the tolerance is
+// tightened here. Extrapolation must also save most of the iterations (measured 5–10×).
+#[test]
+fn beam_extrapolation_reaches_the_same_elastic_equilibria_in_fewer_iterations() {
+    let run = |extrapolate: &str| {
+        go(
+            SceneKind::ThreePointBending,
+            &[
+                ("scene.resolution", "0.25"),
+                ("loading.max_displacement", "20e-6"),
+                ("solver.adr_tolerance", "1e-5"),
+                ("solver.adr_max_iterations", "200000"),
+                ("solver.adr_extrapolate", extrapolate),
+            ],
+            vec![],
+        )
+    };
+    let (with, without) = (run("true"), run("false"));
+    assert_eq!(with.curve.len(), 10);
+    // No bond broke: the range is elastic.
+    let dmg = with
+        .final_damage
+        .as_ref()
+        .expect("the beam keeps its final damage");
+    assert!(dmg.load_damage.iter().all(|&x| x == 0.0));
+    let k0 = with.curve[0].1 / with.curve[0].0;
+    for ((d, f), (d2, f2)) in with.curve.iter().zip(&without.curve) {
+        assert_eq!(d, d2);
+        assert!(
+            ((f / d) / k0 - 1.0).abs() < 2e-3,
+            "secant at {d}: {} vs {k0}",
+            f / d
+        );
+        assert!(
+            (f / f2 - 1.0).abs() < 2e-3,
+            "at {d}: {f} with, {f2} without"
+        );
+    }
+    assert!(
+        without.steps > 3 * with.steps,
+        "{} iterations with extrapolation, {} without",
+        with.steps,
+        without.steps
+    );
+}
+
 // The command line: a scene run writes its figures and summary, and bad input is a plain
 // message with exit code 2, no backtrace.
 #[test]

@@ -116,6 +116,31 @@ fn tiny_study_table_is_typed_and_complete() {
     assert_eq!(j["study_file_sha256"], hash);
     assert!(j["command_line"].as_str().unwrap().contains("run"));
     assert_eq!(j["schema_version"], 1);
+    // The seeds of an M = 0 point share one run: the second is a copy of the first (same
+    // physics bit for bit, no compute time), those of M = 0.05 are runs of their own.
+    let f = |name: &str| match t.column(name) {
+        Some(Column::F64(v)) => v.clone(),
+        other => panic!("{name}: {other:?}"),
+    };
+    let (m, wall, length) = (f("heterogeneity"), f("wall_s"), f("crack_length"));
+    let Some(Column::I64(copy_of)) = t.column("copy_of") else {
+        panic!("copy_of")
+    };
+    let Some(Column::I64(seed)) = t.column("seed_index") else {
+        panic!()
+    };
+    for r in 0..t.rows() {
+        let copy = m[r] == Some(0.0) && seed[r] == Some(1);
+        assert_eq!(copy_of[r].is_some(), copy, "row {r}");
+        if let Some(owner) = copy_of[r] {
+            let o = owner as usize;
+            assert_eq!((m[o], seed[o]), (Some(0.0), Some(0)));
+            assert_eq!(length[r].map(f64::to_bits), length[o].map(f64::to_bits));
+            assert_eq!(wall[r], Some(0.0));
+        } else {
+            assert!(wall[r].unwrap() > 0.0);
+        }
+    }
     // A rerun runs nothing and rewrites the same rows.
     let o = pdstudy(&["run", s.to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&o.stderr).contains("8 already stored, 0 run now"));
