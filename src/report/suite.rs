@@ -621,62 +621,74 @@ pub struct StabilityRow {
     pub why: String,
 }
 
+impl StabilityRow {
+    /// The row of a case that has no run to show: refused before running, or not run yet.
+    fn not_run(
+        c: &crate::study::suite::Case,
+        seed_index: Option<u64>,
+        status: &str,
+        stop_reason: &str,
+        message: Option<String>,
+        pass: bool,
+        why: &str,
+    ) -> StabilityRow {
+        StabilityRow {
+            case: c.name.clone(),
+            scene: c.scene.clone(),
+            about: c.about.clone(),
+            expect: c.expect.unwrap_or(Expect::Stable).name(),
+            seed_index,
+            status: status.into(),
+            stop_reason: stop_reason.into(),
+            message,
+            steps: None,
+            increments: None,
+            dt: None,
+            dt_critical: None,
+            wall_s: None,
+            energy_error: None,
+            max_displacement: None,
+            non_finite: None,
+            final_damage: None,
+            pass,
+            why: why.into(),
+        }
+    }
+}
+
 pub fn stability_rows(suite: &Suite, results: &[CaseResult]) -> Vec<StabilityRow> {
     let mut rows = Vec::new();
     for cr in results {
         let c = cr.case;
         let expect = c.expect.unwrap_or(Expect::Stable);
         if let Err(e) = &c.planned {
-            rows.push(StabilityRow {
-                case: c.name.clone(),
-                scene: c.scene.clone(),
-                about: c.about.clone(),
-                expect: expect.name(),
-                seed_index: None,
-                status: "refused".into(),
-                stop_reason: "refused before running".into(),
-                message: Some(format!("{}: {}", e.key, e.reason)),
-                steps: None,
-                increments: None,
-                dt: None,
-                dt_critical: None,
-                wall_s: None,
-                energy_error: None,
-                max_displacement: None,
-                non_finite: None,
-                final_damage: None,
-                pass: expect == Expect::Refused,
-                why: if expect == Expect::Refused {
-                    "refused, as required".into()
-                } else {
-                    "refused, but it should have run".into()
-                },
-            });
+            let (pass, why) = if expect == Expect::Refused {
+                (true, "refused, as required")
+            } else {
+                (false, "refused, but it should have run")
+            };
+            rows.push(StabilityRow::not_run(
+                c,
+                None,
+                "refused",
+                "refused before running",
+                Some(format!("{}: {}", e.key, e.reason)),
+                pass,
+                why,
+            ));
             continue;
         }
         let planned_runs = c.planned.as_ref().map_or(0, |(_, p)| p.runs.len());
         for seed in cr.records.len()..planned_runs {
-            rows.push(StabilityRow {
-                case: c.name.clone(),
-                scene: c.scene.clone(),
-                about: c.about.clone(),
-                expect: expect.name(),
-                seed_index: Some(seed as u64),
-                status: "missing".into(),
-                stop_reason: "not run yet".into(),
-                message: None,
-                steps: None,
-                increments: None,
-                dt: None,
-                dt_critical: None,
-                wall_s: None,
-                energy_error: None,
-                max_displacement: None,
-                non_finite: None,
-                final_damage: None,
-                pass: false,
-                why: "no stored run (run the suite, then collect)".into(),
-            });
+            rows.push(StabilityRow::not_run(
+                c,
+                Some(seed as u64),
+                "missing",
+                "not run yet",
+                None,
+                false,
+                "no stored run (run the suite, then collect)",
+            ));
         }
         for r in &cr.records {
             let non_finite = flag(r, "non_finite");

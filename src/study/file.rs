@@ -210,20 +210,26 @@ pub fn parse_toml(text: &str, file: &str) -> Result<toml::Table, StudyError> {
     })
 }
 
+/// A study or suite file's text and the SHA-256 of its bytes; errors name the file.
+pub(crate) fn read_text(path: &Path) -> Result<(String, String), StudyError> {
+    let file = path.display().to_string();
+    let ctx = Ctx {
+        file: &file,
+        prefix: "",
+    };
+    let bytes =
+        std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
+    let hash = crate::study::plan::sha256_hex(&bytes);
+    let text = String::from_utf8(bytes).map_err(|_| ctx.err("-", "the file is not UTF-8"))?;
+    Ok((text, hash))
+}
+
 impl StudyFile {
     pub fn load(path: &Path) -> Result<StudyFile, StudyError> {
-        let file = path.display().to_string();
-        let ctx = Ctx {
-            file: &file,
-            prefix: "",
-        };
-        let bytes =
-            std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
-        let text =
-            String::from_utf8(bytes.clone()).map_err(|_| ctx.err("-", "the file is not UTF-8"))?;
-        let mut s = StudyFile::parse(&text, &file)?;
+        let (text, hash) = read_text(path)?;
+        let mut s = StudyFile::parse(&text, &path.display().to_string())?;
         s.path = path.to_path_buf();
-        s.file_hash = crate::study::plan::sha256_hex(&bytes);
+        s.file_hash = hash;
         Ok(s)
     }
 

@@ -10,7 +10,7 @@
 
 use crate::measure::MetricSet;
 use crate::study::exec::execute;
-use crate::study::file::{Ctx, flatten_keys, name_rule, parse_toml, valid_name};
+use crate::study::file::{Ctx, flatten_keys, name_rule, parse_toml, read_text, valid_name};
 use crate::study::progress::Progress;
 use crate::study::store::{RunRecord, Store};
 use crate::study::{Plan, StudyError, StudyFile};
@@ -332,21 +332,14 @@ impl Suite {
     /// by `pdstudy collect`), whatever the file's `output` says.
     pub fn load_at(path: &Path, folder: Option<&Path>) -> Result<Suite, StudyError> {
         let file = path.display().to_string();
-        let ctx = Ctx {
-            file: &file,
-            prefix: "",
-        };
-        let bytes =
-            std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
-        let text =
-            String::from_utf8(bytes.clone()).map_err(|_| ctx.err("-", "the file is not UTF-8"))?;
+        let (text, hash) = read_text(path)?;
         let mut doc = parse_toml(&text, &file)?;
         if let Some(f) = folder
             && let Some(toml::Value::Table(t)) = doc.get_mut("suite")
         {
             t.insert("output".into(), f.display().to_string().into());
         }
-        let mut s = Suite::from_doc(&doc, &file, crate::study::plan::sha256_hex(&bytes))?;
+        let mut s = Suite::from_doc(&doc, &file, hash)?;
         s.path = path.to_path_buf();
         Ok(s)
     }
