@@ -6,6 +6,7 @@
 
 pub mod bench;
 pub mod cli;
+pub mod common;
 pub mod figures;
 pub mod measure;
 pub mod metrics;

@@ -11,8 +11,8 @@ use crate::scene::{CrackFrame, Mirror, Observer, Params, RunOutcome, Sample, Sce
 use crate::solver::DamageField;
 
 /// The metrics' view of a solver damage field: `load_damage` with the point mask.
-pub fn load_damage_field(d: &DamageField, dx: f64, x0: f64, y0: f64) -> metrics::DamageField {
-    metrics::DamageField {
+pub fn load_damage_field(d: &DamageField, dx: f64, x0: f64, y0: f64) -> crate::common::Field2D {
+    crate::common::Field2D {
         nx: d.nx,
         ny: d.ny,
         dx,

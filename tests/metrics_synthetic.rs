@@ -7,9 +7,10 @@
 //! - beam: 600 × 100, Δx = 1 mm, notch slot 4 mm × 40 mm at mid-span (160 points deleted),
 //!   tip (0.3, 0.04), nominal up, δ = 6Δx, mirror axis x = L/2 = 0.3 m.
 
+use pdstudy::common::Field2D;
 use pdstudy::metrics::{
-    CrackGeometry, CrackMetrics, DamageField, MirrorAxis, analyze_crack, asymmetry_index,
-    branching_time, crack_speeds, rayleigh_ratio, rayleigh_speed, speed_ratio, wave_speeds,
+    CrackGeometry, CrackMetrics, MirrorAxis, analyze_crack, asymmetry_index, branching_time,
+    crack_speeds, rayleigh_ratio, rayleigh_speed, speed_ratio, wave_speeds,
 };
 
 const PLATE_DX: f64 = 0.25e-3;
@@ -17,16 +18,16 @@ const BEAM_DX: f64 = 1e-3;
 /// Half-width of painted cracks: 1.5 Δx (a band three to four points wide).
 const HALF_WIDTH: f64 = 1.5;
 
-fn plate_field() -> DamageField {
-    DamageField::zeros(400, 200, PLATE_DX, 0.5 * PLATE_DX, 0.5 * PLATE_DX)
+fn plate_field() -> Field2D {
+    Field2D::zeros(400, 200, PLATE_DX, 0.5 * PLATE_DX, 0.5 * PLATE_DX)
 }
 
 fn plate_geometry() -> CrackGeometry {
     CrackGeometry::plate(0.05, 0.025, 6.0 * PLATE_DX)
 }
 
-fn beam_field() -> DamageField {
-    let mut f = DamageField::zeros(600, 100, BEAM_DX, 0.5 * BEAM_DX, 0.5 * BEAM_DX);
+fn beam_field() -> Field2D {
+    let mut f = Field2D::zeros(600, 100, BEAM_DX, 0.5 * BEAM_DX, 0.5 * BEAM_DX);
     f.present = vec![true; 600 * 100];
     for j in 0..40 {
         for i in 298..302 {
@@ -52,7 +53,7 @@ fn seg_dist(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
 }
 
 /// Sets damage 1 at present points within `hw` (m) of the polyline `pts`.
-fn paint(f: &mut DamageField, pts: &[(f64, f64)], hw: f64) {
+fn paint(f: &mut Field2D, pts: &[(f64, f64)], hw: f64) {
     for s in pts.windows(2) {
         let (a, b) = (s[0], s[1]);
         let lo = |u: f64, v: f64, o: f64| (((u.min(v) - hw - o) / f.dx).floor().max(0.0)) as usize;
@@ -94,7 +95,7 @@ impl XorShift {
 }
 
 /// Sets isolated random points to damage 1 with probability `p`.
-fn add_noise(f: &mut DamageField, p: f64, seed: u64) {
+fn add_noise(f: &mut Field2D, p: f64, seed: u64) {
     let mut rng = XorShift(seed);
     for k in 0..f.values.len() {
         if rng.next() < p && f.is_present(k) {
@@ -129,7 +130,7 @@ fn assert_finite(m: &CrackMetrics) {
 const ANGLES: [f64; 7] = [-45.0, -30.0, -10.0, 0.0, 10.0, 30.0, 45.0];
 
 /// Straight cracks: |angle error| < 1°, length within 2Δx of the painted length, count 1.
-fn check_straight(field: fn() -> DamageField, geo: &CrackGeometry, len: f64, noise: Option<u64>) {
+fn check_straight(field: fn() -> Field2D, geo: &CrackGeometry, len: f64, noise: Option<u64>) {
     for deg in ANGLES {
         let mut f = field();
         let end = along(geo.notch_tip, geo.direction, geo.positive_side, deg, len);
@@ -228,7 +229,7 @@ fn curved_crack_length() {
     assert_eq!(m.branch_count, 1);
 }
 
-fn y_branch(f: &mut DamageField, g: &CrackGeometry, trunk: f64, arms: &[f64], arm: f64) {
+fn y_branch(f: &mut Field2D, g: &CrackGeometry, trunk: f64, arms: &[f64], arm: f64) {
     let hw = HALF_WIDTH * f.dx;
     let p = along(g.notch_tip, g.direction, g.positive_side, 0.0, trunk);
     paint(f, &[g.notch_tip, p], hw);
@@ -507,10 +508,10 @@ fn asymmetry_axis_on_a_row() {
 #[test]
 fn fragmented_fields_are_finite() {
     // Every point damaged, a checkerboard, random 60 %: finite answers, no panic.
-    let fields: Vec<(DamageField, CrackGeometry)> = {
+    let fields: Vec<(Field2D, CrackGeometry)> = {
         let mut v = Vec::new();
         for (mk, g) in [
-            (plate_field as fn() -> DamageField, plate_geometry()),
+            (plate_field as fn() -> Field2D, plate_geometry()),
             (beam_field, beam_geometry()),
         ] {
             let mut all = mk();
@@ -538,22 +539,22 @@ fn fragmented_fields_are_finite() {
 fn degenerate_inputs_do_not_panic() {
     let g = plate_geometry();
     let bad = [
-        DamageField::new(0, 0, PLATE_DX, 0.0, 0.0, vec![]),
-        DamageField::new(3, 3, PLATE_DX, 0.0, 0.0, vec![1.0; 4]),
-        DamageField::new(3, 3, 0.0, 0.0, 0.0, vec![1.0; 9]),
-        DamageField::new(3, 3, f64::NAN, 0.0, 0.0, vec![1.0; 9]),
-        DamageField::new(usize::MAX, 2, 1.0, 0.0, 0.0, vec![]),
+        Field2D::new(0, 0, PLATE_DX, 0.0, 0.0, vec![]),
+        Field2D::new(3, 3, PLATE_DX, 0.0, 0.0, vec![1.0; 4]),
+        Field2D::new(3, 3, 0.0, 0.0, 0.0, vec![1.0; 9]),
+        Field2D::new(3, 3, f64::NAN, 0.0, 0.0, vec![1.0; 9]),
+        Field2D::new(usize::MAX, 2, 1.0, 0.0, 0.0, vec![]),
     ];
     for f in &bad {
         assert_eq!(analyze_crack(f, &g), CrackMetrics::no_crack());
     }
     // Tiny fields, NaN damage, tip outside, NaN geometry.
-    let mut f = DamageField::new(1, 1, 1.0, 0.0, 0.0, vec![1.0]);
+    let mut f = Field2D::new(1, 1, 1.0, 0.0, 0.0, vec![1.0]);
     let mut g1 = CrackGeometry::plate(0.0, 0.0, 6.0);
     assert_eq!(analyze_crack(&f, &g1).branch_count, 1);
     f.values[0] = f64::NAN;
     assert_eq!(analyze_crack(&f, &g1).branch_count, 0);
-    let f = DamageField::new(5, 2, 1.0, 0.0, 0.0, vec![1.0; 10]);
+    let f = Field2D::new(5, 2, 1.0, 0.0, 0.0, vec![1.0; 10]);
     g1.notch_tip = (f64::NAN, 1.0);
     assert_eq!(analyze_crack(&f, &g1).branch_count, 0);
     g1.notch_tip = (1e300, -1e300);
@@ -576,7 +577,7 @@ fn random_small_fields_do_not_panic() {
         let nx = 1 + (rng.next() * 16.0) as usize;
         let ny = 1 + (rng.next() * 16.0) as usize;
         let p = rng.next();
-        let mut f = DamageField::zeros(nx, ny, 1e-3, 0.5e-3, 0.5e-3);
+        let mut f = Field2D::zeros(nx, ny, 1e-3, 0.5e-3, 0.5e-3);
         for v in f.values.iter_mut() {
             *v = if rng.next() < p { rng.next() } else { 0.0 };
         }

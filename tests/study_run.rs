@@ -112,7 +112,7 @@ fn tiny_study_table_is_typed_and_complete() {
     let (k, v) = &meta[0];
     assert_eq!(k, "pdstudy");
     let j: serde_json::Value = serde_json::from_str(v).unwrap();
-    let hash = pdstudy::study::plan::sha256_hex(&std::fs::read(&s).unwrap());
+    let hash = pdstudy::common::sha256_hex(&std::fs::read(&s).unwrap());
     assert_eq!(j["study_file_sha256"], hash);
     assert!(j["command_line"].as_str().unwrap().contains("run"));
     assert_eq!(j["schema_version"], 1);

@@ -169,7 +169,7 @@ fn keep_file(src: &Path, dst: &Path, stem: &str) -> Result<(), CliError> {
     // Keep the file the folder's earlier runs belong to, so its tables can still be rebuilt
     // (`pdstudy collect` on a copy with it as <stem>.toml); nothing is lost.
     if let Some(old) = previous {
-        let hash = crate::study::plan::sha256_hex(&old);
+        let hash = crate::common::sha256_hex(&old);
         let keep = output.join(format!("{stem}-{}.toml", &hash[..12]));
         std::fs::write(&keep, &old).map_err(|e| format!("{}: {e}", keep.display()))?;
         eprintln!(

@@ -10,6 +10,7 @@ mod nephogram;
 pub mod study;
 mod vtk;
 
+pub use crate::common::Field2D;
 use std::path::{Path, PathBuf};
 
 pub use colormap::{BACKGROUND_COLOR, ColorMap, NAN_COLOR};
@@ -51,82 +52,25 @@ pub enum FigureError {
     },
 }
 
-/// A scalar field on the regular lattice, as drawn by [`nephogram`].
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct Field2D {
-    /// Number of cells along x.
-    pub nx: usize,
-    /// Number of cells along y.
-    pub ny: usize,
-    /// Lattice spacing Δx (m).
-    pub dx: f64,
-    /// x of the centre of cell (0, 0) (m).
-    pub x0: f64,
-    /// y of the centre of cell (0, 0) (m).
-    pub y0: f64,
-    /// Values, row-major: `values[j * nx + i]`. Non-finite values are drawn in
-    /// [`NAN_COLOR`] and ignored by automatic ranges.
-    pub values: Vec<f64>,
-    /// `false` where there is no point (e.g. a notch slot), drawn as background.
-    /// Empty means every cell has a point.
-    pub present: Vec<bool>,
-}
-
-impl Field2D {
-    /// A field of `nx × ny` cells, every cell present.
-    pub fn new(nx: usize, ny: usize, dx: f64, x0: f64, y0: f64, values: Vec<f64>) -> Self {
-        Self {
-            nx,
-            ny,
-            dx,
-            x0,
-            y0,
-            values,
-            present: Vec::new(),
-        }
-    }
-
-    /// Whether cell `k` (row-major) has a point.
-    pub fn is_present(&self, k: usize) -> bool {
-        self.present
-            .get(k)
-            .copied()
-            .unwrap_or(self.present.is_empty())
-    }
-
-    /// Checks sizes, spacing and origin.
-    pub fn validate(&self) -> Result<(), FigureError> {
-        validate_grid(
-            self.nx,
-            self.ny,
-            self.dx,
-            self.x0,
-            self.y0,
-            self.present.len(),
-        )
-        .and_then(|n| {
-            if self.values.len() == n {
-                Ok(())
-            } else {
-                Err(FigureError::InvalidField(format!(
-                    "{} values for {} × {} = {n} cells",
-                    self.values.len(),
-                    self.nx,
-                    self.ny
-                )))
-            }
-        })
-    }
-
-    /// Domain extent (x_min, x_max, y_min, y_max) in metres: cell edges, not centres.
-    pub fn extent(&self) -> (f64, f64, f64, f64) {
-        let h = 0.5 * self.dx;
-        (
-            self.x0 - h,
-            self.x0 + (self.nx as f64 - 0.5) * self.dx,
-            self.y0 - h,
-            self.y0 + (self.ny as f64 - 0.5) * self.dx,
-        )
+/// Checks a field's sizes, spacing and origin before drawing it.
+pub(crate) fn validate_field(field: &Field2D) -> Result<(), FigureError> {
+    let n = validate_grid(
+        field.nx,
+        field.ny,
+        field.dx,
+        field.x0,
+        field.y0,
+        field.present.len(),
+    )?;
+    if field.values.len() == n {
+        Ok(())
+    } else {
+        Err(FigureError::InvalidField(format!(
+            "{} values for {} × {} = {n} cells",
+            field.values.len(),
+            field.nx,
+            field.ny
+        )))
     }
 }
 
@@ -303,21 +247,10 @@ impl ImageFormat {
     }
 }
 
-/// Writes `bytes` to `path` atomically: to `path.tmp` (`name.ext.tmp`), then renamed.
+/// Writes `bytes` to `path` atomically (crate::common::write_atomic).
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), FigureError> {
-    let io = |source| FigureError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let mut tmp = path.as_os_str().to_owned();
-    tmp.push(".tmp");
-    let tmp = PathBuf::from(tmp);
-    if let Err(e) = std::fs::write(&tmp, bytes) {
-        let _ = std::fs::remove_file(&tmp);
-        return Err(io(e));
-    }
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io(e)
+    crate::common::write_atomic(path, bytes).map_err(|e| FigureError::Io {
+        path: e.path,
+        source: e.source,
     })
 }

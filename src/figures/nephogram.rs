@@ -27,7 +27,7 @@ const MAX_HEIGHT: i32 = 20_000;
 /// label, the title and the time line. Absent cells are background, non-finite values grey.
 pub fn nephogram(field: &Field2D, opts: &NephogramOptions, path: &Path) -> Result<(), FigureError> {
     let format = ImageFormat::from_path(path)?;
-    field.validate()?;
+    super::validate_field(field)?;
     check_width(opts.width_px)?;
     let range = resolve_range(opts.range, std::iter::once(field))?;
     ensure_font()?;
@@ -69,7 +69,7 @@ pub fn sequence(
         return Err(FigureError::InvalidOptions("columns must be ≥ 1".into()));
     }
     for (field, _) in panels {
-        field.validate()?;
+        super::validate_field(field)?;
     }
     check_width(first.width_px)?;
     let range = resolve_range(first.range, panels.iter().map(|(f, _)| f))?;

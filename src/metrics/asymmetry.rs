@@ -14,13 +14,14 @@
 //! such line (S rounded to the nearest integer, halves away from zero), which moves it by at
 //! most Δx/4. Rows and a horizontal axis y = a likewise (the plate, 200 rows, a = H: S = 199).
 
-use super::field::{DamageField, MirrorAxis};
+use super::field::MirrorAxis;
+use crate::common::Field2D;
 
 /// Asymmetry index of the row-major indicator `crack` (one entry per field cell; cells that
 /// are not present are treated as not crack) about `axis`. None when the field is
 /// inconsistent, `crack` has the wrong length, the axis is not finite, or there is no crack
 /// point.
-pub fn asymmetry_index(field: &DamageField, crack: &[bool], axis: MirrorAxis) -> Option<f64> {
+pub fn asymmetry_index(field: &Field2D, crack: &[bool], axis: MirrorAxis) -> Option<f64> {
     if !field.is_consistent() || crack.len() != field.values.len() {
         return None;
     }
@@ -56,7 +57,7 @@ pub fn asymmetry_index(field: &DamageField, crack: &[bool], axis: MirrorAxis) ->
     (den > 0).then(|| num as f64 / den as f64)
 }
 
-fn any_crack(field: &DamageField, crack: &[bool]) -> bool {
+fn any_crack(field: &Field2D, crack: &[bool]) -> bool {
     crack
         .iter()
         .enumerate()

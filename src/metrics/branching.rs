@@ -25,7 +25,7 @@
 //! repeatedly removing the shortest end branch while it is shorter than 2δ and counting the
 //! end points other than the root afterwards, but it does not depend on the order of removal.
 
-use super::field::Lattice;
+use super::field::CellGrid;
 use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
@@ -60,7 +60,7 @@ pub(crate) fn chord_steps(delta: f64, dx: f64) -> usize {
 /// tip, `crack_tip` the crack tip found on the crack set (the main path runs from the root to
 /// the skeleton point nearest it), `prune` the pruning length (m), `k` the chord span in steps.
 pub(crate) fn analyse_skeleton(
-    lat: &Lattice,
+    lat: &CellGrid,
     cells: &[usize],
     radius: &[f64],
     notch: (f64, f64),
@@ -104,7 +104,7 @@ pub(crate) fn analyse_skeleton(
         order.push(a);
         let p = cells[a];
         for (r, &o) in ring.iter().enumerate() {
-            let b = id[Lattice::step(p, o)];
+            let b = id[CellGrid::step(p, o)];
             if b == u32::MAX {
                 continue;
             }
@@ -121,7 +121,7 @@ pub(crate) fn analyse_skeleton(
         .iter()
         .map(|&p| {
             ring.iter()
-                .filter(|&&o| id[Lattice::step(p, o)] != u32::MAX)
+                .filter(|&&o| id[CellGrid::step(p, o)] != u32::MAX)
                 .count()
         })
         .collect();

@@ -2,12 +2,13 @@
 //! tip, its cleaning before thinning (hanging one-point-wide chains, sub-horizon holes), the
 //! distance to its edge, and the crack tip.
 
-use super::field::{DamageField, Lattice};
+use super::field::CellGrid;
+use crate::common::Field2D;
 use std::cmp::Reverse;
 use std::collections::{BinaryHeap, HashSet, VecDeque};
 
 /// Padded crack-point mask: present cells with finite `load_damage` ≥ `threshold`.
-pub(crate) fn crack_mask(field: &DamageField, lat: &Lattice, threshold: f64) -> Vec<bool> {
+pub(crate) fn crack_mask(field: &Field2D, lat: &CellGrid, threshold: f64) -> Vec<bool> {
     let mut mask = vec![false; lat.len];
     for j in 0..lat.ny {
         for i in 0..lat.nx {
@@ -27,7 +28,7 @@ pub(crate) fn crack_mask(field: &DamageField, lat: &Lattice, threshold: f64) -> 
 /// largest component is the crack (the first one found on ties). Returns the padded membership
 /// mask and the member cells (padded indices, in breadth-first order).
 pub(crate) fn connected_crack(
-    lat: &Lattice,
+    lat: &CellGrid,
     mask: &[bool],
     tip: (f64, f64),
     radius: f64,
@@ -61,7 +62,7 @@ pub(crate) fn connected_crack(
             while let Some(p) = queue.pop_front() {
                 component.push(p);
                 for &o in &ring {
-                    let q = Lattice::step(p, o);
+                    let q = CellGrid::step(p, o);
                     if mask[q] && !member[q] {
                         member[q] = true;
                         queue.push_back(q);
@@ -96,7 +97,7 @@ fn index_range(lo: f64, hi: f64, x0: f64, dx: f64, n: usize) -> Option<(usize, u
 /// Fills the holes of the crack (4-connected components of the complement that do not reach
 /// the outside) of at most `max_area` cells, adding them to `member` and `cells`.
 pub(crate) fn fill_small_holes(
-    lat: &Lattice,
+    lat: &CellGrid,
     member: &mut [bool],
     cells: &mut Vec<usize>,
     max_area: usize,
@@ -181,7 +182,7 @@ pub(crate) fn fill_small_holes(
 /// the band of depths). With `depth` = 4Δx on bands 3–5 points wide the centroid falls within
 /// about 1.5Δx of the end of the band's centre line, which is where a painted crack ends.
 pub(crate) fn crack_tip(
-    lat: &Lattice,
+    lat: &CellGrid,
     member: &[bool],
     cells: &[usize],
     notch: (f64, f64),
@@ -215,7 +216,7 @@ pub(crate) fn crack_tip(
             far = Some((d, p));
         }
         for (r, &o) in ring.iter().enumerate() {
-            let q = Lattice::step(p, o);
+            let q = CellGrid::step(p, o);
             if !member[q] {
                 continue;
             }
@@ -239,7 +240,7 @@ pub(crate) fn crack_tip(
         sy += wgt * y;
         sw += wgt;
         for &o in &ring {
-            let q = Lattice::step(p, o);
+            let q = CellGrid::step(p, o);
             if member[q] && near_front(q) && seen.insert(q) {
                 queue.push_back(q);
             }
@@ -259,7 +260,7 @@ pub(crate) fn crack_tip(
 /// one-point-wide line (not a PD crack) loses `passes` points at its free end. Returns the
 /// remaining cells.
 pub(crate) fn trim_hanging_chains(
-    lat: &Lattice,
+    lat: &CellGrid,
     member: &mut [bool],
     cells: &[usize],
     passes: usize,
@@ -269,7 +270,7 @@ pub(crate) fn trim_hanging_chains(
     let ring = lat.ring();
     let neighbours = |member: &[bool], p: usize| {
         ring.iter()
-            .filter(|&&o| member[Lattice::step(p, o)])
+            .filter(|&&o| member[CellGrid::step(p, o)])
             .count()
     };
     let seed = |p: usize| {
@@ -288,7 +289,7 @@ pub(crate) fn trim_hanging_chains(
                 member[p] = false;
                 next.extend(
                     ring.iter()
-                        .map(|&o| Lattice::step(p, o))
+                        .map(|&o| CellGrid::step(p, o))
                         .filter(|&q| member[q]),
                 );
             }
@@ -302,7 +303,7 @@ pub(crate) fn trim_hanging_chains(
 /// Chamfer distance (in units of 1/1000 Δx, weights 1000 and 1414) from every crack cell
 /// centre to the nearest non-crack cell centre; 0 outside the crack. Two raster passes over
 /// the bounding box of `cells` grown by one cell.
-pub(crate) fn distance_to_edge(lat: &Lattice, cells: &[usize]) -> Vec<u32> {
+pub(crate) fn distance_to_edge(lat: &CellGrid, cells: &[usize]) -> Vec<u32> {
     let mut d = vec![0u32; lat.len];
     if cells.is_empty() {
         return d;

@@ -1,93 +1,14 @@
-//! Input types: the lattice damage field and the geometry a crack is measured against.
+//! Input types: the geometry a crack is measured against, and the padded cell grid the
+//! analysis walks on. The damage field itself is a [`Field2D`] (`load_damage` values).
 //!
-//! Both are plain data. Nothing here validates eagerly: an inconsistent field (wrong vector
-//! lengths, non-positive spacing, non-finite coordinates) is reported by
-//! [`DamageField::is_consistent`] and analysed as a field without a crack, so a bad run can
-//! never make the metrics panic.
+//! Plain data. Nothing here validates eagerly: an inconsistent field (wrong vector lengths,
+//! non-positive spacing, non-finite coordinates) is reported by [`Field2D::is_consistent`] and
+//! analysed as a field without a crack, so a bad run can never make the metrics panic.
+
+use crate::common::Field2D;
 
 /// Default `load_damage` threshold for a crack point (SPEC §3).
 pub const DEFAULT_CRACK_THRESHOLD: f64 = 0.4;
-
-/// A `load_damage` field on the uniform square lattice.
-///
-/// Cell (i, j), 0 ≤ i < `nx`, 0 ≤ j < `ny`, has its centre at (`x0` + i·`dx`, `y0` + j·`dx`)
-/// and its value at `values[j * nx + i]` (row-major, rows of constant y).
-#[derive(Debug, Clone, PartialEq)]
-pub struct DamageField {
-    /// Number of columns (x direction).
-    pub nx: usize,
-    /// Number of rows (y direction).
-    pub ny: usize,
-    /// Lattice spacing Δx (m).
-    pub dx: f64,
-    /// x of the centre of cell (0, 0) (m).
-    pub x0: f64,
-    /// y of the centre of cell (0, 0) (m).
-    pub y0: f64,
-    /// `load_damage` ∈ [0, 1] per cell, row-major, length `nx * ny`.
-    pub values: Vec<f64>,
-    /// `false` where the lattice has no point (deleted points, e.g. the beam's notch slot);
-    /// such cells are never crack points. Either empty (every cell present) or `nx * ny` long.
-    pub present: Vec<bool>,
-}
-
-impl DamageField {
-    /// A field on which every cell carries a point.
-    pub fn new(nx: usize, ny: usize, dx: f64, x0: f64, y0: f64, values: Vec<f64>) -> Self {
-        Self {
-            nx,
-            ny,
-            dx,
-            x0,
-            y0,
-            values,
-            present: Vec::new(),
-        }
-    }
-
-    /// A field of zero damage with every cell present.
-    pub fn zeros(nx: usize, ny: usize, dx: f64, x0: f64, y0: f64) -> Self {
-        Self::new(nx, ny, dx, x0, y0, vec![0.0; nx.saturating_mul(ny)])
-    }
-
-    /// Centre (x, y) of cell (i, j) in metres.
-    pub fn cell_centre(&self, i: usize, j: usize) -> (f64, f64) {
-        (self.x0 + i as f64 * self.dx, self.y0 + j as f64 * self.dx)
-    }
-
-    /// True when the vectors have the advertised lengths, `dx` is positive and finite and the
-    /// origin is finite. Inconsistent fields are analysed as fields without a crack (as are
-    /// lattices of more than about 4·10⁹ points).
-    pub fn is_consistent(&self) -> bool {
-        let Some(n) = self.nx.checked_mul(self.ny) else {
-            return false;
-        };
-        self.values.len() == n
-            && (self.present.is_empty() || self.present.len() == n)
-            && self.dx.is_finite()
-            && self.dx > 0.0
-            && self.x0.is_finite()
-            && self.y0.is_finite()
-    }
-
-    /// Whether cell k (row-major) carries a point.
-    pub fn is_present(&self, k: usize) -> bool {
-        self.present.get(k).copied().unwrap_or(true)
-    }
-
-    /// Crack-point indicator (row-major, `nx * ny` long; empty for an inconsistent field):
-    /// present cells whose damage is a number ≥ `threshold`.
-    pub fn crack_points(&self, threshold: f64) -> Vec<bool> {
-        if !self.is_consistent() {
-            return Vec::new();
-        }
-        self.values
-            .iter()
-            .enumerate()
-            .map(|(k, &v)| v.is_finite() && v >= threshold && self.is_present(k))
-            .collect()
-    }
-}
 
 /// The mirror axis for the asymmetry index.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -161,7 +82,7 @@ impl CrackGeometry {
 /// The field's lattice with one layer of padding cells around it, so that every cell of the
 /// field has all eight neighbours in the padded array (padding cells are never crack).
 #[derive(Debug, Clone)]
-pub(crate) struct Lattice {
+pub(crate) struct CellGrid {
     pub nx: usize,
     pub ny: usize,
     /// Padded width nx + 2.
@@ -185,9 +106,9 @@ pub(crate) const RING: [(isize, isize); 8] = [
     (1, -1),
 ];
 
-impl Lattice {
+impl CellGrid {
     /// The padded lattice of a consistent field (None otherwise).
-    pub fn of(field: &DamageField) -> Option<Self> {
+    pub fn of(field: &Field2D) -> Option<Self> {
         if !field.is_consistent() || field.nx == 0 || field.ny == 0 {
             return None;
         }

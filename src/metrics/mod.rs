@@ -1,6 +1,6 @@
 //! Crack metrics measured on lattice damage fields (SPEC §3).
 //!
-//! Every metric is a function of one `load_damage` field ([`DamageField`]) and a description
+//! Every metric is a function of one `load_damage` field ([`Field2D`]) and a description
 //! of where the crack starts and which way it is expected to run ([`CrackGeometry`]), or of a
 //! time series of such results. The definitions, and why they are what they are:
 //!
@@ -66,11 +66,12 @@ mod speed;
 
 pub use asymmetry::asymmetry_index;
 pub use branching::branching_time;
-pub use field::{CrackGeometry, DEFAULT_CRACK_THRESHOLD, DamageField, MirrorAxis};
+pub use field::{CrackGeometry, DEFAULT_CRACK_THRESHOLD, MirrorAxis};
 pub use rayleigh::{WaveSpeeds, rayleigh_ratio, rayleigh_speed, wave_speeds};
 pub use speed::{CrackSpeeds, crack_speeds, speed_ratio};
 
-use field::Lattice;
+use crate::common::Field2D;
+use field::CellGrid;
 
 /// Metrics of one damage field. Lengths in m, angles in degrees, points as (x, y) in m.
 #[derive(Debug, Clone, PartialEq)]
@@ -113,8 +114,8 @@ impl CrackMetrics {
 }
 
 /// Measures the crack of `field` (see the module documentation for the definitions).
-pub fn analyze_crack(field: &DamageField, geometry: &CrackGeometry) -> CrackMetrics {
-    let Some(lat) = Lattice::of(field) else {
+pub fn analyze_crack(field: &Field2D, geometry: &CrackGeometry) -> CrackMetrics {
+    let Some(lat) = CellGrid::of(field) else {
         return CrackMetrics::no_crack();
     };
     let dx = lat.dx;

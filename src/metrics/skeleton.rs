@@ -14,13 +14,13 @@
 //! perimeter times the number of cycles (about half the band thickness), not the lattice size
 //! times the thickness.
 
-use super::field::{Lattice, RING};
+use super::field::{CellGrid, RING};
 
 /// Ring code of p: bit k set when the k-th neighbour of [`RING`] is in `member`.
 pub(crate) fn ring_code(member: &[bool], p: usize, ring: &[isize; 8]) -> usize {
     let mut code = 0;
     for (k, &o) in ring.iter().enumerate() {
-        if member[Lattice::step(p, o)] {
+        if member[CellGrid::step(p, o)] {
             code |= 1 << k;
         }
     }
@@ -83,7 +83,7 @@ fn simple_table() -> [bool; 256] {
 }
 
 /// Thins the crack `member` (padded mask over `cells`) in place; returns the skeleton cells.
-pub(crate) fn thin(lat: &Lattice, member: &mut [bool], cells: &[usize]) -> Vec<usize> {
+pub(crate) fn thin(lat: &CellGrid, member: &mut [bool], cells: &[usize]) -> Vec<usize> {
     let simple = simple_table();
     let ring = lat.ring();
     // Ring indices of the four directions, in sub-cycle order: N, S, E, W.
@@ -98,7 +98,7 @@ pub(crate) fn thin(lat: &Lattice, member: &mut [bool], cells: &[usize]) -> Vec<u
     let mut age = vec![0u8; lat.len];
     let mut border: Vec<usize> = Vec::new();
     for &p in cells {
-        if member[p] && four.iter().any(|&o| !member[Lattice::step(p, o)]) && !listed[p] {
+        if member[p] && four.iter().any(|&o| !member[CellGrid::step(p, o)]) && !listed[p] {
             listed[p] = true;
             border.push(p);
         }
@@ -114,7 +114,7 @@ pub(crate) fn thin(lat: &Lattice, member: &mut [bool], cells: &[usize]) -> Vec<u
                 border
                     .iter()
                     .copied()
-                    .filter(|&p| member[p] && !member[Lattice::step(p, o)]),
+                    .filter(|&p| member[p] && !member[CellGrid::step(p, o)]),
             );
             deleted.clear();
             for &p in &candidates {
@@ -130,7 +130,7 @@ pub(crate) fn thin(lat: &Lattice, member: &mut [bool], cells: &[usize]) -> Vec<u
             }
             for &p in &deleted {
                 for &o8 in &ring {
-                    let q = Lattice::step(p, o8);
+                    let q = CellGrid::step(p, o8);
                     if member[q] {
                         age[q] = 0;
                         if !listed[q] {

@@ -6,10 +6,10 @@
 //! monotone-trend test of the metric against M (Spearman ρ and p) as rows with
 //! `comparison = "trend"`.
 
+use crate::common::Value;
 use crate::report::groups::{Group, label, numeric, summarised, value};
 use crate::stats::{hedges_g, holm, mann_whitney, paired, spearman, welch};
 use crate::study::StudyFile;
-use crate::study::store::GridValue;
 use crate::table::{Column, Table, TableError};
 
 #[derive(Debug, Clone, PartialEq)]
@@ -18,7 +18,7 @@ pub struct Row {
     pub comparison: &'static str,
     /// The other grid axes' values, e.g. "load=2000000".
     pub context: String,
-    pub context_values: Vec<(String, GridValue)>,
+    pub context_values: Vec<(String, Value)>,
     pub m_a: Option<f64>,
     pub m_b: Option<f64>,
     pub n_a: usize,
@@ -50,9 +50,9 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     };
     let level = study.output_options.confidence_level;
     // Contexts: the other axes' values, in first-seen order.
-    let mut contexts: Vec<Vec<(String, GridValue)>> = Vec::new();
+    let mut contexts: Vec<Vec<(String, Value)>> = Vec::new();
     for g in groups {
-        let c: Vec<(String, GridValue)> = g
+        let c: Vec<(String, Value)> = g
             .grid
             .iter()
             .enumerate()
@@ -70,7 +70,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
             let mut levels: Vec<(f64, &Group)> = groups
                 .iter()
                 .filter(|g| {
-                    let c: Vec<(String, GridValue)> = g
+                    let c: Vec<(String, Value)> = g
                         .grid
                         .iter()
                         .enumerate()

@@ -1,29 +1,30 @@
 //! Runs grouped by grid point, with per-metric values in seed order.
 
+use crate::common::Value;
 use crate::study::StudyFile;
 use crate::study::plan::Plan;
-use crate::study::store::{GridValue, MetricValue, RunRecord, metric_kind};
+use crate::study::store::{MetricValue, RunRecord, metric_kind};
 
 /// The runs of one grid point.
 pub struct Group<'a> {
     pub point: usize,
     /// (axis key, value) of the grid point.
-    pub grid: Vec<(String, GridValue)>,
+    pub grid: Vec<(String, Value)>,
     /// Stored records of this grid point in seed order (missing runs left out).
     pub runs: Vec<&'a RunRecord>,
     /// Planned runs of this grid point.
     pub planned: usize,
 }
 
-pub fn numeric(v: &GridValue) -> Option<f64> {
+pub fn numeric(v: &Value) -> Option<f64> {
     match v {
-        GridValue::Float(x) => Some(*x),
-        GridValue::Int(i) => Some(*i as f64),
+        Value::Float(x) => Some(*x),
+        Value::Int(i) => Some(*i as f64),
         _ => None,
     }
 }
 
-pub fn label(grid: &[(String, GridValue)]) -> String {
+pub fn label(grid: &[(String, Value)]) -> String {
     if grid.is_empty() {
         return "all runs".into();
     }
@@ -31,10 +32,10 @@ pub fn label(grid: &[(String, GridValue)]) -> String {
         .map(|(k, v)| {
             let short = k.rsplit('.').next().unwrap_or(k);
             let val = match v {
-                GridValue::Float(x) => format!("{x}"),
-                GridValue::Int(i) => i.to_string(),
-                GridValue::Bool(b) => b.to_string(),
-                GridValue::Text(t) => t.clone(),
+                Value::Float(x) => format!("{x}"),
+                Value::Int(i) => i.to_string(),
+                Value::Bool(b) => b.to_string(),
+                Value::Text(t) => t.clone(),
             };
             format!("{short}={val}")
         })
@@ -51,7 +52,7 @@ pub fn groups<'a>(plan: &Plan, recs: &'a [Option<RunRecord>]) -> Vec<Group<'a>> 
                 grid: run
                     .grid_values
                     .iter()
-                    .map(|(k, v)| (k.clone(), crate::study::exec::grid_value(v)))
+                    .map(|(k, v)| (k.clone(), v.clone()))
                     .collect(),
                 runs: Vec::new(),
                 planned: 0,

@@ -2,10 +2,10 @@
 //! std, sem, t-based CI at the study's level, median, min, max; proportions (`branched`) with a
 //! Wilson interval; the compute time spent and the seeds needed for a target half-width.
 
+use crate::common::Value;
 use crate::report::groups::{Group, flag, summarised, value};
 use crate::stats::{describe_at, mc_error, wilson};
 use crate::study::StudyFile;
-use crate::study::store::GridValue;
 use crate::table::{Column, Table, TableError};
 
 /// One summary row.
@@ -124,16 +124,16 @@ pub fn grid_columns(
                     .map(|g| g.grid[gi].1.clone())
             });
             let col = match groups.first().map(|g| &g.grid[gi].1) {
-                Some(GridValue::Text(_)) => Column::Str(
+                Some(Value::Text(_)) => Column::Str(
                     vals.map(|v| match v {
-                        Some(GridValue::Text(t)) => Some(t),
+                        Some(Value::Text(t)) => Some(t),
                         _ => None,
                     })
                     .collect(),
                 ),
-                Some(GridValue::Bool(_)) => Column::Bool(
+                Some(Value::Bool(_)) => Column::Bool(
                     vals.map(|v| match v {
-                        Some(GridValue::Bool(b)) => Some(b),
+                        Some(Value::Bool(b)) => Some(b),
                         _ => None,
                     })
                     .collect(),

@@ -2,29 +2,8 @@
 //! default, so that the CLI (`--set key=value`), study files and reports all speak the same
 //! dotted names, and every bad value gets an error naming the key and the reason.
 
+pub use crate::common::Value;
 use std::collections::BTreeMap;
-use std::fmt;
-
-/// A parameter value.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Value {
-    Float(f64),
-    Int(i64),
-    Bool(bool),
-    Text(String),
-}
-
-impl fmt::Display for Value {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            // `{:?}` keeps a float recognisable (1.0, not 1) and round-trips exactly.
-            Value::Float(x) => write!(f, "{x:?}"),
-            Value::Int(x) => write!(f, "{x}"),
-            Value::Bool(x) => write!(f, "{x}"),
-            Value::Text(x) => write!(f, "\"{x}\""),
-        }
-    }
-}
 
 /// What a key accepts.
 #[derive(Debug, Clone, Copy, PartialEq)]

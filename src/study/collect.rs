@@ -3,9 +3,10 @@
 //! whose keys are not in the plan (an older version of the study) are counted and left out,
 //! never mixed in.
 
+use crate::common::Value;
 use crate::study::StudyFile;
 use crate::study::plan::Plan;
-use crate::study::store::{GridValue, MetricValue, RunRecord, Store, metric_kind};
+use crate::study::store::{MetricValue, RunRecord, Store, metric_kind};
 use crate::table::{Column, Table, write_parquet};
 use std::path::{Path, PathBuf};
 
@@ -44,7 +45,7 @@ pub fn records(plan: &Plan, store: &Store) -> (Vec<Option<RunRecord>>, usize) {
                 rec.grid = r
                     .grid_values
                     .iter()
-                    .map(|(k, v)| (k.clone(), crate::study::exec::grid_value(v)))
+                    .map(|(k, v)| (k.clone(), v.clone()))
                     .collect();
                 let owner = *first.entry(r.key.as_str()).or_insert(r.index as u64);
                 if owner != r.index as u64 {
@@ -88,13 +89,13 @@ pub fn runs_table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, Strin
     for (gi, (key, values)) in study.grid.iter().enumerate() {
         let col = match values.first() {
             Some(crate::scene::Value::Text(_)) => strs(&|r| match &r.grid[gi].1 {
-                GridValue::Text(s) => Some(s.clone()),
+                Value::Text(s) => Some(s.clone()),
                 _ => None,
             }),
             Some(crate::scene::Value::Bool(_)) => Column::Bool(
                 recs.iter()
                     .map(|r| match r.grid[gi].1 {
-                        GridValue::Bool(b) => Some(b),
+                        Value::Bool(b) => Some(b),
                         _ => None,
                     })
                     .collect(),
@@ -103,8 +104,8 @@ pub fn runs_table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, Strin
             _ => Column::F64(
                 recs.iter()
                     .map(|r| match r.grid[gi].1 {
-                        GridValue::Float(x) => Some(x),
-                        GridValue::Int(i) => Some(i as f64),
+                        Value::Float(x) => Some(x),
+                        Value::Int(i) => Some(i as f64),
                         _ => None,
                     })
                     .collect(),

@@ -5,13 +5,12 @@
 //! goes on. A panic inside a run is caught and recorded as `failed` with its message.
 
 use crate::measure::{CrackObserver, RunMetrics};
-use crate::scene::params::Value;
 use crate::scene::run::run as run_scene;
 use crate::scene::{Observer, RunRequest, SceneKind};
 use crate::study::StudyFile;
 use crate::study::plan::{Plan, PlannedRun};
 use crate::study::progress::Progress;
-use crate::study::store::{Cost, GridValue, RunRecord, Store, metric_value};
+use crate::study::store::{Cost, RunRecord, Store, metric_value};
 use rayon::prelude::*;
 use std::time::{Duration, Instant};
 
@@ -72,15 +71,6 @@ impl Shard {
     }
 }
 
-pub(crate) fn grid_value(v: &Value) -> GridValue {
-    match v {
-        Value::Float(x) => GridValue::Float(*x),
-        Value::Int(i) => GridValue::Int(*i),
-        Value::Bool(b) => GridValue::Bool(*b),
-        Value::Text(t) => GridValue::Text(t.clone()),
-    }
-}
-
 /// One run, start to record. Never panics: a panic is caught and recorded.
 pub fn execute(study: &StudyFile, run: &PlannedRun, shard: Option<Shard>) -> RunRecord {
     let start = Instant::now();
@@ -115,7 +105,7 @@ fn base_record(study: &StudyFile, run: &PlannedRun) -> RunRecord {
         grid: run
             .grid_values
             .iter()
-            .map(|(k, v)| (k.clone(), grid_value(v)))
+            .map(|(k, v)| (k.clone(), v.clone()))
             .collect(),
         seed_index: run.seed_index,
         base_seed: run.seed.base_seed,
@@ -187,7 +177,7 @@ fn execute_inner(study: &StudyFile, run: &PlannedRun) -> RunRecord {
         let label = crate::report::groups::label(
             &run.grid_values
                 .iter()
-                .map(|(k, v)| (k.clone(), grid_value(v)))
+                .map(|(k, v)| (k.clone(), v.clone()))
                 .collect::<Vec<_>>(),
         );
         let dir = study

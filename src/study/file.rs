@@ -219,7 +219,7 @@ pub(crate) fn read_text(path: &Path) -> Result<(String, String), StudyError> {
     };
     let bytes =
         std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
-    let hash = crate::study::plan::sha256_hex(&bytes);
+    let hash = crate::common::sha256_hex(&bytes);
     let text = String::from_utf8(bytes).map_err(|_| ctx.err("-", "the file is not UTF-8"))?;
     Ok((text, hash))
 }
@@ -236,12 +236,7 @@ impl StudyFile {
     /// Parses a study from text; `file` names it in errors.
     pub fn parse(text: &str, file: &str) -> Result<StudyFile, StudyError> {
         let doc = parse_toml(text, file)?;
-        StudyFile::from_doc(
-            &doc,
-            file,
-            "",
-            crate::study::plan::sha256_hex(text.as_bytes()),
-        )
+        StudyFile::from_doc(&doc, file, "", crate::common::sha256_hex(text.as_bytes()))
     }
 
     /// A study from a parsed TOML document; `prefix` goes before every key path in errors

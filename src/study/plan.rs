@@ -8,18 +8,11 @@
 //! Common random numbers: every grid point uses the same seed indices 0..seeds, so runs that
 //! differ only in M or load share their random field (SPEC §1.5) and are paired.
 
+use crate::common::Value;
+use crate::common::sha256_hex;
 use crate::model::HeterogeneitySeed;
 use crate::scene::Params;
-use crate::scene::params::Value;
 use crate::study::StudyFile;
-use sha2::{Digest, Sha256};
-
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes)
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
 
 #[derive(Debug, Clone)]
 pub struct PlannedRun {

@@ -2,6 +2,7 @@
 //! temporary file and a rename, so a crash, Ctrl-C or `kill -9` loses at most the runs in
 //! flight and never leaves a half-written record. A rerun reads what is there and skips it.
 
+use crate::common::Value;
 use crate::measure::RunMetrics;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -15,16 +16,6 @@ pub enum MetricValue {
     Bool(bool),
     Int(i64),
     Float(f64),
-}
-
-/// A grid value as stored.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(untagged)]
-pub enum GridValue {
-    Bool(bool),
-    Int(i64),
-    Float(f64),
-    Text(String),
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -56,7 +47,7 @@ pub struct RunRecord {
     pub study: String,
     pub index: u64,
     pub point: u64,
-    pub grid: Vec<(String, GridValue)>,
+    pub grid: Vec<(String, Value)>,
     pub seed_index: u64,
     pub base_seed: u64,
     pub status: String,

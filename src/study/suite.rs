@@ -346,7 +346,7 @@ impl Suite {
 
     pub fn parse(text: &str, file: &str) -> Result<Suite, StudyError> {
         let doc = parse_toml(text, file)?;
-        Suite::from_doc(&doc, file, crate::study::plan::sha256_hex(text.as_bytes()))
+        Suite::from_doc(&doc, file, crate::common::sha256_hex(text.as_bytes()))
     }
 
     pub fn from_doc(doc: &toml::Table, file: &str, file_hash: String) -> Result<Suite, StudyError> {
