@@ -8,20 +8,28 @@ use crate::solver::{BodyLoad, PdSystem, SystemSpec};
 use serde::Serialize;
 use std::time::Instant;
 
+/// What `pdstudy bench` measured.
 #[derive(Debug, Clone, Serialize)]
 pub struct BenchReport {
+    /// Lattice points.
     pub points: usize,
     /// Directed bonds per step.
     pub bonds: u64,
+    /// Time steps per measurement.
     pub steps: u64,
+    /// Threads of the all-thread rounds.
     pub threads: usize,
+    /// The force loop's instruction set.
     pub isa: String,
     /// Rounds of alternating 1-thread and all-thread timings.
     pub rounds: u64,
     /// Best round (least disturbed by other load on a shared machine), and the median.
     pub bups_single: f64,
+    /// Best all-thread round, directed bond updates per second.
     pub bups_all: f64,
+    /// Median 1-thread round.
     pub bups_single_median: f64,
+    /// Median all-thread round.
     pub bups_all_median: f64,
     /// Best all-thread round over best 1-thread round, divided by the threads.
     pub parallel_efficiency: f64,
@@ -31,13 +39,20 @@ pub struct BenchReport {
     pub total_bytes_per_bond: f64,
 }
 
+/// What to measure.
 #[derive(Debug, Clone, Copy)]
 pub struct BenchConfig {
+    /// Lattice columns.
     pub nx: usize,
+    /// Lattice rows.
     pub ny: usize,
+    /// m = δ/Δx.
     pub horizon_factor: f64,
+    /// Time steps per measurement.
     pub steps: u64,
+    /// Micromodulus kernel.
     pub kernel: Kernel,
+    /// Alternating rounds of 1 thread and all threads.
     pub rounds: u64,
 }
 
@@ -111,7 +126,7 @@ fn time_steps(sys: &mut PdSystem, steps: u64) -> f64 {
 /// Times `rounds` pairs of measurements, alternating one thread and all threads so that both
 /// see the same machine load; reports the best round of each (the least disturbed on a shared
 /// machine, the usual estimator of a loop's speed) and the median.
-pub fn run(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
+pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
     let threads = rayon::current_num_threads();
     let single = rayon::ThreadPoolBuilder::new()
         .num_threads(1)

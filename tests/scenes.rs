@@ -1,18 +1,17 @@
 //! The scenes (SPEC §2): validation scenes against analytic values, what a scene allocates and
 //! computes, parameter errors, and the command line.
 
-use pdstudy::measure::{CrackObserver, RunMetrics};
 use pdstudy::model::HeterogeneitySeed;
-use pdstudy::scene::run::run;
-use pdstudy::scene::{Observer, RunOutcome, RunRequest, SceneKind, SnapshotAt};
+use pdstudy::record::{CrackHistory, RunMetrics};
+use pdstudy::scene::beam::ThreePointBending;
+use pdstudy::scene::plate::NotchedPlate;
+use pdstudy::scene::tension::TensionPlate;
+use pdstudy::scene::wave::Wave;
+use pdstudy::scene::{Observer, RunOutcome, RunRequest, Scene, SetupError, SnapshotAt};
 
 /// One run without snapshots or observer; the setup error, if any.
-fn try_run(
-    kind: SceneKind,
-    p: &pdstudy::scene::Params,
-) -> Result<RunOutcome, pdstudy::scene::run::SetupError> {
-    run(RunRequest {
-        scene: kind,
+fn try_run(kind: &dyn Scene, p: &pdstudy::scene::Params) -> Result<RunOutcome, SetupError> {
+    kind.run(RunRequest {
         params: p,
         seed: HeterogeneitySeed {
             base_seed: 1,
@@ -24,13 +23,12 @@ fn try_run(
     })
 }
 
-fn go(kind: SceneKind, sets: &[(&str, &str)], snapshots: Vec<SnapshotAt>) -> RunOutcome {
+fn go(kind: &dyn Scene, sets: &[(&str, &str)], snapshots: Vec<SnapshotAt>) -> RunOutcome {
     let mut p = kind.defaults();
     for (k, v) in sets {
         p.set_text(k, v).unwrap();
     }
-    run(RunRequest {
-        scene: kind,
+    kind.run(RunRequest {
         params: &p,
         seed: HeterogeneitySeed {
             base_seed: 1,
@@ -47,7 +45,7 @@ fn go(kind: SceneKind, sets: &[(&str, &str)], snapshots: Vec<SnapshotAt>) -> Run
 // σ/E within 2 % at m = 6 (measured +0.84 %: the PD boundary layer near the loaded rows).
 #[test]
 fn tension_plate_strain_is_sigma_over_e() {
-    let o = go(SceneKind::TensionPlate, &[], vec![]);
+    let o = go(&TensionPlate, &[], vec![]);
     let v = o.validation.expect("a validation result");
     println!("{v:?}, {} ADR iterations", o.steps);
     assert!(v.error.abs() < 0.02, "{v:?}");
@@ -60,7 +58,7 @@ fn tension_plate_strain_is_sigma_over_e() {
 // −1.25 % at Δx = 0.5 mm, m = 6; PD dispersion slows the pulse slightly).
 #[test]
 fn wave_speed_is_plane_stress_longitudinal() {
-    let o = go(SceneKind::Wave, &[], vec![]);
+    let o = go(&Wave, &[], vec![]);
     let v = o.validation.expect("a validation result");
     let cl = (13.3e9f64 / (2460.0 * (1.0 - 1.0 / 9.0))).sqrt();
     println!("{v:?}");
@@ -71,21 +69,23 @@ fn wave_speed_is_plane_stress_longitudinal() {
 }
 
 // SPEC §2, issue 3 item 6: a dynamic plate run carries no ADR state, no damping terms, and
-// takes no damage field unless snapshots or samples are requested.
+// takes damage fields only at its crack samples (every `metrics.sample_interval`, which its stop
+// rule needs) and at the requested snapshots.
 #[test]
 fn a_scene_computes_only_what_it_needs() {
     let coarse = [("scene.resolution", "0.25"), ("loading.end_time", "10e-6")];
-    let plain = go(SceneKind::NotchedPlate, &coarse, vec![]);
+    let plain = go(&NotchedPlate, &coarse, vec![]);
     assert!(!plain.used_relaxation && !plain.damped);
-    assert_eq!(plain.damage_evaluations, 0);
+    let samples = (10e-6 / plain.dt).ceil() as u64 / ((0.5e-6 / plain.dt).round() as u64);
+    assert_eq!(plain.damage_evaluations, samples);
     assert!(plain.snapshots.is_empty());
     let snaps = vec![
         SnapshotAt::Step(5),
         SnapshotAt::Time(5e-6),
         SnapshotAt::Final,
     ];
-    let with = go(SceneKind::NotchedPlate, &coarse, snaps);
-    assert_eq!(with.damage_evaluations, 3);
+    let with = go(&NotchedPlate, &coarse, snaps);
+    assert_eq!(with.damage_evaluations, samples + 3);
     assert_eq!(
         with.snapshots.iter().map(|s| s.step).collect::<Vec<_>>()[0],
         5
@@ -101,7 +101,7 @@ fn a_scene_computes_only_what_it_needs() {
 // Parameter errors name the key and the reason.
 #[test]
 fn bad_parameters_are_refused_with_their_key() {
-    let mut p = SceneKind::NotchedPlate.defaults();
+    let mut p = NotchedPlate.defaults();
     let e = p.set_text("loading.lod", "1").unwrap_err().to_string();
     assert!(e.contains("did you mean `loading.load`"), "{e}");
     let e = p
@@ -112,22 +112,22 @@ fn bad_parameters_are_refused_with_their_key() {
     let e = p.set_text("heterogeneity", "1.0").unwrap_err().to_string();
     assert!(e.starts_with("heterogeneity:"), "{e}");
     p.set_text("material.poisson_ratio", "0.2").unwrap();
-    let r = try_run(SceneKind::NotchedPlate, &p);
+    let r = try_run(&NotchedPlate, &p);
     let e = r.expect_err("ν = 0.2 refused").to_string();
     assert!(
         e.contains("material.poisson_ratio") && e.contains("1/3"),
         "{e}"
     );
-    let mut p = SceneKind::NotchedPlate.defaults();
+    let mut p = NotchedPlate.defaults();
     p.set_text("solver.dt_factor", "1.5").unwrap();
-    let r = try_run(SceneKind::NotchedPlate, &p);
+    let r = try_run(&NotchedPlate, &p);
     let e = r.expect_err("dt above dt_c refused").to_string();
     assert!(
         e.contains("critical") && e.contains("allow_unstable_dt"),
         "{e}"
     );
     assert!(
-        SceneKind::parse("three-point-bend")
+        pdstudy::scene::find("three-point-bend")
             .unwrap_err()
             .to_string()
             .contains("three-point-bending")
@@ -139,7 +139,7 @@ fn bad_parameters_are_refused_with_their_key() {
 // resolution and 3 MPa (below this model's branching load).
 #[test]
 fn homogeneous_plate_cracks_straight_and_symmetric() {
-    let mut p = SceneKind::NotchedPlate.defaults();
+    let mut p = NotchedPlate.defaults();
     for (k, v) in [
         ("scene.resolution", "0.5"),
         ("load", "3e6"),
@@ -147,20 +147,21 @@ fn homogeneous_plate_cracks_straight_and_symmetric() {
     ] {
         p.set_text(k, v).unwrap();
     }
-    let mut obs = CrackObserver::new(0.4, 1e-6);
-    let o = run(RunRequest {
-        scene: SceneKind::NotchedPlate,
-        params: &p,
-        seed: HeterogeneitySeed {
-            base_seed: 1,
-            seed_index: 0,
-        },
-        snapshots: vec![],
-        deadline: None,
-        observer: Some(&mut obs as &mut dyn Observer),
-    })
-    .unwrap();
-    let m = RunMetrics::of(&o, Some(&obs), 0.4);
+    p.set_text("metrics.sample_interval", "1e-6").unwrap();
+    let mut obs = CrackHistory::new();
+    let o = NotchedPlate
+        .run(RunRequest {
+            params: &p,
+            seed: HeterogeneitySeed {
+                base_seed: 1,
+                seed_index: 0,
+            },
+            snapshots: vec![],
+            deadline: None,
+            observer: Some(&mut obs as &mut dyn Observer),
+        })
+        .unwrap();
+    let m = RunMetrics::of(&o, Some(&obs));
     println!("{m:?}");
     assert!(
         m.crack_length.unwrap() > 0.005,
@@ -175,21 +176,21 @@ fn homogeneous_plate_cracks_straight_and_symmetric() {
     );
 }
 
-// The crack threshold follows m (measure::crack_threshold): beside a straight crack between two
+// The crack threshold follows m (scene::crack_threshold): beside a straight crack between two
 // rows a point has lost the bonds of the disc cap beyond Δx/2, 0.394 of its family at m = 3 and
 // 0.447 at m = 6, so a fixed 0.4 found no crack at m = 3 (studies/convergence.toml, plate-m).
 // The same plate at m = 3 and at m = 6 (Δx 0.5 mm, 4 MPa, 80 µs) must both show a crack run
 // across most of the 50 mm ligament.
 #[test]
 fn a_crack_is_found_at_small_m_too() {
-    let mut p = SceneKind::NotchedPlate.defaults();
-    assert!((pdstudy::measure::crack_threshold(&p) - 0.4).abs() < 1e-15);
+    let mut p = NotchedPlate.defaults();
+    assert!((pdstudy::scene::crack_threshold(&p) - 0.4).abs() < 1e-15);
     p.set_text("scene.horizon_factor", "3").unwrap();
-    let t3 = pdstudy::measure::crack_threshold(&p);
+    let t3 = pdstudy::scene::crack_threshold(&p);
     // 0.4 × 0.3942/0.4470, the disc-cap fractions at h = 1/6 and 1/12.
     assert!((t3 - 0.4 * 0.39425 / 0.44699).abs() < 2e-4, "{t3}");
     for m in ["3", "6"] {
-        let mut p = SceneKind::NotchedPlate.defaults();
+        let mut p = NotchedPlate.defaults();
         for (k, v) in [
             ("scene.resolution", "0.5"),
             ("scene.horizon_factor", m),
@@ -198,8 +199,8 @@ fn a_crack_is_found_at_small_m_too() {
         ] {
             p.set_text(k, v).unwrap();
         }
-        let o = try_run(SceneKind::NotchedPlate, &p).unwrap();
-        let mt = RunMetrics::of(&o, None, pdstudy::measure::crack_threshold(&p));
+        let o = try_run(&NotchedPlate, &p).unwrap();
+        let mt = RunMetrics::of(&o, None);
         let len = mt.crack_length.unwrap();
         assert!(len > 0.03, "m = {m}: crack length {len}");
     }
@@ -216,7 +217,7 @@ fn a_crack_is_found_at_small_m_too() {
 fn beam_extrapolation_reaches_the_same_elastic_equilibria_in_fewer_iterations() {
     let run = |extrapolate: &str| {
         go(
-            SceneKind::ThreePointBending,
+            &ThreePointBending,
             &[
                 ("scene.resolution", "0.25"),
                 ("loading.max_displacement", "20e-6"),
@@ -349,5 +350,47 @@ fn scene_command_writes_outputs_and_refuses_bad_input() {
     assert!(
         err.contains("material.youngs_modulus") && !err.contains("backtrace"),
         "{err}"
+    );
+}
+
+// The stop rule belongs to the scene (SPEC §3, issue 13): the plate stops when its crack has
+// crossed to within δ of the far edge whatever metrics are asked for, so a run that keeps the
+// crack history and one that keeps nothing end at the same step in the same state. At half
+// the paper's resolution and 4 MPa the crack crosses the plate before 150 µs.
+#[test]
+fn the_final_state_does_not_depend_on_the_requested_metrics() {
+    let mut p = NotchedPlate.defaults();
+    for (k, v) in [
+        ("scene.resolution", "0.5"),
+        ("load", "4e6"),
+        ("loading.end_time", "150e-6"),
+    ] {
+        p.set_text(k, v).unwrap();
+    }
+    let plain = try_run(&NotchedPlate, &p).unwrap();
+    let mut history = CrackHistory::new();
+    let watched = NotchedPlate
+        .run(RunRequest {
+            params: &p,
+            seed: HeterogeneitySeed {
+                base_seed: 1,
+                seed_index: 0,
+            },
+            snapshots: vec![],
+            deadline: None,
+            observer: Some(&mut history as &mut dyn Observer),
+        })
+        .unwrap();
+    assert_eq!(plain.stop_reason, "crack reached the boundary");
+    assert!(plain.time < 150e-6, "{}", plain.time);
+    assert_eq!(plain.steps, watched.steps);
+    assert_eq!(plain.energies, watched.energies);
+    assert_eq!(
+        plain.final_damage.as_ref().map(|d| &d.load_damage),
+        watched.final_damage.as_ref().map(|d| &d.load_damage)
+    );
+    assert_eq!(
+        history.length_history.len() as u64,
+        plain.damage_evaluations
     );
 }

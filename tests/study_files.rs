@@ -32,7 +32,7 @@ fn the_good_file_expands_to_the_full_factorial() {
     let s = StudyFile::parse(GOOD, "good.toml").unwrap();
     let p = Plan::expand(&s).unwrap();
     assert_eq!(p.runs.len(), 2 * 2 * 2);
-    assert_eq!(p.points, 4);
+    assert_eq!(p.points.len(), 4);
     // Common random numbers: seed index i is the same random field at every grid point.
     let seeds: Vec<u64> = p.runs.iter().map(|r| r.seed_index).collect();
     assert_eq!(seeds, vec![0, 1, 0, 1, 0, 1, 0, 1]);
@@ -41,8 +41,10 @@ fn the_good_file_expands_to_the_full_factorial() {
     let keys: std::collections::HashSet<&str> = p.runs.iter().map(|r| r.key.as_str()).collect();
     assert_eq!(keys.len(), 6, "keys");
     for pair in p.runs.chunks(2) {
-        let m0 = pair[0].params.f64("heterogeneity") == 0.0;
-        assert_eq!(pair[0].key == pair[1].key, m0, "{:?}", pair[0].grid_values);
+        let point = p.point_of(&pair[0]);
+        let m0 = point.params.f64("heterogeneity") == 0.0;
+        assert_eq!(point.deterministic, m0);
+        assert_eq!(pair[0].key == pair[1].key, m0, "{:?}", point.values);
     }
     // The same file gives the same keys; a changed parameter gives new keys.
     let again = Plan::expand(&StudyFile::parse(GOOD, "good.toml").unwrap()).unwrap();

@@ -1,5 +1,91 @@
-//! Subcommands that need more than a few lines: they parse user input into the library's
-//! types and turn the library's results into files and messages.
+//! The `pdstudy` command line: argument structs ([`args`]) and what each subcommand prints.
+//! Everything else is the library's; this module parses, calls [`pdstudy::pipeline`] and
+//! prints. Exit codes: 0 done, 2 the user's input was refused (bad file, key, value or flag),
+//! 1 an I/O or internal failure.
 
-pub mod scene;
-pub mod study;
+mod args;
+mod bench;
+mod run;
+mod scene;
+
+use args::{Cli, Command};
+use clap::Parser;
+use std::process::ExitCode;
+
+/// How a command failed: the user's input (exit 2) or anything else (exit 1).
+pub enum Failure {
+    /// Bad input: file, key, value or flag.
+    User(String),
+    /// I/O or internal failure.
+    Failed(String),
+}
+
+impl From<pdstudy::pipeline::Error> for Failure {
+    fn from(e: pdstudy::pipeline::Error) -> Failure {
+        if e.is_user_error() {
+            Failure::User(e.to_string())
+        } else {
+            Failure::Failed(e.to_string())
+        }
+    }
+}
+
+/// Panics are internal errors: print one plain line, no backtrace (RUST_BACKTRACE is set on
+/// the machines this runs on, and a backtrace is not a message). A closed stdout (`| head`)
+/// ends the program quietly, as for any command-line tool.
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(|s| s.as_str())
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("panic");
+        if msg.contains("Broken pipe") {
+            std::process::exit(0);
+        }
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        eprintln!("internal error: {msg}{at}");
+    }));
+}
+
+/// Parses the command line, runs the subcommand, prints, and returns the exit code.
+pub fn main() -> ExitCode {
+    install_panic_hook();
+    let cli = Cli::parse();
+    if let Some(n) = cli.threads {
+        if n == 0 {
+            eprintln!("error: --threads: must be at least 1");
+            return ExitCode::from(2);
+        }
+        if let Err(e) = rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+        {
+            eprintln!("error: --threads: {e}");
+            return ExitCode::from(2);
+        }
+    }
+    let command_line: Vec<String> = std::env::args().collect();
+    let command_line = command_line.join(" ");
+    let result = match cli.command {
+        Command::Run(a) => run::run_file(&a, &command_line),
+        Command::Collect { folder } => run::collect(&folder, &command_line),
+        Command::Scene(a) => scene::scene(&a),
+        Command::Bench(a) => bench::bench(&a),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure::User(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(2)
+        }
+        Err(Failure::Failed(e)) => {
+            eprintln!("error: {e}");
+            ExitCode::from(1)
+        }
+    }
+}

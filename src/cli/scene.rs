@@ -1,86 +1,17 @@
-//! `pdstudy scene NAME --set key=value ...`: one run of one scene, a one-line summary, and
-//! (with `--out`) a summary JSON, the force–displacement curve and snapshot figures.
+//! `pdstudy scene NAME ...`: the parameter list, the one-line summary, the metrics line.
 
-use crate::measure::{CrackObserver, MetricSet, RunMetrics};
-use crate::model::HeterogeneitySeed;
-use crate::scene::run::{self as scene_run, RunOutcome};
-use crate::scene::{RunRequest, SceneKind, SnapshotAt};
-use std::fs;
-use std::path::{Path, PathBuf};
+use crate::cli::Failure;
+use crate::cli::args::SceneArgs;
+use pdstudy::pipeline;
+use pdstudy::record::RunMetrics;
+use pdstudy::scene::RunOutcome;
 
-pub struct SceneArgs {
-    pub name: String,
-    pub sets: Vec<String>,
-    pub seed: u64,
-    pub base_seed: u64,
-    pub snapshots: Vec<String>,
-    pub vtk: bool,
-    pub out: Option<PathBuf>,
-    pub list: bool,
-    /// Metric names (empty: all).
-    pub metrics: Vec<String>,
-    /// Replace the outputs of an earlier run in `out`.
-    pub overwrite: bool,
-}
-
-/// A run with its metrics.
-pub struct SceneResult {
-    pub outcome: RunOutcome,
-    pub metrics: Option<RunMetrics>,
-}
-
-pub fn run_scene(args: &SceneArgs) -> anyhow::Result<SceneResult> {
-    let kind = SceneKind::parse(&args.name)?;
-    let mut params = kind.defaults();
-    for s in &args.sets {
-        let (k, v) = s
-            .split_once('=')
-            .ok_or_else(|| anyhow::anyhow!("--set {s}: expected KEY=VALUE"))?;
-        params.set_text(k.trim(), v)?;
-    }
-    let snapshots = args
-        .snapshots
-        .iter()
-        .map(|s| SnapshotAt::parse(s).map_err(|e| anyhow::anyhow!("--snapshot: {e}")))
-        .collect::<anyhow::Result<Vec<_>>>()?;
-    for w in crate::scene::warnings::warnings(kind, &params) {
-        eprintln!("warning: {w}");
-    }
-    let wanted = if args.metrics.is_empty() {
-        MetricSet::all()
-    } else {
-        MetricSet::parse(args.metrics.iter().map(|s| s.as_str()))
-            .map_err(|e| anyhow::anyhow!("--metrics: {e}"))?
-    };
-    let has_crack = matches!(kind, SceneKind::NotchedPlate | SceneKind::ThreePointBending);
-    let mut observer = CrackObserver::for_run(kind, &params, &wanted);
-    let outcome = scene_run::run(RunRequest {
-        scene: kind,
-        params: &params,
-        seed: HeterogeneitySeed {
-            base_seed: args.base_seed,
-            seed_index: args.seed,
-        },
-        snapshots,
-        deadline: None,
-        observer: observer
-            .as_mut()
-            .map(|o| o as &mut dyn crate::scene::Observer),
-    })?;
-    let metrics = has_crack.then(|| {
-        RunMetrics::of(
-            &outcome,
-            observer.as_ref(),
-            crate::measure::crack_threshold(&params),
-        )
-    });
-    Ok(SceneResult { outcome, metrics })
-}
-
-pub fn run(args: &SceneArgs) -> anyhow::Result<()> {
+/// `pdstudy scene`.
+pub fn scene(args: &SceneArgs) -> Result<(), Failure> {
+    let req = &args.request;
     if args.list {
-        let kind = SceneKind::parse(&args.name)?;
-        let p = kind.defaults();
+        let s = pdstudy::scene::find(&req.name).map_err(pipeline::Error::from)?;
+        let p = s.defaults();
         for spec in p.specs() {
             let v = p
                 .iter()
@@ -90,38 +21,31 @@ pub fn run(args: &SceneArgs) -> anyhow::Result<()> {
         }
         return Ok(());
     }
-    if let Some(dir) = &args.out {
-        if dir.join("summary.json").exists() && !args.overwrite {
-            anyhow::bail!(
-                "--out {}: holds the outputs of an earlier run; choose another folder or pass --overwrite",
-                dir.display()
-            );
-        }
-        fs::create_dir_all(dir).map_err(|e| {
-            anyhow::anyhow!("--out {}: cannot create the folder: {e}", dir.display())
-        })?;
+    let prepared = pipeline::prepare_scene(req)?;
+    for w in &prepared.warnings {
+        eprintln!("warning: {w}");
     }
-    let r = run_scene(args)?;
-    println!("{}", summary_line(&args.name, &r.outcome));
+    let r = pipeline::run_scene(prepared)?;
+    println!("{}", summary_line(&req.name, &r.outcome));
     if let Some(m) = &r.metrics {
         println!("  {}", metrics_line(m));
     }
-    if let Some(dir) = &args.out {
-        write_outputs(dir, &args.name, &r, args.vtk)?;
-        println!("wrote {}", dir.display());
+    if let Some(dir) = &req.out {
+        let w = pipeline::scene_outputs(dir, &req.name, &r, req.vtk)?;
+        println!("wrote {}", w.dir.display());
     }
     Ok(())
 }
 
 /// steps, Δt, Δt_c, wall time, final damage, energy error.
-pub fn summary_line(name: &str, o: &RunOutcome) -> String {
+fn summary_line(name: &str, o: &RunOutcome) -> String {
     let (mean_damage, cracked) = o.final_damage.as_ref().map_or((0.0, 0.0), |d| {
         let n = d.present.iter().filter(|p| **p).count().max(1) as f64;
         let c = d
             .load_damage
             .iter()
             .zip(&d.present)
-            .filter(|(x, p)| **p && **x >= 0.4)
+            .filter(|(x, p)| **p && **x >= pdstudy::metrics::DEFAULT_CRACK_THRESHOLD)
             .count() as f64;
         (d.mean_damage(), c / n)
     });
@@ -175,7 +99,7 @@ fn opt(v: Option<f64>, scale: f64, unit: &str) -> String {
 }
 
 /// The crack metrics of a run on one line.
-pub fn metrics_line(m: &RunMetrics) -> String {
+fn metrics_line(m: &RunMetrics) -> String {
     format!(
         "crack length {}, deflection {}, branches {}, branched {}, branching time {}, \
          asymmetry {}, max/mean crack speed {} / {} (c_R {})",
@@ -189,74 +113,4 @@ pub fn metrics_line(m: &RunMetrics) -> String {
         opt(m.mean_crack_speed, 1.0, " m/s"),
         opt(m.rayleigh_speed, 1.0, " m/s"),
     )
-}
-
-fn write_outputs(dir: &Path, name: &str, r: &SceneResult, vtk: bool) -> anyhow::Result<()> {
-    let o = &r.outcome;
-    crate::report::snapshots::write(dir, name, o, vtk).map_err(|e| anyhow::anyhow!(e))?;
-    let m = r.metrics.as_ref();
-    let profile = serde_json::json!({
-        "setup": o.profile.setup_s,
-        "solver": o.profile.solver_s,
-        "sampling": o.profile.sampling_s,
-        "snapshots": o.profile.snapshot_s,
-    });
-    let summary = serde_json::json!({
-        "scene": name,
-        "crack_length_m": m.and_then(|m| m.crack_length),
-        "deflection_angle_deg": m.and_then(|m| m.deflection_angle),
-        "branch_count": m.and_then(|m| m.branch_count),
-        "branched": m.and_then(|m| m.branched),
-        "branching_time_s": m.and_then(|m| m.branching_time),
-        "asymmetry_index": m.and_then(|m| m.asymmetry_index),
-        "max_crack_speed_m_s": m.and_then(|m| m.max_crack_speed),
-        "mean_crack_speed_m_s": m.and_then(|m| m.mean_crack_speed),
-        "status": o.status.name(),
-        "message": o.message,
-        "stop_reason": o.stop_reason,
-        "steps": o.steps,
-        "increments": o.increments,
-        "time_s": o.time,
-        "dt": o.dt,
-        "dt_critical": o.dt_critical,
-        "dt_wave": o.dt_wave,
-        "wall_s": o.wall_s,
-        "profile_s": profile,
-        "points": o.points,
-        "bonds": o.bonds,
-        "bond_updates_per_s": o.bond_updates_per_s,
-        "threads": o.threads,
-        "kinetic_J": o.energies.kinetic,
-        "elastic_J": o.energies.elastic,
-        "external_work_J": o.energies.external_work,
-        "dissipated_J": o.energies.dissipated,
-        "energy_error": o.energy_error,
-        "initial_damage": o.initial_damage,
-        "peak_load_N": o.peak_load,
-        "displacement_at_peak_m": o.displacement_at_peak,
-        "thickness_m": o.thickness,
-        "validation": o.validation.as_ref().map(|v| serde_json::json!({
-            "quantity": v.quantity, "measured": v.measured, "expected": v.expected, "error": v.error
-        })),
-    });
-    write_atomic(
-        &dir.join("summary.json"),
-        serde_json::to_string_pretty(&summary)?.as_bytes(),
-    )?;
-    if !o.curve.is_empty() {
-        let mut csv = String::from("displacement_m,force_N\n");
-        for (d, f) in &o.curve {
-            csv += &format!("{d:e},{f:e}\n");
-        }
-        write_atomic(&dir.join("force_displacement.csv"), csv.as_bytes())?;
-    }
-    Ok(())
-}
-
-/// Writes a file through a temporary name and a rename, so a reader never sees half a file.
-pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let tmp = path.with_extension("tmp");
-    fs::write(&tmp, bytes).map_err(|e| anyhow::anyhow!("{}: {e}", tmp.display()))?;
-    fs::rename(&tmp, path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    Ok(())
 }

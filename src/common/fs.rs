@@ -50,11 +50,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     };
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let tmp = dir.join(format!(".{name}.{}.{n}.tmp", std::process::id()));
+    // Errors name the file the caller asked for, not the temporary one.
     let write = || -> Result<(), IoError> {
-        let mut f = File::create(&tmp).map_err(|e| IoError::new("create", &tmp, e))?;
+        let mut f = File::create(&tmp).map_err(|e| IoError::new("write", path, e))?;
         f.write_all(bytes)
-            .map_err(|e| IoError::new("write", &tmp, e))?;
-        f.sync_all().map_err(|e| IoError::new("sync", &tmp, e))?;
+            .map_err(|e| IoError::new("write", path, e))?;
+        f.sync_all().map_err(|e| IoError::new("sync", path, e))?;
         fs::rename(&tmp, path).map_err(|e| IoError::new("rename into place", path, e))
     };
     if let Err(e) = write() {
@@ -91,7 +92,7 @@ mod tests {
         assert!(left.is_empty(), "temporary files left: {left:?}");
         let bad = dir.join("missing").join("x.json");
         let e = write_atomic(&bad, b"x").unwrap_err();
-        assert_eq!(e.action, "create");
+        assert_eq!((e.action, e.path.as_path()), ("write", bad.as_path()));
         fs::remove_dir_all(&dir).unwrap();
     }
 }

@@ -7,7 +7,7 @@
 //! `comparison = "trend"`.
 
 use crate::common::Value;
-use crate::report::groups::{Group, label, numeric, summarised, value};
+use crate::report::groups::{Group, label, numeric, summarised};
 use crate::stats::{hedges_g, holm, mann_whitney, paired, spearman, welch};
 use crate::study::StudyFile;
 use crate::table::{Column, Table, TableError};
@@ -82,9 +82,8 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 .filter_map(|g| numeric(&g.grid[mi].1).map(|m| (m, g)))
                 .collect();
             levels.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let vals = |g: &Group| -> Vec<f64> {
-                g.runs.iter().filter_map(|r| value(r, metric)).collect()
-            };
+            let vals =
+                |g: &Group| -> Vec<f64> { g.runs.iter().filter_map(|r| r.value(metric)).collect() };
             for i in 0..levels.len() {
                 for j in i + 1..levels.len() {
                     let (ma, ga) = levels[i];
@@ -96,7 +95,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                         .iter()
                         .filter_map(|ra| {
                             let rb = gb.runs.iter().find(|rb| rb.seed_index == ra.seed_index)?;
-                            Some((value(ra, metric)?, value(rb, metric)?))
+                            Some((ra.value(metric)?, rb.value(metric)?))
                         })
                         .collect();
                     let p = paired(&pairs, level);
@@ -136,7 +135,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 .flat_map(|(m, g)| {
                     g.runs
                         .iter()
-                        .filter_map(move |r| value(r, metric).map(|v| (*m, v)))
+                        .filter_map(move |r| r.value(metric).map(|v| (*m, v)))
                 })
                 .collect();
             let s = spearman(&xy);

@@ -1,12 +1,12 @@
-//! Runs grouped by grid point, with per-metric values in seed order.
+//! Runs grouped by grid point, in seed order: what every table and figure of a study reads.
 
 use crate::common::Value;
-use crate::study::StudyFile;
-use crate::study::plan::Plan;
-use crate::study::store::{MetricValue, RunRecord, metric_kind};
+use crate::record::{MetricKind, RunRecord, metric_kind};
+use crate::study::{Plan, StudyFile};
 
 /// The runs of one grid point.
 pub struct Group<'a> {
+    /// Index of the grid point.
     pub point: usize,
     /// (axis key, value) of the grid point.
     pub grid: Vec<(String, Value)>,
@@ -16,14 +16,12 @@ pub struct Group<'a> {
     pub planned: usize,
 }
 
+/// A grid value as a number, if it is one.
 pub fn numeric(v: &Value) -> Option<f64> {
-    match v {
-        Value::Float(x) => Some(*x),
-        Value::Int(i) => Some(*i as f64),
-        _ => None,
-    }
+    v.as_f64()
 }
 
+/// `load=2000000, heterogeneity=0.05`: the short label of a grid point.
 pub fn label(grid: &[(String, Value)]) -> String {
     if grid.is_empty() {
         return "all runs".into();
@@ -43,51 +41,26 @@ pub fn label(grid: &[(String, Value)]) -> String {
         .join(", ")
 }
 
+/// The records of a plan (in plan order, None where missing) grouped by grid point.
 pub fn groups<'a>(plan: &Plan, recs: &'a [Option<RunRecord>]) -> Vec<Group<'a>> {
-    let mut out: Vec<Group> = Vec::new();
+    let mut out: Vec<Group> = plan
+        .points
+        .iter()
+        .map(|p| Group {
+            point: p.index,
+            grid: p.values.clone(),
+            runs: Vec::new(),
+            planned: 0,
+        })
+        .collect();
     for (run, rec) in plan.runs.iter().zip(recs) {
-        if out.last().is_none_or(|g| g.point != run.point) {
-            out.push(Group {
-                point: run.point,
-                grid: run
-                    .grid_values
-                    .iter()
-                    .map(|(k, v)| (k.clone(), v.clone()))
-                    .collect(),
-                runs: Vec::new(),
-                planned: 0,
-            });
-        }
-        let g = out.last_mut().expect("pushed above");
+        let g = &mut out[run.point];
         g.planned += 1;
         if let Some(r) = rec {
             g.runs.push(r);
         }
     }
     out
-}
-
-/// A metric's value of a run usable in statistics: from `ok` runs only, finite.
-pub fn value(r: &RunRecord, metric: &str) -> Option<f64> {
-    if r.status != "ok" {
-        return None;
-    }
-    match r.metric(metric)? {
-        MetricValue::Float(x) if x.is_finite() => Some(*x),
-        MetricValue::Int(i) => Some(*i as f64),
-        MetricValue::Bool(b) => Some(if *b { 1.0 } else { 0.0 }),
-        _ => None,
-    }
-}
-
-pub fn flag(r: &RunRecord, metric: &str) -> Option<bool> {
-    if r.status != "ok" {
-        return None;
-    }
-    match r.metric(metric)? {
-        MetricValue::Bool(b) => Some(*b),
-        _ => None,
-    }
 }
 
 /// Metrics of the study that are summarised as numbers (booleans as proportions).
@@ -97,6 +70,6 @@ pub fn summarised(study: &StudyFile) -> Vec<(&'static str, bool)> {
         .names()
         .iter()
         .filter(|m| **m != "rayleigh_speed")
-        .map(|m| (*m, metric_kind(m) == "bool"))
+        .map(|m| (*m, metric_kind(m) == MetricKind::Bool))
         .collect()
 }

@@ -1,11 +1,11 @@
 //! `report.md`: what was run, the tables a reader needs, plain-language findings with their
 //! p-values, the Monte-Carlo error against run time, and links to the figures.
 
+use crate::report::Collected;
 use crate::report::comparisons;
 use crate::report::groups::{Group, label};
 use crate::report::summary;
 use crate::study::StudyFile;
-use crate::study::collect::Collected;
 use std::fmt::Write;
 
 fn num(v: Option<f64>) -> String {

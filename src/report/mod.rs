@@ -1,12 +1,119 @@
-//! From stored runs to publishable statistics (SPEC §4–5): `summary.parquet` (one row per grid
-//! point and metric), `comparisons.parquet` (heterogeneity levels against each other, and a
-//! trend test against M), and `report.md`. Built by `pdstudy collect` (and at the end of an
-//! unsharded `pdstudy run`) from the stored records only, so it never reruns anything.
+//! From stored runs to publishable statistics (SPEC §4–5): `runs.parquet` (one row per run),
+//! `summary.parquet` (one row per grid point and metric), `comparisons.parquet`
+//! (heterogeneity levels against each other, and a trend test against M), the study figures,
+//! and `report.md`; for suites, their own tables and reports ([`suite_tables`]). Built from stored
+//! records only, so it never reruns anything. Drawing is [`crate::figures`]'; this layer
+//! decides what is drawn.
 
+mod charts;
 pub mod comparisons;
-pub mod figures;
 pub mod groups;
-pub mod markdown;
+mod markdown;
+mod metadata;
+mod runs_table;
 pub mod snapshots;
-pub mod suite;
+pub mod suite_tables;
 pub mod summary;
+
+pub use metadata::{metadata, table_metadata};
+
+use crate::common::{IoError, write_atomic};
+use crate::figures::FigureError;
+use crate::record::RunRecord;
+use crate::study::{Plan, StudyFile};
+use crate::table::{TableError, write_parquet};
+use std::path::{Path, PathBuf};
+
+/// A report that could not be written: an I/O or encoding failure, never a user error.
+#[derive(Debug, thiserror::Error)]
+pub enum ReportError {
+    /// A Parquet table could not be built or written.
+    #[error(transparent)]
+    Table(#[from] TableError),
+    /// A figure could not be drawn or written.
+    #[error(transparent)]
+    Figure(#[from] FigureError),
+    /// A file or folder could not be written.
+    #[error(transparent)]
+    Io(#[from] IoError),
+}
+
+/// Creates a folder (and its parents).
+pub(crate) fn create_dir(dir: &Path) -> Result<(), IoError> {
+    std::fs::create_dir_all(dir).map_err(|e| IoError::new("create the folder", dir, e))
+}
+
+/// What a study's tables were built from.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Collected {
+    /// Runs in the plan.
+    pub planned: usize,
+    /// Of those, stored.
+    pub stored: usize,
+    /// Of those, not stored yet.
+    pub missing: usize,
+    /// Stored records that belong to no planned run (an older study), left out.
+    pub stale: usize,
+    /// Stored runs not `ok`.
+    pub failed: usize,
+    /// `runs.parquet`.
+    pub path: PathBuf,
+}
+
+/// Writes every table, the figures and `report.md` of a study into `folder` from its records
+/// (in plan order, None where missing).
+pub fn write_study(
+    folder: &Path,
+    study: &StudyFile,
+    plan: &Plan,
+    recs: &[Option<RunRecord>],
+    stale: usize,
+    command: &str,
+) -> Result<Collected, ReportError> {
+    let present: Vec<&RunRecord> = recs.iter().flatten().collect();
+    let meta = metadata(study, command, None);
+    let path = folder.join("runs.parquet");
+    write_parquet(&runs_table::table(study, &present)?, &meta, &path)?;
+    let c = Collected {
+        planned: plan.runs.len(),
+        stored: present.len(),
+        missing: plan.runs.len() - present.len(),
+        stale,
+        failed: present.iter().filter(|r| !r.is_ok()).count(),
+        path,
+    };
+    let groups = groups::groups(plan, recs);
+    let srows = summary::rows(study, &groups);
+    let st = summary::table(study, &groups, &srows)?;
+    write_parquet(&st, &meta, &folder.join("summary.parquet"))?;
+    let crows = comparisons::rows(study, &groups);
+    let ct = comparisons::table(study, &crows)?;
+    write_parquet(&ct, &meta, &folder.join("comparisons.parquet"))?;
+    let mut statuses: Vec<(String, usize)> = Vec::new();
+    for r in &present {
+        let name = r.status.name();
+        match statuses.iter_mut().find(|(s, _)| s == name) {
+            Some(x) => x.1 += 1,
+            None => statuses.push((name.to_string(), 1)),
+        }
+    }
+    let wall_total = present.iter().map(|r| r.cost.wall_s).sum();
+    let figures = if study.output_options.figures {
+        charts::write(folder, study, &groups, &srows)?
+    } else {
+        Vec::new()
+    };
+    let text = markdown::render(&markdown::ReportInput {
+        study,
+        collected: &c,
+        groups: &groups,
+        summary: &srows,
+        comparisons: &crows,
+        statuses,
+        wall_total,
+        figures,
+        command,
+    });
+    write_atomic(&folder.join("report.md"), text.as_bytes())?;
+    Ok(c)
+}

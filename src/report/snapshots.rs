@@ -2,9 +2,20 @@
 //! nephogram per snapshot, and VTK files for ParaView when asked. Used by `pdstudy scene` and by
 //! the study runner (for the first seed of every grid point).
 
-use crate::figures::{self, Field2D, NephogramOptions, VtkFields, VtkLayout};
+use crate::common::{Field2D, Value};
+use crate::figures::{self, NephogramOptions, VtkFields, VtkLayout};
+use crate::report::ReportError;
+use crate::report::groups::label;
 use crate::scene::RunOutcome;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+
+/// The folder of a grid point's snapshot figures: `<output>/figures/snapshots/<label>`.
+pub fn grid_point_dir(output: &Path, grid: &[(String, Value)]) -> PathBuf {
+    output
+        .join("figures")
+        .join("snapshots")
+        .join(label(grid).replace(", ", "_").replace('=', "-"))
+}
 
 fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
     Field2D {
@@ -20,8 +31,8 @@ fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
 
 /// Damage and horizontal-displacement nephograms of every snapshot (paper Figs 9–17), and VTK
 /// files when asked.
-pub fn write(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> Result<(), String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+pub fn write(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> Result<(), ReportError> {
+    crate::report::create_dir(dir)?;
     for s in &o.snapshots {
         let tag = format!("step{:07}", s.step);
         // Dynamic runs get the time line of the figure; quasi-static ones name the increment.
@@ -43,14 +54,12 @@ pub fn write(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> Result<(), St
             &field(o, &s.damage, &s.present),
             &d,
             &dir.join(format!("damage_{tag}.png")),
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         figures::nephogram(
             &field(o, &s.ux, &s.present),
             &u,
             &dir.join(format!("ux_{tag}.png")),
-        )
-        .map_err(|e| e.to_string())?;
+        )?;
         if vtk {
             let f = VtkFields {
                 title: format!("{name} step {}", s.step),
@@ -70,8 +79,7 @@ pub fn write(dir: &Path, name: &str, o: &RunOutcome, vtk: bool) -> Result<(), St
                 )],
                 layout: VtkLayout::StructuredPoints,
             };
-            figures::write_vtk(&f, &dir.join(format!("fields_{tag}.vtk")))
-                .map_err(|e| e.to_string())?;
+            figures::write_vtk(&f, &dir.join(format!("fields_{tag}.vtk")))?;
         }
     }
     Ok(())

@@ -3,7 +3,7 @@
 //! Wilson interval; the compute time spent and the seeds needed for a target half-width.
 
 use crate::common::Value;
-use crate::report::groups::{Group, flag, summarised, value};
+use crate::report::groups::{Group, summarised};
 use crate::stats::{describe_at, mc_error, wilson};
 use crate::study::StudyFile;
 use crate::table::{Column, Table, TableError};
@@ -44,7 +44,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 .find(|(m, _)| m == metric)
                 .map(|(_, h)| *h);
             if is_flag {
-                let flags: Vec<bool> = g.runs.iter().filter_map(|r| flag(r, metric)).collect();
+                let flags: Vec<bool> = g.runs.iter().filter_map(|r| r.flag(metric)).collect();
                 let k = flags.iter().filter(|b| **b).count() as u64;
                 let p = wilson(k, flags.len() as u64, level);
                 let hw = match (p.ci_low, p.ci_high) {
@@ -73,12 +73,12 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 });
                 continue;
             }
-            let vals: Vec<f64> = g.runs.iter().filter_map(|r| value(r, metric)).collect();
+            let vals: Vec<f64> = g.runs.iter().filter_map(|r| r.value(metric)).collect();
             let d = describe_at(&vals, level);
             let runs: Vec<(f64, f64)> = g
                 .runs
                 .iter()
-                .map(|r| (value(r, metric).unwrap_or(f64::NAN), r.cost.wall_s))
+                .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
                 .collect();
             let mc = mc_error(&runs, target, level);
             out.push(Row {
@@ -138,10 +138,7 @@ pub fn grid_columns(
                     })
                     .collect(),
                 ),
-                _ => Column::F64(
-                    vals.map(|v| v.as_ref().and_then(crate::report::groups::numeric))
-                        .collect(),
-                ),
+                _ => Column::F64(vals.map(|v| v.as_ref().and_then(Value::as_f64)).collect()),
             };
             (key.clone(), col)
         })

@@ -9,25 +9,201 @@
 //! remedy against failure at the loading points). Each increment of d is relaxed to
 //! equilibrium by ADR (solver::adr); the force is the sum of the reactions on the load patch,
 //! in N through `thickness`. The run stops when the force has fallen below
-//! `stop_force_fraction` of the peak, at `max_displacement`, or when the observer stops it
-//! (the crack crossed the beam).
+//! `stop_force_fraction` of the peak, at `max_displacement`, or when the crack has crossed the beam
+//! (sampled at every increment, whatever metrics the caller wants).
 
-use crate::model::BondRules;
-use crate::scene::run::{RunOutcome, RunRequest, SetupError, Status, outcome, setup};
-use crate::scene::snapshot::{Pending, Snapshot, SnapshotAt};
-use crate::scene::{CrackFrame, Mirror, ParamError, Sample};
+use crate::model::{BondRules, HeterogeneitySeed};
+use crate::scene::crack::{CrackFrame, CrackWatch, Mirror};
+use crate::scene::outcome::outcome;
+use crate::scene::params::{Kind, NON_NEGATIVE, POSITIVE, ParamSpec, Params, Value};
+use crate::scene::snapshot::Pending;
+use crate::scene::spec::{CRACK_THRESHOLD, FRACTION, common_defaults, f, spec, with_common};
+use crate::scene::{
+    Estimate, ParamError, Profile, RunOutcome, RunRequest, Scene, SetupError, Snapshot, SnapshotAt,
+    Status, crack_threshold, setup,
+};
 use crate::solver::adr::{Prescribed, Relaxation};
 use crate::solver::{PdSystem, SystemSpec};
+use std::sync::OnceLock;
 use std::time::Instant;
 
+const OWN: &[ParamSpec] = &[
+    CRACK_THRESHOLD,
+    spec("scene.span", "m", "distance between the supports", POSITIVE),
+    spec(
+        "scene.notch_length",
+        "m",
+        "notch depth from the bottom at mid-span",
+        NON_NEGATIVE,
+    ),
+    spec(
+        "scene.notch_width",
+        "m",
+        "notch slot width (points removed)",
+        NON_NEGATIVE,
+    ),
+    spec(
+        "scene.patch_width",
+        "m",
+        "width of the load and support patches",
+        POSITIVE,
+    ),
+    spec(
+        "scene.patch_rows",
+        "",
+        "rows of points in the load and support patches",
+        Kind::Int { min: 1, max: 100 },
+    ),
+    spec(
+        "scene.no_fail",
+        "",
+        "no-fail zones within δ of the load and support patches",
+        Kind::Bool,
+    ),
+    spec(
+        "loading.displacement_increment",
+        "m",
+        "prescribed load-point displacement per increment",
+        POSITIVE,
+    ),
+    spec(
+        "loading.max_displacement",
+        "m",
+        "stop at this load-point displacement",
+        POSITIVE,
+    ),
+    spec(
+        "loading.stop_force_fraction",
+        "",
+        "stop once the force falls below this fraction of the peak",
+        FRACTION,
+    ),
+    spec(
+        "solver.adr_tolerance",
+        "",
+        "ADR residual ‖F_free‖ / ‖reactions‖ per increment",
+        POSITIVE,
+    ),
+    spec(
+        "solver.adr_max_iterations",
+        "",
+        "ADR iterations allowed per increment",
+        Kind::Int {
+            min: 1,
+            max: 100_000_000,
+        },
+    ),
+    spec(
+        "solver.adr_extrapolate",
+        "",
+        "start an increment from the linear extrapolation of the last two equilibria while the force rises (up to the peak)",
+        Kind::Bool,
+    ),
+];
+
+/// The paper's three-point-bending beam (§4.1).
+pub struct ThreePointBending;
+
+impl Scene for ThreePointBending {
+    fn name(&self) -> &'static str {
+        "three-point-bending"
+    }
+
+    fn specs(&self) -> &'static [ParamSpec] {
+        static SPECS: OnceLock<Vec<ParamSpec>> = OnceLock::new();
+        SPECS.get_or_init(|| with_common(OWN))
+    }
+
+    /// Paper §4.1, Table 1.
+    fn defaults(&self) -> Params {
+        let mut d = common_defaults(2483.0, 7.2e9, 23.0);
+        d.extend([
+            f("scene.length", 0.6),
+            f("scene.height", 0.1),
+            f("scene.spacing", 1e-3),
+            f("scene.span", 0.5),
+            f("scene.notch_length", 0.04),
+            f("scene.notch_width", 0.004),
+            f("scene.patch_width", 0.007),
+            ("scene.patch_rows", Value::Int(3)),
+            ("scene.no_fail", Value::Bool(true)),
+            f("metrics.crack_threshold", 0.4),
+            f("loading.displacement_increment", 2e-6),
+            f("loading.max_displacement", 1e-3),
+            f("loading.stop_force_fraction", 0.25),
+            f("solver.adr_tolerance", 1e-3),
+            ("solver.adr_max_iterations", Value::Int(20_000)),
+            ("solver.adr_extrapolate", Value::Bool(true)),
+        ]);
+        Params::new(self.specs(), &d)
+    }
+
+    fn has_crack(&self) -> bool {
+        true
+    }
+
+    fn run(&self, req: RunRequest) -> Result<RunOutcome, SetupError> {
+        load_to_fracture(req)
+    }
+
+    fn estimate(&self, params: &Params) -> Result<Estimate, SetupError> {
+        let req = RunRequest {
+            params,
+            seed: HeterogeneitySeed {
+                base_seed: 0,
+                seed_index: 0,
+            },
+            snapshots: Vec::new(),
+            deadline: None,
+            observer: None,
+        };
+        let b = build(&req)?;
+        // Measured at the paper's resolution (results/paper-beam): the force falls below a
+        // quarter of its peak after 98–112 increments of 2 µm, at 400–480 ADR iterations per
+        // increment with the elastic extrapolation (solver::adr). Increments scale with
+        // 2 µm / displacement_increment; the stop comes at about 0.22 mm.
+        let inc_all = (params.f64("loading.max_displacement")
+            / params.f64("loading.displacement_increment"))
+        .ceil() as u64;
+        let inc =
+            inc_all.min((0.22e-3 / params.f64("loading.displacement_increment")).ceil() as u64);
+        Ok(Estimate {
+            points: b.system.point_count(),
+            bonds: b.system.directed_bonds(),
+            dt: b.system.time_step(),
+            steps: inc.max(1) * 450,
+            unit: "ADR iterations (rough: measured on the paper's beam; the run stops when the force drops)",
+        })
+    }
+
+    fn warnings(&self, p: &Params) -> Vec<String> {
+        let mut w = Vec::new();
+        let (m, dx) = (p.f64("scene.horizon_factor"), setup::spacing(p));
+        let width = p.f64("scene.notch_width");
+        if width > 0.0 && m * dx > width {
+            w.push(format!(
+                "the horizon δ = {:.3e} m is wider than the notch slot ({width:.3e} m): bonds \
+                 span the slot and tie its faces together (weakly, through the kernel's tail)",
+                m * dx
+            ));
+        }
+        w
+    }
+}
+
+/// The beam's system, crack frame and prescribed points.
 pub struct Beam {
+    /// The solver system, Δt set.
     pub system: PdSystem,
+    /// Where the crack starts and how it is judged.
     pub frame: CrackFrame,
+    /// The load patch (first) and the supports.
     pub fixed: Vec<Prescribed>,
     /// Number of leading entries of `fixed` that are the load patch.
     pub load_points: usize,
 }
 
+/// Builds the beam without running it.
 pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
     let p = req.params;
     let dx = setup::spacing(p);
@@ -154,7 +330,7 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
     })
 }
 
-pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
+fn load_to_fracture(req: RunRequest) -> Result<RunOutcome, SetupError> {
     let p = req.params;
     let t_setup = Instant::now();
     let Beam {
@@ -172,7 +348,7 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
             .into());
         }
     }
-    let mut profile = crate::scene::run::Profile {
+    let mut profile = Profile {
         setup_s: t_setup.elapsed().as_secs_f64(),
         ..Default::default()
     };
@@ -187,8 +363,7 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
     let max_it = p.int("solver.adr_max_iterations") as u64;
     let extrapolate = p.bool("solver.adr_extrapolate");
     let stop_fraction = p.f64("loading.stop_force_fraction");
-    let mut observer = req.observer;
-    let interval = observer.as_ref().map_or(0, |o| o.interval(1.0));
+    let mut watch = CrackWatch::new(frame, crack_threshold(p), req.observer);
     let mut pending = Pending::new(&req.snapshots);
     let mut snapshots = Vec::new();
     let mut damage_evaluations = 0;
@@ -243,25 +418,13 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
             profile.snapshot_s += t0.elapsed().as_secs_f64();
             damage_evaluations += 1;
         }
-        if interval > 0
-            && n.is_multiple_of(interval)
-            && let Some(o) = observer.as_deref_mut()
-        {
-            damage_evaluations += 1;
-            let s = Sample {
-                step: n,
-                time: 0.0,
-                system: &sys,
-                load_point: Some((d, force)),
-                frame: Some(frame),
-            };
-            let t0 = Instant::now();
-            let stop = o.observe(&s);
-            profile.sampling_s += t0.elapsed().as_secs_f64();
-            if let Some(reason) = stop {
-                stop_reason = reason;
-                break;
-            }
+        damage_evaluations += 1;
+        let t0 = Instant::now();
+        let arrived = watch.sample(&sys, n, 0.0, Some((d, force)));
+        profile.sampling_s += t0.elapsed().as_secs_f64();
+        if arrived {
+            stop_reason = "crack reached the boundary".to_string();
+            break;
         }
         if peak > 0.0 && force < stop_fraction * peak && d > d_peak {
             stop_reason = format!("force below {stop_fraction} × peak");
@@ -314,6 +477,7 @@ pub fn run(req: RunRequest) -> Result<RunOutcome, SetupError> {
     out.damage_evaluations = damage_evaluations;
     out.used_relaxation = true;
     out.profile = profile;
+    out.crack = Some(watch.measure(&sys));
     out.final_damage = Some(sys.damage());
     Ok(out)
 }

@@ -1,109 +1,157 @@
 //! Scenes: a geometry with its loading and default parameters (SPEC §2).
 //!
-//! - `notched-plate`: the paper's §4.2 plate, dynamic step traction;
-//! - `three-point-bending`: the paper's §4.1 beam, quasi-static by adaptive dynamic relaxation;
-//! - `tension-plate`: uniaxial tension to static equilibrium, for validation (ε = σ/E);
-//! - `wave`: a plane longitudinal pulse, for validation (c_L = √(E/(ρ(1−ν²)))).
+//! A scene turns its [`Params`] into a solver system and a driver, runs it, and returns a
+//! [`RunOutcome`]. It computes only what its driver and the caller's requests need, and it owns
+//! its stop rule (the crack reaching a boundary, the force dropping after the peak): the crack is
+//! sampled by the scene itself at the scene's own interval, so the metrics a caller asks for
+//! never change the simulated physics (SPEC §3).
 //!
-//! A scene turns its [`Params`] into a [`crate::solver::PdSystem`] and a driver, runs it, and
-//! returns a [`RunOutcome`]. It computes only what its driver and the caller's requests need.
+//! Every scene is one file implementing [`Scene`] plus one line in [`SCENES`]: nothing else in
+//! the crate matches on scene names.
+//!
+//! - [`plate`]: `notched-plate`, the paper's §4.2 plate, dynamic step traction;
+//! - [`beam`]: `three-point-bending`, the paper's §4.1 beam, quasi-static;
+//! - [`tension`]: `tension-plate`, uniaxial tension to equilibrium, for validation (ε = σ/E);
+//! - [`wave`]: `wave`, a plane longitudinal pulse, for validation (c_L = √(E/(ρ(1−ν²)))).
 
-pub mod beam;
+mod crack;
+mod dynamic;
+mod outcome;
 pub mod params;
-pub mod plate;
-pub mod run;
-pub mod snapshot;
-pub mod specs;
-pub mod validation;
-pub mod warnings;
+mod request;
+mod setup;
+mod snapshot;
+mod spec;
+mod warnings;
 
-pub use params::{ParamError, Params, Value};
-pub use run::{Observer, RunOutcome, RunRequest, Sample, Status};
+pub use crack::{CrackFrame, Mirror, crack_threshold};
+pub use outcome::{Estimate, Profile, RunOutcome, SetupError, Status, Validation};
+pub use params::{ParamError, ParamSpec, Params, Value};
+pub use request::{CrackSample, Observer, RunRequest};
+pub use setup::spacing;
 pub use snapshot::{Snapshot, SnapshotAt};
+pub use warnings::cost_warning;
 
 use std::fmt;
 
-/// The built-in scenes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum SceneKind {
-    NotchedPlate,
-    ThreePointBending,
-    TensionPlate,
-    Wave,
-}
+/// One built-in load case.
+///
+/// Implementations are unit structs registered in [`SCENES`]; the rest of the crate reaches a
+/// scene only through this trait, by name.
+pub trait Scene: Sync {
+    /// The name in study files and on the command line, e.g. `notched-plate`.
+    fn name(&self) -> &'static str;
 
-impl SceneKind {
-    pub const ALL: [SceneKind; 4] = [
-        SceneKind::NotchedPlate,
-        SceneKind::ThreePointBending,
-        SceneKind::TensionPlate,
-        SceneKind::Wave,
-    ];
-
-    pub fn name(self) -> &'static str {
-        match self {
-            SceneKind::NotchedPlate => "notched-plate",
-            SceneKind::ThreePointBending => "three-point-bending",
-            SceneKind::TensionPlate => "tension-plate",
-            SceneKind::Wave => "wave",
-        }
-    }
-
-    /// Parses a scene name; the error lists the valid names and the nearest one.
-    pub fn parse(name: &str) -> Result<SceneKind, ParamError> {
-        SceneKind::ALL
-            .iter()
-            .copied()
-            .find(|k| k.name() == name)
-            .ok_or_else(|| {
-                let names: Vec<&str> = SceneKind::ALL.iter().map(|k| k.name()).collect();
-                let hint = params::nearest(name, names.iter().copied())
-                    .map(|n| format!("; did you mean `{n}`?"))
-                    .unwrap_or_default();
-                ParamError::new(
-                    "study.scene",
-                    format!(
-                        "unknown scene `{name}` (built in: {}){hint}",
-                        names.join(", ")
-                    ),
-                )
-            })
-    }
+    /// Every parameter key the scene accepts, with its type, unit and range.
+    fn specs(&self) -> &'static [ParamSpec];
 
     /// The scene's parameters at their defaults (the paper's values for the paper's scenes).
-    pub fn defaults(self) -> Params {
-        specs::defaults(self)
+    fn defaults(&self) -> Params;
+
+    /// Whether the scene has a notch whose crack the metrics measure.
+    fn has_crack(&self) -> bool;
+
+    /// Runs the scene. Errors are refusals before the run starts (bad parameters).
+    fn run(&self, req: RunRequest) -> Result<RunOutcome, SetupError>;
+
+    /// The run's size before running it, for `pdstudy run --dry-run`.
+    fn estimate(&self, params: &Params) -> Result<Estimate, SetupError>;
+
+    /// Warnings about legal parameters that are probably not what the user meant, beyond the
+    /// ones every scene shares.
+    fn warnings(&self, _params: &Params) -> Vec<String> {
+        Vec::new()
+    }
+
+    /// Whether a run with these parameters cannot depend on the seed: then every seed of a grid
+    /// point is the same run, run once and counted once (SPEC §5). Independent pre-broken bonds
+    /// draw nothing at M = 0.
+    fn is_deterministic(&self, params: &Params) -> bool {
+        params.f64("heterogeneity") == 0.0
     }
 }
 
-impl fmt::Display for SceneKind {
+impl fmt::Debug for dyn Scene {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(self.name())
     }
 }
 
-/// Where the crack starts and how its direction and symmetry are judged (SPEC §3).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct CrackFrame {
-    /// The notch tip, m.
-    pub notch_tip: (f64, f64),
-    /// Half-width of the notch end, m (beam slot: 2 mm; a bond-cut notch: 0).
-    pub notch_half_width: f64,
-    /// Unit vector of the nominal crack direction (beam: up; plate: +x).
-    pub nominal: (f64, f64),
-    /// Unit vector towards which a deflection counts as positive (beam: +x; plate: +y).
-    pub positive_side: (f64, f64),
-    /// Mirror axis: `Horizontal(y)` for the plate, `Vertical(x)` for the beam.
-    pub mirror: Mirror,
-    /// δ, m.
-    pub horizon: f64,
-    /// The crack has crossed the specimen when a crack tip leaves this box (x_max, y_min,
-    /// y_max), m: the plate's free edges less δ, the beam's top less its no-fail zone.
-    pub arrival: (f64, f64, f64),
+impl fmt::Display for dyn Scene {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
 }
 
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Mirror {
-    Horizontal(f64),
-    Vertical(f64),
+impl PartialEq for dyn Scene {
+    fn eq(&self, other: &dyn Scene) -> bool {
+        self.name() == other.name()
+    }
+}
+
+/// Declares each scene's module (`src/scene/<module>.rs`, public) and lists its type in
+/// [`SCENES`], so that registering a scene is one line.
+macro_rules! register {
+    ($($module:ident :: $scene:ident),* $(,)?) => {
+        $(pub mod $module;)*
+        /// The built-in scenes. Adding a scene: one file implementing [`Scene`], one line in
+        /// the `register!` list below.
+        pub static SCENES: &[&dyn Scene] = &[$(&$module::$scene),*];
+    };
+}
+
+register!(
+    plate::NotchedPlate,
+    beam::ThreePointBending,
+    tension::TensionPlate,
+    wave::Wave,
+);
+
+/// The scene of that name; the error lists the valid names and the nearest one.
+pub fn find(name: &str) -> Result<&'static dyn Scene, ParamError> {
+    SCENES
+        .iter()
+        .copied()
+        .find(|s| s.name() == name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = SCENES.iter().map(|s| s.name()).collect();
+            let hint = params::nearest(name, names.iter().copied())
+                .map(|n| format!("; did you mean `{n}`?"))
+                .unwrap_or_default();
+            ParamError::new(
+                "study.scene",
+                format!(
+                    "unknown scene `{name}` (built in: {}){hint}",
+                    names.join(", ")
+                ),
+            )
+        })
+}
+
+/// Every warning for one run's parameters: the shared checks, then the scene's own.
+pub fn warnings(scene: &dyn Scene, params: &Params) -> Vec<String> {
+    let mut w = warnings::common(params);
+    w.extend(scene.warnings(params));
+    w
+}
+
+/// Checks, without building anything, what would refuse a run of these parameters before it
+/// starts: the material (ν, kernel, s0 rule) and Δt above Δt_c without opting in. The error
+/// names the key.
+pub fn preflight(params: &Params) -> Result<(), ParamError> {
+    setup::material(params).map_err(|e| match e {
+        SetupError::Model(m) => ParamError::new(&m.key, m.reason),
+        SetupError::Param(p) => p,
+    })?;
+    let f = params.f64("solver.dt_factor");
+    if f > 1.0 && !params.bool("solver.allow_unstable_dt") {
+        return Err(ParamError::new(
+            "solver.dt_factor",
+            format!(
+                "{f} puts Δt above the critical time step Δt_c (Silling & Askari); set \
+                 solver.allow_unstable_dt = true to run it anyway"
+            ),
+        ));
+    }
+    Ok(())
 }

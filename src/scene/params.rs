@@ -10,32 +10,46 @@ use std::collections::BTreeMap;
 pub enum Kind {
     /// A finite number in [min, max]; `open_min` excludes min itself.
     Float {
+        /// Lower bound.
         min: f64,
+        /// Upper bound (inclusive).
         max: f64,
+        /// Whether `min` itself is excluded.
         open_min: bool,
     },
+    /// An integer in [min, max].
     Int {
+        /// Lower bound (inclusive).
         min: i64,
+        /// Upper bound (inclusive).
         max: i64,
     },
+    /// true or false.
     Bool,
+    /// One of a list of words.
     Choice(&'static [&'static str]),
 }
 
 /// One accepted key.
 #[derive(Debug, Clone, Copy)]
 pub struct ParamSpec {
+    /// Dotted key, e.g. `material.youngs_modulus`.
     pub key: &'static str,
+    /// SI unit, empty for a pure number.
     pub unit: &'static str,
+    /// One line on what it is.
     pub doc: &'static str,
+    /// What it accepts.
     pub kind: Kind,
 }
 
+/// A number > 0.
 pub const POSITIVE: Kind = Kind::Float {
     min: 0.0,
     max: f64::INFINITY,
     open_min: true,
 };
+/// A number ≥ 0.
 pub const NON_NEGATIVE: Kind = Kind::Float {
     min: 0.0,
     max: f64::INFINITY,
@@ -46,11 +60,14 @@ pub const NON_NEGATIVE: Kind = Kind::Float {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{key}: {reason}")]
 pub struct ParamError {
+    /// The key, as the scene names it.
     pub key: String,
+    /// Why it is refused.
     pub reason: String,
 }
 
 impl ParamError {
+    /// An error of `key` for `reason`.
     pub fn new(key: &str, reason: impl Into<String>) -> ParamError {
         ParamError {
             key: key.to_string(),
@@ -76,6 +93,8 @@ impl PartialEq for Params {
 }
 
 impl Params {
+    /// Parameters of keys `specs` with the values `defaults` (every default must be a key of
+    /// `specs`; checked in debug builds).
     pub fn new(specs: &'static [ParamSpec], defaults: &[(&'static str, Value)]) -> Params {
         let mut values = BTreeMap::new();
         for (k, v) in defaults {
@@ -88,6 +107,7 @@ impl Params {
         Params { specs, values }
     }
 
+    /// Every key these parameters accept.
     pub fn specs(&self) -> &'static [ParamSpec] {
         self.specs
     }
@@ -144,6 +164,8 @@ impl Params {
         self.set(key, value)
     }
 
+    /// A number. The scene's own code asks only for keys it declared with their type, so a
+    /// wrong key or type here is a bug in the scene, not a user error: it panics.
     pub fn f64(&self, key: &str) -> f64 {
         match self.values.get(key) {
             Some(Value::Float(x)) => *x,
@@ -157,6 +179,7 @@ impl Params {
         self.values.contains_key(key).then(|| self.f64(key))
     }
 
+    /// An integer (panics like [`Params::f64`] on a key or type the scene did not declare).
     pub fn int(&self, key: &str) -> i64 {
         match self.values.get(key) {
             Some(Value::Int(x)) => *x,
@@ -164,6 +187,7 @@ impl Params {
         }
     }
 
+    /// A yes/no (panics like [`Params::f64`] on a key or type the scene did not declare).
     pub fn bool(&self, key: &str) -> bool {
         match self.values.get(key) {
             Some(Value::Bool(x)) => *x,
@@ -171,6 +195,7 @@ impl Params {
         }
     }
 
+    /// A word (panics like [`Params::f64`] on a key or type the scene did not declare).
     pub fn text(&self, key: &str) -> &str {
         match self.values.get(key) {
             Some(Value::Text(x)) => x,

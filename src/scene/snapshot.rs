@@ -6,7 +6,9 @@ use crate::solver::PdSystem;
 /// simulated time in seconds (dynamic runs: the first step at or after it).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum SnapshotAt {
+    /// A step (dynamic) or load increment (quasi-static).
     Step(u64),
+    /// A simulated time, s.
     Time(f64),
     /// The state at the end of the run.
     Final,
@@ -45,16 +47,24 @@ impl SnapshotAt {
 /// Fields over the interior cells, row-major (j·nx + i).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Snapshot {
+    /// Step (dynamic) or load increment (quasi-static).
     pub step: u64,
+    /// Simulated time, s (0 for quasi-static runs).
     pub time: f64,
+    /// `damage` (pre-broken bonds count as broken, SPEC §1.4).
     pub damage: Vec<f64>,
+    /// `load_damage` (only bonds broken by loading).
     pub load_damage: Vec<f64>,
+    /// Horizontal displacement, m.
     pub ux: Vec<f64>,
+    /// Vertical displacement, m.
     pub uy: Vec<f64>,
+    /// Whether each cell carries a point.
     pub present: Vec<bool>,
 }
 
 impl Snapshot {
+    /// The fields of the system's current state.
     pub fn take(sys: &PdSystem, step: u64, time: f64) -> Snapshot {
         let d = sys.damage();
         let l = &sys.lattice;

@@ -1,14 +1,14 @@
 //! Warnings a user wants before spending hours on a run that is legal but probably not what
 //! they meant (issue 7). They never stop a run; `pdstudy scene` and `pdstudy run` print them.
+//! The checks every scene shares live here; a scene adds its own in [`crate::scene::Scene::warnings`].
 
-use crate::scene::run::setup;
-use crate::scene::{Params, SceneKind};
+use crate::scene::Params;
 
-/// Static checks of one run's parameters.
-pub fn warnings(kind: SceneKind, p: &Params) -> Vec<String> {
+/// The checks every scene shares: a horizon too small for bond-based PD, a Δt far below the
+/// critical one.
+pub(crate) fn common(p: &Params) -> Vec<String> {
     let mut w = Vec::new();
     let m = p.f64("scene.horizon_factor");
-    let dx = setup::spacing(p);
     if m < 2.0 {
         let n = crate::model::Horizon::new(m, 1.0).map_or(0, |h| h.family_size());
         w.push(format!(
@@ -23,37 +23,6 @@ pub fn warnings(kind: SceneKind, p: &Params) -> Vec<String> {
              than the default 0.7 for no accuracy a user can see",
             0.7 / f
         ));
-    }
-    if kind == SceneKind::ThreePointBending {
-        let width = p.f64("scene.notch_width");
-        if width > 0.0 && m * dx > width {
-            w.push(format!(
-                "the horizon δ = {:.3e} m is wider than the notch slot ({width:.3e} m): bonds \
-                 span the slot and tie its faces together (weakly, through the kernel's tail)",
-                m * dx
-            ));
-        }
-    }
-    if kind == SceneKind::NotchedPlate && p.f64("scene.notch_length") > 0.0 {
-        let rows = (p.f64("scene.height") / dx).round();
-        if rows % 2.0 == 1.0 {
-            w.push(format!(
-                "scene.height / Δx gives {rows} rows, an odd number: the notch at mid-height runs \
-                 through the middle row of points, whose bonds to both sides are not cut (a bond \
-                 is cut only when it crosses the notch), so the notch is much weaker; choose Δx \
-                 so that the plate has an even number of rows"
-            ));
-        }
-    }
-    if let (SceneKind::NotchedPlate, Ok(mat)) = (kind, setup::material(p)) {
-        let transit = p.f64("scene.length") / mat.longitudinal_wave_speed();
-        let end = p.f64("loading.end_time");
-        if end < transit {
-            w.push(format!(
-                "loading.end_time = {end:.3e} s is shorter than one longitudinal wave transit \
-                 of the specimen ({transit:.3e} s): the load has not reached the whole plate"
-            ));
-        }
     }
     w
 }
@@ -73,23 +42,21 @@ pub fn cost_warning(total_bond_updates: f64, threads: usize, limit: f64) -> Opti
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scene::{Scene, beam::ThreePointBending, plate::NotchedPlate, warnings};
 
     #[test]
     fn the_paper_scenes_warn_only_where_they_should() {
         // The paper's beam: δ = 6 mm is wider than its 4 mm slot.
-        let beam = warnings(
-            SceneKind::ThreePointBending,
-            &SceneKind::ThreePointBending.defaults(),
-        );
+        let beam = warnings(&ThreePointBending, &ThreePointBending.defaults());
         assert_eq!(beam.len(), 1, "{beam:?}");
         assert!(beam[0].contains("wider than the notch slot"));
         // The plate's defaults are fine.
-        assert!(warnings(SceneKind::NotchedPlate, &SceneKind::NotchedPlate.defaults()).is_empty());
-        let mut p = SceneKind::NotchedPlate.defaults();
+        assert!(warnings(&NotchedPlate, &NotchedPlate.defaults()).is_empty());
+        let mut p = NotchedPlate.defaults();
         p.set_text("scene.horizon_factor", "1.5").unwrap();
         p.set_text("solver.dt_factor", "0.01").unwrap();
         p.set_text("loading.end_time", "1e-6").unwrap();
-        let w = warnings(SceneKind::NotchedPlate, &p);
+        let w = warnings(&NotchedPlate, &p);
         assert_eq!(w.len(), 3, "{w:?}");
         assert!(w[0].contains("8 neighbours"));
         assert!(w[1].contains("70× slower"));

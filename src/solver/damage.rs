@@ -84,25 +84,45 @@ impl PdSystem {
 
 #[cfg(test)]
 mod tests {
-    use crate::bench::{BenchConfig, plate_system};
+    use crate::model::{BondRules, HeterogeneitySeed, Lattice, Material, Segment};
+    use crate::solver::{BodyLoad, PdSystem, SystemSpec};
 
     // The intact weights kept up to date as bonds break equal a fresh count over all bonds
     // (to round-off: the running sums subtract one weight per broken bond).
     #[test]
     fn maintained_weights_equal_a_fresh_count() {
-        let cfg = BenchConfig {
-            nx: 60,
-            ny: 30,
+        // A 15 mm × 7.5 mm notched plate, m = 3, 5 % pre-broken bonds, pulled by 60 MPa on its
+        // three top and bottom rows: bonds break within a few hundred steps.
+        let (nx, ny, dx) = (60, 30, 0.25e-3);
+        let b = 60e6 / (3.0 * dx);
+        let loads = (0..3)
+            .chain(ny - 3..ny)
+            .flat_map(|j| {
+                let by = if j < 3 { -b } else { b };
+                (0..nx).map(move |i| BodyLoad { i, j, bx: 0.0, by })
+            })
+            .collect();
+        let h = ny as f64 * dx;
+        let mut sys = PdSystem::new(SystemSpec {
+            lattice: Lattice::new(nx, ny, dx, 3).unwrap(),
             horizon_factor: 3.0,
-            steps: 0,
-            ..BenchConfig::default()
-        };
-        let mut sys = plate_system(&cfg).unwrap();
-        // A 60 MPa step load on a 15 mm plate: bonds break within a few hundred steps.
-        for l in sys.loads.iter_mut().flatten() {
-            l.2 *= 60.0;
-        }
-        sys.forces_current = false;
+            material: Material::paper_plate(),
+            bonds: BondRules {
+                heterogeneity: 0.05,
+                seed: HeterogeneitySeed {
+                    base_seed: 1,
+                    seed_index: 0,
+                },
+                no_fail: Vec::new(),
+                cuts: vec![Segment {
+                    a: (0.0, 0.5 * h),
+                    b: (0.5 * nx as f64 * dx, 0.5 * h),
+                }],
+            },
+            loads,
+            damping: 0.0,
+        })
+        .unwrap();
         sys.run(400).unwrap();
         assert!(sys.broken_by_load() > 100, "{}", sys.broken_by_load());
         let fresh = sys.intact_weight();

@@ -2,31 +2,33 @@
 //! `[metrics]`, `[output]`. Every key is checked; an unknown key is an error with its path and
 //! the nearest valid name, a bad value one with the reason.
 
-use crate::measure::MetricSet;
-use crate::scene::params::{Params, Value, nearest};
-use crate::scene::{SceneKind, SnapshotAt};
+use crate::common::Value;
+use crate::record::MetricSet;
+use crate::scene::params::{Params, nearest};
+use crate::scene::{Scene, SnapshotAt};
+use crate::study::keys::{
+    Ctx, StudyError, flatten_keys, name_rule, parse_toml, read_text, type_name, valid_name, value,
+};
 use std::path::{Path, PathBuf};
-
-/// A study-file error: the file, the key path and the reason (exit code 2).
-#[derive(Debug, Clone, PartialEq, thiserror::Error)]
-#[error("{file}: {key}: {reason}")]
-pub struct StudyError {
-    pub file: String,
-    pub key: String,
-    pub reason: String,
-}
 
 /// A validated study.
 #[derive(Debug, Clone)]
 pub struct StudyFile {
+    /// The file, as given.
     pub path: PathBuf,
     /// SHA-256 of the file's bytes (recorded in the outputs).
     pub file_hash: String,
+    /// `[study] name`: a folder-safe name.
     pub name: String,
-    pub scene: SceneKind,
+    /// The scene every run uses.
+    pub scene: &'static dyn Scene,
+    /// `[study] description`.
     pub description: String,
+    /// Seeds per grid point.
     pub seeds: u64,
+    /// Base seed of the heterogeneity draws.
     pub base_seed: u64,
+    /// Output folder (default `results/<name>`).
     pub output: PathBuf,
     /// Per-run wall-time limit, s.
     pub run_timeout: Option<f64>,
@@ -34,17 +36,24 @@ pub struct StudyFile {
     pub params: Params,
     /// Grid axes in file order: (scene parameter key, values).
     pub grid: Vec<(String, Vec<Value>)>,
+    /// The requested metrics.
     pub metrics: MetricSet,
+    /// `[output]`.
     pub output_options: OutputOptions,
 }
 
+/// The `[output]` table.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OutputOptions {
+    /// Whether to draw figures.
     pub figures: bool,
     /// "png" (default) or "svg".
     pub figure_format: String,
+    /// Field snapshots of the first seed of every grid point.
     pub snapshots: Vec<SnapshotAt>,
+    /// Also write VTK files of the snapshots.
     pub vtk: bool,
+    /// Confidence level of the intervals (default 0.95).
     pub confidence_level: f64,
     /// Target CI half-width per metric name, for the Monte-Carlo error report.
     pub target_ci: Vec<(String, f64)>,
@@ -70,88 +79,6 @@ const OUTPUT_KEYS: [&str; 5] = [
     "confidence_level",
     "target_ci",
 ];
-
-/// Names a key path in errors: the file and a prefix put before every key. Shared with the
-/// suite files (study::suite), which add their own checks to it.
-pub(crate) struct Ctx<'a> {
-    pub(crate) file: &'a str,
-    /// Put before every key path (empty for a study file).
-    pub(crate) prefix: &'a str,
-}
-
-/// A name that can be a folder: letters, digits, '-', '_' or '.', starting with a letter or
-/// digit (so never `.` or `..`, which would put results outside their folder).
-pub(crate) fn valid_name(s: &str) -> bool {
-    s.chars().next().is_some_and(|c| c.is_ascii_alphanumeric())
-        && s.chars()
-            .all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
-}
-
-/// Why a name is not [`valid_name`].
-pub(crate) fn name_rule(name: &str) -> String {
-    format!("`{name}` must be letters, digits, '-', '_' or '.', starting with a letter or digit")
-}
-
-/// The leaves of a TOML table as dotted keys: `"material.kernel" = x` and
-/// `material = { kernel = x }` both give `material.kernel`.
-pub(crate) fn flatten_keys(t: &toml::Table) -> Vec<(String, &toml::Value)> {
-    fn walk<'a>(prefix: &str, t: &'a toml::Table, out: &mut Vec<(String, &'a toml::Value)>) {
-        for (k, v) in t {
-            let key = if prefix.is_empty() {
-                k.clone()
-            } else {
-                format!("{prefix}.{k}")
-            };
-            match v {
-                toml::Value::Table(inner) => walk(&key, inner, out),
-                _ => out.push((key, v)),
-            }
-        }
-    }
-    let mut out = Vec::new();
-    walk("", t, &mut out);
-    out
-}
-
-impl Ctx<'_> {
-    pub(crate) fn err(&self, key: &str, reason: impl Into<String>) -> StudyError {
-        StudyError {
-            file: self.file.to_string(),
-            key: format!("{}{key}", self.prefix),
-            reason: reason.into(),
-        }
-    }
-
-    pub(crate) fn unknown(&self, key: &str, valid: &[&str]) -> StudyError {
-        let tail = key.rsplit('.').next().unwrap_or(key);
-        let hint = nearest(tail, valid.iter().copied())
-            .map(|n| format!("; did you mean `{n}`?"))
-            .unwrap_or_default();
-        self.err(key, format!("unknown key{hint}"))
-    }
-}
-
-fn value(v: &toml::Value) -> Option<Value> {
-    match v {
-        toml::Value::Float(x) => Some(Value::Float(*x)),
-        toml::Value::Integer(i) => Some(Value::Int(*i)),
-        toml::Value::Boolean(b) => Some(Value::Bool(*b)),
-        toml::Value::String(s) => Some(Value::Text(s.clone())),
-        _ => None,
-    }
-}
-
-fn type_name(v: &toml::Value) -> &'static str {
-    match v {
-        toml::Value::String(_) => "a string",
-        toml::Value::Integer(_) => "an integer",
-        toml::Value::Float(_) => "a number",
-        toml::Value::Boolean(_) => "a boolean",
-        toml::Value::Datetime(_) => "a date",
-        toml::Value::Array(_) => "a list",
-        toml::Value::Table(_) => "a table",
-    }
-}
 
 /// Study-file section and key → scene parameter key.
 fn param_key(section: &str, key: &str) -> String {
@@ -192,39 +119,8 @@ fn set_param(
     })
 }
 
-/// Parses TOML text; a syntax error names its line.
-pub fn parse_toml(text: &str, file: &str) -> Result<toml::Table, StudyError> {
-    text.parse().map_err(|e: toml::de::Error| {
-        let at = e
-            .span()
-            .map(|s| {
-                let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-                format!("line {line}")
-            })
-            .unwrap_or_else(|| "syntax".into());
-        StudyError {
-            file: file.to_string(),
-            key: at,
-            reason: format!("TOML syntax error: {}", e.message()),
-        }
-    })
-}
-
-/// A study or suite file's text and the SHA-256 of its bytes; errors name the file.
-pub(crate) fn read_text(path: &Path) -> Result<(String, String), StudyError> {
-    let file = path.display().to_string();
-    let ctx = Ctx {
-        file: &file,
-        prefix: "",
-    };
-    let bytes =
-        std::fs::read(path).map_err(|e| ctx.err("-", format!("cannot read the file: {e}")))?;
-    let hash = crate::common::sha256_hex(&bytes);
-    let text = String::from_utf8(bytes).map_err(|_| ctx.err("-", "the file is not UTF-8"))?;
-    Ok((text, hash))
-}
-
 impl StudyFile {
+    /// Reads and validates a study file.
     pub fn load(path: &Path) -> Result<StudyFile, StudyError> {
         let (text, hash) = read_text(path)?;
         let mut s = StudyFile::parse(&text, &path.display().to_string())?;
@@ -296,7 +192,8 @@ impl StudyFile {
         }
         let scene_name = get_str(study, "study", "scene")?
             .ok_or_else(|| ctx.err("study.scene", "is required"))?;
-        let scene = SceneKind::parse(&scene_name).map_err(|e| ctx.err("study.scene", e.reason))?;
+        let scene =
+            crate::scene::find(&scene_name).map_err(|e| ctx.err("study.scene", e.reason))?;
         let seeds = get_int(study, "study", "seeds", 1)?.unwrap_or(1) as u64;
         let base_seed = get_int(study, "study", "base_seed", 0)?.unwrap_or(1) as u64;
         let output = get_str(study, "study", "output")?
@@ -343,7 +240,8 @@ impl StudyFile {
                         if names.is_empty() {
                             return Err(ctx.err(&path, "the list of metrics is empty"));
                         }
-                        metrics = MetricSet::parse(names).map_err(|e| ctx.err(&path, e))?;
+                        metrics =
+                            MetricSet::parse(names).map_err(|e| ctx.err(&path, e.to_string()))?;
                     }
                     "crack_threshold" | "sample_interval" => {
                         set_param(&ctx, &mut params, &path, &path, v)?;
@@ -456,7 +354,8 @@ impl StudyFile {
                         })?;
                         for (m, h) in t {
                             let p = format!("{path}.{m}");
-                            MetricSet::parse([m.as_str()]).map_err(|e| ctx.err(&p, e))?;
+                            MetricSet::parse([m.as_str()])
+                                .map_err(|e| ctx.err(&p, e.to_string()))?;
                             let h = h
                                 .as_float()
                                 .or_else(|| h.as_integer().map(|i| i as f64))

@@ -7,23 +7,42 @@
 //!
 //! Common random numbers: every grid point uses the same seed indices 0..seeds, so runs that
 //! differ only in M or load share their random field (SPEC §1.5) and are paired.
+//!
+//! A grid point whose runs cannot depend on the seed ([`crate::scene::Scene::is_deterministic`],
+//! e.g. M = 0) is one run: all its seeds share the key of seed 0, it runs once, and the other
+//! seeds' records are marked as copies (`copy_of`), never counted as replicates (SPEC §5).
+//!
+//! The parameters live once per grid point, not per run, so a plan of many runs stays small.
 
-use crate::common::Value;
-use crate::common::sha256_hex;
+use crate::common::{Value, sha256_hex};
 use crate::model::HeterogeneitySeed;
 use crate::scene::Params;
-use crate::study::StudyFile;
+use crate::study::{StudyError, StudyFile};
 
+/// One grid point: its axis values and resolved parameters.
+#[derive(Debug, Clone)]
+pub struct GridPoint {
+    /// Index in the plan's grid order.
+    pub index: usize,
+    /// (axis key, value), in the grid's axis order.
+    pub values: Vec<(String, Value)>,
+    /// The study's parameters with this point's values set.
+    pub params: Params,
+    /// Whether its runs cannot depend on the seed (one run for all its seeds).
+    pub deterministic: bool,
+}
+
+/// One planned run.
 #[derive(Debug, Clone)]
 pub struct PlannedRun {
     /// Position in the plan (grid order, then seed).
     pub index: usize,
     /// Index of the grid point.
     pub point: usize,
-    pub grid_values: Vec<(String, Value)>,
+    /// Seed index (0..seeds).
     pub seed_index: u64,
+    /// The heterogeneity seed.
     pub seed: HeterogeneitySeed,
-    pub params: Params,
     /// 64 hex digits.
     pub key: String,
 }
@@ -36,14 +55,18 @@ impl PlannedRun {
     }
 }
 
+/// Every grid point and every run of a study.
 #[derive(Debug, Clone)]
 pub struct Plan {
+    /// The grid points, in grid order.
+    pub points: Vec<GridPoint>,
+    /// The runs, grid point by grid point, seed by seed.
     pub runs: Vec<PlannedRun>,
-    pub points: usize,
 }
 
 impl Plan {
-    pub fn expand(study: &StudyFile) -> Result<Plan, crate::study::StudyError> {
+    /// The full factorial of the study's grid × its seeds.
+    pub fn expand(study: &StudyFile) -> Result<Plan, StudyError> {
         let mut combos: Vec<Vec<(String, Value)>> = vec![Vec::new()];
         for (key, values) in &study.grid {
             let mut next = Vec::with_capacity(combos.len() * values.len());
@@ -56,52 +79,53 @@ impl Plan {
             }
             combos = next;
         }
+        let mut points = Vec::with_capacity(combos.len());
         let mut runs = Vec::new();
-        for (point, combo) in combos.iter().enumerate() {
+        for (index, values) in combos.into_iter().enumerate() {
             let mut params = study.params.clone();
-            for (k, v) in combo {
-                params
-                    .set(k, v.clone())
-                    .map_err(|e| crate::study::StudyError {
-                        file: study.path.display().to_string(),
-                        key: format!("grid.{k}"),
-                        reason: e.reason,
-                    })?;
+            for (k, v) in &values {
+                params.set(k, v.clone()).map_err(|e| StudyError {
+                    file: study.path.display().to_string(),
+                    key: format!("grid.{k}"),
+                    reason: e.reason,
+                })?;
             }
             preflight(study, &params)?;
-            // With M = 0 nothing is drawn, so every seed gives the same run bit for bit: all
-            // seeds share the key of seed 0 and it runs once (the records of the other seeds
-            // are copies, see collect::records).
-            let random = params.f64("heterogeneity") > 0.0;
+            let deterministic = study.scene.is_deterministic(&params);
             for seed_index in 0..study.seeds {
                 let seed = HeterogeneitySeed {
                     base_seed: study.base_seed,
                     seed_index,
                 };
-                let key_seed = if random {
-                    seed
-                } else {
+                let key_seed = if deterministic {
                     HeterogeneitySeed {
                         seed_index: 0,
                         ..seed
                     }
+                } else {
+                    seed
                 };
-                let key = run_key(study, &params, key_seed);
                 runs.push(PlannedRun {
                     index: runs.len(),
-                    point,
-                    grid_values: combo.clone(),
+                    point: index,
                     seed_index,
                     seed,
-                    params: params.clone(),
-                    key,
+                    key: run_key(study, &params, key_seed),
                 });
             }
+            points.push(GridPoint {
+                index,
+                values,
+                params,
+                deterministic,
+            });
         }
-        Ok(Plan {
-            runs,
-            points: combos.len(),
-        })
+        Ok(Plan { points, runs })
+    }
+
+    /// The grid point of a run.
+    pub fn point_of(&self, run: &PlannedRun) -> &GridPoint {
+        &self.points[run.point]
     }
 }
 
@@ -122,27 +146,12 @@ fn run_key(study: &StudyFile, params: &Params, seed: HeterogeneitySeed) -> Strin
     sha256_hex(text.as_bytes())
 }
 
-/// Checks that need the resolved parameters of a grid point: the material (ν, kernel/s0 rule)
-/// and a Δt factor above 1 without opting in. Errors name the grid point.
-fn preflight(study: &StudyFile, params: &Params) -> Result<(), crate::study::StudyError> {
-    let err = |key: &str, reason: String| crate::study::StudyError {
+/// Checks that need the resolved parameters of a grid point (the material, Δt above Δt_c
+/// without opting in); errors name the key.
+fn preflight(study: &StudyFile, params: &Params) -> Result<(), StudyError> {
+    crate::scene::preflight(params).map_err(|e| StudyError {
         file: study.path.display().to_string(),
-        key: key.to_string(),
-        reason,
-    };
-    crate::scene::run::setup::material(params).map_err(|e| match e {
-        crate::scene::run::SetupError::Model(m) => err(&m.key, m.reason),
-        other => err("material", other.to_string()),
-    })?;
-    let f = params.f64("solver.dt_factor");
-    if f > 1.0 && !params.bool("solver.allow_unstable_dt") {
-        return Err(err(
-            "solver.dt_factor",
-            format!(
-                "{f} puts Δt above the critical time step Δt_c (Silling & Askari); set \
-                 solver.allow_unstable_dt = true to run it anyway"
-            ),
-        ));
-    }
-    Ok(())
+        key: e.key,
+        reason: e.reason,
+    })
 }

@@ -57,6 +57,7 @@ impl Column {
 /// lengths; [`write_parquet`] checks again (the field is public).
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Table {
+    /// (name, column), in order.
     pub columns: Vec<(String, Column)>,
 }
 
@@ -132,37 +133,55 @@ pub enum TableError {
     /// A column's length differs from the table's.
     #[error("column {name:?} has {len} rows but the table has {rows}")]
     Ragged {
+        /// The column.
         name: String,
+        /// Its length.
         len: usize,
+        /// The table's rows.
         rows: usize,
     },
     /// The table given to [`write_parquet`] is invalid (nothing was written).
     #[error("cannot write {path:?}: {source}")]
     InvalidTable {
+        /// The file it was meant for.
         path: PathBuf,
+        /// What is wrong with the table.
         source: Box<TableError>,
     },
     /// A metadata key is empty, repeated, or reserved (`ARROW:schema`).
     #[error("cannot write {path:?}: metadata key {key:?} is empty, repeated or reserved")]
-    BadMetadataKey { path: PathBuf, key: String },
+    BadMetadataKey {
+        /// The file it was meant for.
+        path: PathBuf,
+        /// The key.
+        key: String,
+    },
     /// A file-system operation failed.
     #[error("cannot {action} {path:?}: {source}")]
     Io {
+        /// What was being done.
         action: &'static str,
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
     /// Encoding or decoding Parquet failed.
     #[error("Parquet error in {path:?}: {source}")]
     Parquet {
+        /// The file.
         path: PathBuf,
+        /// Polars' error.
         source: polars::error::PolarsError,
     },
     /// The file holds a column of a type other than f64, i64, bool or str.
     #[error("cannot read {path:?}: column {column:?} has unsupported type {dtype}")]
     UnsupportedType {
+        /// The file.
         path: PathBuf,
+        /// The column.
         column: String,
+        /// Its type.
         dtype: String,
     },
 }

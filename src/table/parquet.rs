@@ -5,9 +5,9 @@
 //! writer here converts the frame with [`CompatLevel::oldest`] (strings become `LargeUtf8`)
 //! and drives the lower-level `polars_parquet` file writer itself.
 
-use std::fs::{self, File};
-use std::io::{BufWriter, Write};
-use std::path::{Path, PathBuf};
+use std::fs::File;
+use std::io::Write;
+use std::path::Path;
 
 use polars::error::PolarsError;
 use polars::prelude::{
@@ -28,8 +28,9 @@ const ARROW_SCHEMA_KEY: &str = "ARROW:schema";
 
 /// Write `table` to `path` as Parquet, with `metadata` as file-level key–value metadata.
 ///
-/// The file is written to `<path>.tmp` in the same folder, synced, then renamed over `path`,
-/// so a reader sees the old file or the whole new one. Non-finite floats become null.
+/// The file is encoded in memory and written through the one atomic writer
+/// (`crate::common::write_atomic`), so a reader sees the old file or the whole new one.
+/// Non-finite floats become null.
 pub fn write_parquet(
     table: &Table,
     metadata: &[(String, String)],
@@ -48,21 +49,12 @@ pub fn write_parquet(
             });
         }
     }
-    let tmp = tmp_path(path);
-    let result = write_file(table, metadata, &tmp, path).and_then(|()| {
-        fs::rename(&tmp, path).map_err(|source| TableError::Io {
-            action: "rename into place",
-            path: path.to_path_buf(),
-            source,
-        })
-    });
-    if result.is_err() {
-        // Best effort: the temporary file may not exist, or its folder may be unwritable.
-        let _ = fs::remove_file(&tmp);
-        return result;
-    }
-    sync_parent(path);
-    Ok(())
+    let bytes = encode(table, metadata, path)?;
+    crate::common::write_atomic(path, &bytes).map_err(|e| TableError::Io {
+        action: e.action,
+        path: e.path,
+        source: e.source,
+    })
 }
 
 /// Read a Parquet file written by [`write_parquet`] (or any file whose columns are Float64,
@@ -129,44 +121,17 @@ fn finite(v: Option<f64>) -> Option<f64> {
     v.filter(|x| x.is_finite())
 }
 
-/// `<path>.tmp`, in the same folder as `path`.
-fn tmp_path(path: &Path) -> PathBuf {
-    let mut s = path.as_os_str().to_owned();
-    s.push(".tmp");
-    PathBuf::from(s)
-}
-
-/// Make the rename durable. Best effort: some file systems cannot sync a folder.
-fn sync_parent(path: &Path) {
-    let parent = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    if let Ok(dir) = File::open(parent) {
-        let _ = dir.sync_all();
-    }
-}
-
-/// Encode the whole table into `tmp` and sync it; errors name `path` (the final file)
-/// for Parquet errors and `tmp` for file-system errors.
-fn write_file(
+/// Encodes the whole table as a Parquet file in memory (the tables are small: a million runs
+/// make a few hundred MB at most); errors name `path`, the file it is meant for.
+fn encode(
     table: &Table,
     metadata: &[(String, String)],
-    tmp: &Path,
     path: &Path,
-) -> Result<(), TableError> {
+) -> Result<Vec<u8>, TableError> {
     let parquet_err = |source: PolarsError| TableError::Parquet {
         path: path.to_path_buf(),
         source,
     };
-    let io_err = |action: &'static str| {
-        move |source: std::io::Error| TableError::Io {
-            action,
-            path: tmp.to_path_buf(),
-            source,
-        }
-    };
-
     let df = to_dataframe(table).map_err(parquet_err)?;
     let schema: ArrowSchema = df.schema().to_arrow(CompatLevel::oldest());
     let options = WriteOptions {
@@ -175,10 +140,7 @@ fn write_file(
         compression: CompressionOptions::Snappy,
         data_page_size: None,
     };
-
-    let file = File::create(tmp).map_err(io_err("create"))?;
-    let mut writer =
-        FileWriter::try_new(BufWriter::new(file), schema, options).map_err(parquet_err)?;
+    let mut writer = FileWriter::try_new(Vec::new(), schema, options).map_err(parquet_err)?;
     if table.rows() > 0 {
         let row_group = row_group(&df, &writer, options).map_err(parquet_err)?;
         writer
@@ -191,13 +153,7 @@ fn write_file(
         value: Some(value.clone()),
     }));
     writer.end(Some(kv)).map_err(parquet_err)?;
-    let mut buf = writer.into_inner();
-    buf.flush().map_err(io_err("write"))?;
-    let file = buf
-        .into_inner()
-        .map_err(|e| io_err("write")(e.into_error()))?;
-    file.sync_all().map_err(io_err("sync"))?;
-    Ok(())
+    Ok(writer.into_inner())
 }
 
 /// One polars column per table column; non-finite floats become null.

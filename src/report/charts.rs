@@ -4,7 +4,8 @@
 //! `<output>/figures/`; the report links them.
 
 use crate::figures::{self, CiPoint, CiSeries, Curve, Group as FigGroup, McSeries};
-use crate::report::groups::{Group, label, numeric, summarised, value};
+use crate::report::ReportError;
+use crate::report::groups::{Group, label, summarised};
 use crate::report::summary::Row;
 use crate::stats::half_width_series;
 use crate::study::StudyFile;
@@ -33,7 +34,7 @@ fn context(g: &Group, skip: usize) -> String {
 fn series(groups: &[Group], rows: &[Row], metric: &str, x: usize) -> Vec<CiSeries> {
     let mut out: Vec<CiSeries> = Vec::new();
     for g in groups {
-        let Some(xv) = numeric(&g.grid[x].1) else {
+        let Some(xv) = g.grid[x].1.as_f64() else {
             continue;
         };
         let Some(r) = rows
@@ -67,16 +68,18 @@ pub fn write(
     study: &StudyFile,
     groups: &[Group],
     rows: &[Row],
-) -> Result<Vec<(String, String)>, String> {
+) -> Result<Vec<(String, String)>, ReportError> {
     let dir = folder.join("figures");
-    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    crate::report::create_dir(&dir)?;
     let mut made = Vec::new();
-    let mut put =
-        |title: String, name: String, r: Result<(), figures::FigureError>| -> Result<(), String> {
-            r.map_err(|e| format!("figure {name}: {e}"))?;
-            made.push((title, format!("figures/{name}")));
-            Ok(())
-        };
+    let mut put = |title: String,
+                   name: String,
+                   r: Result<(), figures::FigureError>|
+     -> Result<(), ReportError> {
+        r?;
+        made.push((title, format!("figures/{name}")));
+        Ok(())
+    };
     let ext = study.output_options.figure_format.as_str();
     let level = study.output_options.confidence_level;
     let pct = 100.0 * level;
@@ -122,7 +125,7 @@ pub fn write(
             .iter()
             .map(|g| FigGroup {
                 label: label(&g.grid),
-                values: g.runs.iter().filter_map(|r| value(r, metric)).collect(),
+                values: g.runs.iter().filter_map(|r| r.value(metric)).collect(),
             })
             .collect();
         let title = format!("{metric}: distribution per grid point");
@@ -138,7 +141,7 @@ pub fn write(
                 let runs: Vec<(f64, f64)> = g
                     .runs
                     .iter()
-                    .map(|r| (value(r, metric).unwrap_or(f64::NAN), r.cost.wall_s))
+                    .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
                     .collect();
                 McSeries {
                     label: label(&g.grid),

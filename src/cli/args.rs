@@ -1,0 +1,91 @@
+//! The command line's arguments (clap derive). Nothing here runs anything.
+
+use clap::{Args, Parser, Subcommand};
+use pdstudy::pipeline::SceneRequest;
+use std::path::PathBuf;
+
+/// `pdstudy`.
+#[derive(Parser)]
+#[command(
+    name = "pdstudy",
+    version,
+    about = "Monte-Carlo studies of crack propagation and branching with 2D bond-based peridynamics"
+)]
+pub struct Cli {
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true)]
+    pub threads: Option<usize>,
+    /// The subcommand.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// The subcommands.
+#[derive(Subcommand)]
+pub enum Command {
+    /// Bond updates per second of the force loop on the plate lattice (SPEC §9).
+    Bench(BenchArgs),
+    /// Run a study: every run of its grid, in parallel, resumable (skips stored runs).
+    Run(RunArgs),
+    /// Merge the stored runs of a study folder (all shards) into its tables.
+    Collect {
+        /// The study's output folder, e.g. results/demo.
+        folder: PathBuf,
+    },
+    /// Run one scene directly and print a one-line summary.
+    Scene(SceneArgs),
+}
+
+/// `pdstudy bench`.
+#[derive(Args)]
+pub struct BenchArgs {
+    /// Time steps per measurement.
+    #[arg(long, default_value_t = 100)]
+    pub steps: u64,
+    /// Lattice columns.
+    #[arg(long, default_value_t = 400)]
+    pub nx: usize,
+    /// Lattice rows.
+    #[arg(long, default_value_t = 200)]
+    pub ny: usize,
+    /// Horizon factor m = δ/Δx.
+    #[arg(long, default_value_t = 6.0)]
+    pub m: f64,
+    /// Print one JSON object instead of text.
+    #[arg(long)]
+    pub json: bool,
+    /// Micromodulus kernel: quadratic, constant (PMB) or conical.
+    #[arg(long, default_value = "quadratic")]
+    pub kernel: String,
+    /// Alternating 1-thread / all-thread rounds; the best of each is reported.
+    #[arg(long, default_value_t = 5)]
+    pub rounds: u64,
+    /// Also build and time the C half-stencil reference in this folder (../shared/bench)
+    /// right after, and print the ratio.
+    #[arg(long)]
+    pub reference: Option<PathBuf>,
+}
+
+/// `pdstudy run`.
+#[derive(Args)]
+pub struct RunArgs {
+    /// The study file (TOML).
+    pub study: PathBuf,
+    /// Print the expanded plan and its estimated cost, run nothing.
+    #[arg(long)]
+    pub dry_run: bool,
+    /// Run only shard i of N (1-based), e.g. 2/8; default from SLURM_ARRAY_* when set.
+    #[arg(long)]
+    pub shard: Option<String>,
+}
+
+/// `pdstudy scene`: the pipeline's request (its fields are the flags) and `--list`.
+#[derive(Args)]
+pub struct SceneArgs {
+    /// The run to do.
+    #[command(flatten)]
+    pub request: SceneRequest,
+    /// List the scene's parameters and their defaults, then exit.
+    #[arg(long)]
+    pub list: bool,
+}

@@ -1,0 +1,67 @@
+//! `pdstudy bench`: what it prints.
+
+use crate::cli::Failure;
+use crate::cli::args::BenchArgs;
+use pdstudy::bench::{self, BenchConfig};
+
+/// `pdstudy bench`.
+pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
+    let Some(kernel) = pdstudy::model::Kernel::parse(&a.kernel) else {
+        return Err(Failure::User(format!(
+            "--kernel: `{}` is not one of quadratic, constant, conical",
+            a.kernel
+        )));
+    };
+    let cfg = BenchConfig {
+        nx: a.nx,
+        ny: a.ny,
+        horizon_factor: a.m,
+        steps: a.steps,
+        kernel,
+        rounds: a.rounds,
+    };
+    let r = bench::measure(&cfg).map_err(|e| Failure::User(e.to_string()))?;
+    let c_ref = match &a.reference {
+        Some(dir) => Some(
+            bench::reference(dir, &cfg).map_err(|e| Failure::User(format!("--reference: {e}")))?,
+        ),
+        None => None,
+    };
+    if a.json {
+        let mut v = serde_json::to_value(&r).expect("plain data");
+        if let Some(c) = c_ref {
+            v["reference_bups"] = c.into();
+            v["ratio_to_reference"] = (r.bups_single / c).into();
+        }
+        println!("{v}");
+        return Ok(());
+    }
+    println!(
+        "plate lattice {}x{} m={} ({} points, {} directed bonds/step), {} steps, isa {}",
+        a.nx, a.ny, a.m, r.points, r.bonds, r.steps, r.isa
+    );
+    println!(
+        "  1 thread : {:.3e} bond updates/s (best of {} rounds; median {:.3e})",
+        r.bups_single, r.rounds, r.bups_single_median
+    );
+    println!(
+        "  {} threads: {:.3e} bond updates/s (median {:.3e}); speed-up {:.2} best/best, {:.2} median/median, parallel efficiency {:.0} %",
+        r.threads,
+        r.bups_all,
+        r.bups_all_median,
+        r.bups_all / r.bups_single,
+        r.bups_all_median / r.bups_single_median,
+        100.0 * r.parallel_efficiency
+    );
+    if let Some(c) = c_ref {
+        println!(
+            "  C half-stencil reference, same lattice, just after: {c:.3e} bond updates/s; pdstudy 1 thread / C = {:.2}",
+            r.bups_single / c
+        );
+    }
+    println!(
+        "  memory   : {:.2} bytes of bond state per bond, {:.2} bytes of all solver arrays per bond",
+        r.bytes_per_bond, r.total_bytes_per_bond
+    );
+    Ok(())
+}

@@ -1,0 +1,18 @@
+//! What one run produced, as it is kept: the metric names a study can ask for ([`MetricSet`]),
+//! the crack histories a run's observer keeps ([`CrackHistory`]), one value per metric
+//! ([`RunMetrics`]), the stored record ([`RunRecord`]) and the folder of records ([`Store`]).
+//!
+//! This layer turns a [`crate::scene::RunOutcome`] into data; it knows nothing of grids,
+//! statistics or files other than its own records.
+
+mod history;
+mod names;
+mod run;
+mod store;
+mod values;
+
+pub use history::CrackHistory;
+pub use names::{METRICS, MetricKind, MetricSet, UnknownMetric, metric_kind};
+pub use run::{Cost, MetricValue, RunRecord};
+pub use store::{Store, StoreError};
+pub use values::{RunMetrics, metric_value};

@@ -1,0 +1,130 @@
+//! The metrics a study can ask for, by column name, and what they need from a run.
+
+use crate::scene::params::nearest;
+
+/// Every metric a study can ask for (SPEC §3), by its column name.
+pub const METRICS: [&str; 26] = [
+    "crack_length",
+    "crack_tip_x",
+    "crack_tip_y",
+    "deflection_angle",
+    "abs_deflection",
+    "branch_count",
+    "branched",
+    "branching_time",
+    "branch_point_x",
+    "branch_point_y",
+    "asymmetry_index",
+    "max_crack_speed",
+    "mean_crack_speed",
+    "max_speed_ratio",
+    "mean_speed_ratio",
+    "peak_load",
+    "displacement_at_peak",
+    "dissipated_energy",
+    "energy_error",
+    "initial_damage",
+    "final_damage",
+    "rayleigh_speed",
+    "max_displacement",
+    "non_finite",
+    "validation_value",
+    "validation_error",
+];
+
+/// Metrics that need the crack's history (the samples during the run), not just its end.
+const HISTORY: [&str; 6] = [
+    "branched",
+    "branching_time",
+    "max_crack_speed",
+    "mean_crack_speed",
+    "max_speed_ratio",
+    "mean_speed_ratio",
+];
+
+/// How a metric is typed in the tables.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MetricKind {
+    /// A number (f64).
+    Float,
+    /// A count (i64).
+    Int,
+    /// A yes/no, summarised as a proportion.
+    Bool,
+}
+
+/// The table type of a metric.
+pub fn metric_kind(name: &str) -> MetricKind {
+    match name {
+        "branch_count" => MetricKind::Int,
+        "branched" | "non_finite" => MetricKind::Bool,
+        _ => MetricKind::Float,
+    }
+}
+
+/// A metric name that is not one of [`METRICS`].
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("unknown metric `{name}`{hint}")]
+pub struct UnknownMetric {
+    /// The name as given.
+    pub name: String,
+    /// "; did you mean `x`?" or empty.
+    pub hint: String,
+}
+
+/// The metrics requested for a run; what they need decides what the run keeps.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct MetricSet {
+    names: Vec<&'static str>,
+}
+
+impl MetricSet {
+    /// Every metric.
+    pub fn all() -> MetricSet {
+        MetricSet {
+            names: METRICS.to_vec(),
+        }
+    }
+
+    /// Parses metric names (duplicates dropped); an unknown one is an error naming the nearest
+    /// valid name.
+    pub fn parse<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<MetricSet, UnknownMetric> {
+        let mut out = Vec::new();
+        for n in names {
+            let n = n.trim();
+            match METRICS.iter().find(|m| **m == n) {
+                Some(m) => {
+                    if !out.contains(m) {
+                        out.push(*m)
+                    }
+                }
+                None => {
+                    let hint = nearest(n, METRICS.iter().copied())
+                        .map(|h| format!("; did you mean `{h}`?"))
+                        .unwrap_or_default();
+                    return Err(UnknownMetric {
+                        name: n.to_string(),
+                        hint,
+                    });
+                }
+            }
+        }
+        Ok(MetricSet { names: out })
+    }
+
+    /// The names, in the order given.
+    pub fn names(&self) -> &[&'static str] {
+        &self.names
+    }
+
+    /// Whether `name` is requested.
+    pub fn contains(&self, name: &str) -> bool {
+        self.names.contains(&name)
+    }
+
+    /// Whether the run must keep the crack's history (a [`crate::record::CrackHistory`]); the
+    /// other crack metrics come from the final crack alone.
+    pub fn needs_history(&self) -> bool {
+        self.names.iter().any(|n| HISTORY.contains(n))
+    }
+}

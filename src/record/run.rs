@@ -1,0 +1,166 @@
+//! The stored record of one run: what was run (key, grid values, seed), how it ended, its
+//! metric values, its cost and, for quasi-static runs, its force–displacement curve.
+
+use crate::common::Value;
+use crate::scene::Status;
+use serde::{Deserialize, Serialize};
+
+/// A metric value as stored: typed, null where undefined.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum MetricValue {
+    /// A yes/no.
+    Bool(bool),
+    /// A count.
+    Int(i64),
+    /// A number.
+    Float(f64),
+}
+
+/// What a run cost and how big it was (SPEC §3 "Cost").
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Cost {
+    /// Wall time without setup, s.
+    pub wall_s: f64,
+    /// Building the system, s (scene::Profile).
+    #[serde(default)]
+    pub setup_s: f64,
+    /// Time stepping or relaxation, s.
+    #[serde(default)]
+    pub solver_s: f64,
+    /// Crack sampling, s.
+    #[serde(default)]
+    pub sampling_s: f64,
+    /// Snapshots, s.
+    #[serde(default)]
+    pub snapshot_s: f64,
+    /// Steps (dynamic) or relaxation iterations (quasi-static).
+    pub steps: u64,
+    /// Load increments (quasi-static).
+    pub increments: u64,
+    /// Lattice points.
+    pub points: u64,
+    /// Directed bonds.
+    pub bonds: u64,
+    /// Time step, s.
+    pub dt: f64,
+    /// Critical time step, s.
+    pub dt_critical: f64,
+    /// Δx/c_L, s.
+    pub dt_wave: f64,
+    /// Directed bonds × steps / wall time.
+    pub bond_updates_per_s: f64,
+    /// Threads of the pool.
+    pub threads: u64,
+}
+
+impl Cost {
+    /// The cost of a run that did not run (refused, or a copy).
+    pub fn none(threads: u64) -> Cost {
+        Cost {
+            wall_s: 0.0,
+            setup_s: 0.0,
+            solver_s: 0.0,
+            sampling_s: 0.0,
+            snapshot_s: 0.0,
+            steps: 0,
+            increments: 0,
+            points: 0,
+            bonds: 0,
+            dt: 0.0,
+            dt_critical: 0.0,
+            dt_wave: 0.0,
+            bond_updates_per_s: 0.0,
+            threads,
+        }
+    }
+
+    /// Zeroes the time fields (a copy of a shared run costs nothing).
+    pub fn clear_times(&mut self) {
+        self.wall_s = 0.0;
+        self.setup_s = 0.0;
+        self.solver_s = 0.0;
+        self.sampling_s = 0.0;
+        self.snapshot_s = 0.0;
+    }
+}
+
+/// One finished run as stored in `<output>/runs/<key>.json`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RunRecord {
+    /// The run key (SHA-256 of everything that determines the run).
+    pub key: String,
+    /// The study's name.
+    pub study: String,
+    /// Position in the plan.
+    pub index: u64,
+    /// Grid point index.
+    pub point: u64,
+    /// (axis key, value) of the grid point.
+    pub grid: Vec<(String, Value)>,
+    /// Seed index.
+    pub seed_index: u64,
+    /// Base seed of the study.
+    pub base_seed: u64,
+    /// How the run ended.
+    pub status: Status,
+    /// The error or warning message.
+    pub message: Option<String>,
+    /// Why the run ended.
+    pub stop_reason: String,
+    /// The requested metrics, in the study's order (null where undefined).
+    pub metrics: Vec<(String, Option<MetricValue>)>,
+    /// The run's cost.
+    pub cost: Cost,
+    /// Quasi-static runs: (displacement m, force N).
+    pub curve: Vec<(f64, f64)>,
+    /// pdstudy version that ran it.
+    pub version: String,
+    /// The shard that ran it (`i/N`), if sharded.
+    pub shard: Option<String>,
+    /// Set on the copies of a shared run (the seeds of a deterministic grid point, study::plan):
+    /// the plan index of the run that was done. Copies carry no compute time and never count
+    /// as replicates.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub copy_of: Option<u64>,
+}
+
+impl RunRecord {
+    /// The stored value of a metric, if defined.
+    pub fn metric(&self, name: &str) -> Option<&MetricValue> {
+        self.metrics
+            .iter()
+            .find(|(n, _)| n == name)
+            .and_then(|(_, v)| v.as_ref())
+    }
+
+    /// Whether the run ended `ok`.
+    pub fn is_ok(&self) -> bool {
+        self.status == Status::Ok
+    }
+
+    /// A metric's value usable in statistics: from `ok` runs only, finite; counts as numbers,
+    /// yes/no as 1/0.
+    pub fn value(&self, metric: &str) -> Option<f64> {
+        if !self.is_ok() {
+            return None;
+        }
+        match self.metric(metric)? {
+            MetricValue::Float(x) if x.is_finite() => Some(*x),
+            MetricValue::Int(i) => Some(*i as f64),
+            MetricValue::Bool(b) => Some(if *b { 1.0 } else { 0.0 }),
+            _ => None,
+        }
+    }
+
+    /// A yes/no metric of an `ok` run.
+    pub fn flag(&self, metric: &str) -> Option<bool> {
+        if !self.is_ok() {
+            return None;
+        }
+        match self.metric(metric)? {
+            MetricValue::Bool(b) => Some(*b),
+            _ => None,
+        }
+    }
+}

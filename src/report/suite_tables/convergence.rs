@@ -1,0 +1,516 @@
+//! The convergence suite's tables, figures and report: one row per series level and quantity,
+//! the observed orders and the recommendation per series and quantity.
+
+use super::{float, fmt, header};
+use crate::figures::{McSeries, loglog_error, loglog_slope};
+use crate::report::ReportError;
+use crate::study::suite::{CaseResult, Suite};
+use crate::table::{Column, Table};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// One level of one series for one quantity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvergenceRow {
+    pub series: String,
+    pub scene: String,
+    pub quantity: String,
+    pub refine: String,
+    pub level: usize,
+    pub spacing: f64,
+    pub horizon_factor: f64,
+    pub points: u64,
+    pub bonds: u64,
+    pub steps: u64,
+    pub wall_s: f64,
+    pub status: String,
+    pub value: Option<f64>,
+    pub reference: Option<f64>,
+    /// |value − reference| / |reference| (relative) or |value − reference| (absolute, when the
+    /// reference is 0); for `validation` |measured/expected − 1|.
+    pub error: Option<f64>,
+    /// The same with its sign: (value − reference)/|reference| (or unscaled), measured/expected − 1.
+    pub signed_error: Option<f64>,
+    pub error_kind: &'static str,
+    /// The finest level of a quantity measured against the finest level.
+    pub is_reference: bool,
+}
+
+/// Fitted orders and the recommendation of one series and quantity.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OrderRow {
+    pub series: String,
+    pub quantity: String,
+    pub refine: String,
+    /// Slope of log error against log of the refined parameter (Δx or m).
+    pub order: Option<f64>,
+    /// Slope of log error against log wall time.
+    pub order_wall: Option<f64>,
+    pub fitted_levels: usize,
+    pub target_error: f64,
+    /// The cheapest level meeting the target: (level, Δx, m, wall s, error).
+    pub recommended: Option<(usize, f64, f64, f64, f64)>,
+}
+
+pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<ConvergenceRow> {
+    let mut rows = Vec::new();
+    for series in &suite.series {
+        let levels: Vec<(usize, &CaseResult)> = series
+            .levels
+            .iter()
+            .enumerate()
+            .map(|(k, &c)| (k, &results[c]))
+            .collect();
+        let geometry = |cr: &CaseResult| -> (f64, f64) {
+            match &cr.case.planned {
+                Ok((_, plan)) => plan.points.first().map_or((f64::NAN, f64::NAN), |p| {
+                    (
+                        crate::scene::spacing(&p.params),
+                        p.params.f64("scene.horizon_factor"),
+                    )
+                }),
+                Err(_) => (f64::NAN, f64::NAN),
+            }
+        };
+        // The finest level: most points, then the largest m; only a run that ended `ok` can
+        // be the reference (none: no errors against it, never a silent fallback).
+        let finest = levels
+            .iter()
+            .filter_map(|(k, cr)| cr.records.first().map(|r| (*k, r, geometry(cr).1)))
+            .filter(|(_, r, _)| r.is_ok())
+            .max_by(|a, b| {
+                a.1.cost
+                    .points
+                    .cmp(&b.1.cost.points)
+                    .then(a.2.total_cmp(&b.2))
+            })
+            .map(|(k, r, _)| (k, r));
+        for q in &series.quantities {
+            for (k, cr) in &levels {
+                let (spacing, m) = geometry(cr);
+                let Some(r) = cr.records.first() else {
+                    rows.push(ConvergenceRow {
+                        series: series.name.clone(),
+                        scene: series.scene.clone(),
+                        quantity: q.clone(),
+                        refine: series.refine.clone(),
+                        level: *k,
+                        spacing,
+                        horizon_factor: m,
+                        points: 0,
+                        bonds: 0,
+                        steps: 0,
+                        wall_s: 0.0,
+                        status: "missing".into(),
+                        value: None,
+                        reference: None,
+                        error: None,
+                        signed_error: None,
+                        error_kind: "relative",
+                        is_reference: false,
+                    });
+                    continue;
+                };
+                let (value, reference, signed, kind, is_ref) = if q == "validation" {
+                    let v = float(r, "validation_value");
+                    let e = float(r, "validation_error");
+                    let reference = match (v, e) {
+                        (Some(v), Some(e)) if e > -1.0 => Some(v / (1.0 + e)),
+                        _ => None,
+                    };
+                    (v, reference, e, "relative", false)
+                } else {
+                    let v = float(r, q);
+                    let reference = finest.and_then(|(_, fr)| float(fr, q));
+                    let is_ref = finest.is_some_and(|(fk, _)| fk == *k);
+                    let (signed, kind) = match (v, reference) {
+                        (Some(v), Some(rf)) if rf != 0.0 => (Some((v - rf) / rf.abs()), "relative"),
+                        (Some(v), Some(rf)) => (Some(v - rf), "absolute"),
+                        _ => (None, "relative"),
+                    };
+                    (v, reference, signed, kind, is_ref)
+                };
+                let error = signed.map(f64::abs);
+                rows.push(ConvergenceRow {
+                    series: series.name.clone(),
+                    scene: series.scene.clone(),
+                    quantity: q.clone(),
+                    refine: series.refine.clone(),
+                    level: *k,
+                    spacing,
+                    horizon_factor: m,
+                    points: r.cost.points,
+                    bonds: r.cost.bonds,
+                    steps: r.cost.steps,
+                    wall_s: r.cost.wall_s,
+                    status: r.status.name().to_string(),
+                    value,
+                    reference,
+                    error,
+                    signed_error: signed,
+                    error_kind: kind,
+                    is_reference: is_ref,
+                });
+            }
+        }
+    }
+    rows
+}
+
+pub fn order_rows(suite: &Suite, rows: &[ConvergenceRow]) -> Vec<OrderRow> {
+    let mut out = Vec::new();
+    for series in &suite.series {
+        for q in &series.quantities {
+            let mine: Vec<&ConvergenceRow> = rows
+                .iter()
+                .filter(|r| r.series == series.name && r.quantity == *q && r.status == "ok")
+                .collect();
+            let usable: Vec<&&ConvergenceRow> = mine
+                .iter()
+                .filter(|r| !r.is_reference && r.error.is_some_and(|e| e > 0.0))
+                .collect();
+            let x = |r: &ConvergenceRow| {
+                if series.refine == "scene.spacing" {
+                    r.spacing
+                } else {
+                    r.horizon_factor
+                }
+            };
+            let order = loglog_slope(
+                &usable
+                    .iter()
+                    .map(|r| (x(r), r.error.unwrap_or(0.0)))
+                    .collect::<Vec<_>>(),
+            );
+            let order_wall = loglog_slope(
+                &usable
+                    .iter()
+                    .map(|r| (r.wall_s, r.error.unwrap_or(0.0)))
+                    .collect::<Vec<_>>(),
+            );
+            // The cheapest level (by work, bonds × steps: deterministic, unlike wall time on a
+            // shared machine) that meets the target and from which every costlier level meets
+            // it too: an error that dips below the target once, e.g. where it changes sign, is
+            // not a setting to trust.
+            let work = |r: &ConvergenceRow| r.bonds as f64 * r.steps as f64;
+            let measured: Vec<&&ConvergenceRow> = mine.iter().filter(|r| !r.is_reference).collect();
+            let meets = |r: &ConvergenceRow| r.error.is_some_and(|e| e <= series.target_error);
+            let recommended = measured
+                .iter()
+                .filter(|r| meets(r))
+                .filter(|r| {
+                    measured
+                        .iter()
+                        .filter(|o| work(o) > work(r))
+                        .all(|o| meets(o))
+                })
+                .min_by(|a, b| work(a).total_cmp(&work(b)))
+                .map(|r| {
+                    (
+                        r.level,
+                        r.spacing,
+                        r.horizon_factor,
+                        r.wall_s,
+                        r.error.unwrap_or(0.0),
+                    )
+                });
+            out.push(OrderRow {
+                series: series.name.clone(),
+                quantity: q.clone(),
+                refine: series.refine.clone(),
+                order,
+                order_wall,
+                fitted_levels: usable.len(),
+                target_error: series.target_error,
+                recommended,
+            });
+        }
+    }
+    out
+}
+
+pub(super) fn table(rows: &[ConvergenceRow]) -> Result<Table, ReportError> {
+    let mut t = Table::new();
+    let s = |f: &dyn Fn(&ConvergenceRow) -> String| {
+        Column::Str(rows.iter().map(|r| Some(f(r))).collect())
+    };
+    let fl = |f: &dyn Fn(&ConvergenceRow) -> Option<f64>| Column::F64(rows.iter().map(f).collect());
+    let int = |f: &dyn Fn(&ConvergenceRow) -> u64| {
+        Column::I64(rows.iter().map(|r| Some(f(r) as i64)).collect())
+    };
+    t.push("series", s(&|r| r.series.clone()))?;
+    t.push("scene", s(&|r| r.scene.clone()))?;
+    t.push("quantity", s(&|r| r.quantity.clone()))?;
+    t.push("refine", s(&|r| r.refine.clone()))?;
+    t.push("level", int(&|r| r.level as u64))?;
+    t.push("spacing", fl(&|r| Some(r.spacing)))?;
+    t.push("horizon_factor", fl(&|r| Some(r.horizon_factor)))?;
+    t.push("horizon", fl(&|r| Some(r.spacing * r.horizon_factor)))?;
+    t.push("points", int(&|r| r.points))?;
+    t.push("bonds", int(&|r| r.bonds))?;
+    t.push("steps", int(&|r| r.steps))?;
+    t.push("wall_s", fl(&|r| Some(r.wall_s)))?;
+    t.push("status", s(&|r| r.status.clone()))?;
+    t.push("value", fl(&|r| r.value))?;
+    t.push("reference", fl(&|r| r.reference))?;
+    t.push("error", fl(&|r| r.error))?;
+    t.push("signed_error", fl(&|r| r.signed_error))?;
+    t.push("error_kind", s(&|r| r.error_kind.to_string()))?;
+    t.push(
+        "is_reference",
+        Column::Bool(rows.iter().map(|r| Some(r.is_reference)).collect()),
+    )?;
+    Ok(t)
+}
+
+pub(super) fn orders_table(rows: &[OrderRow]) -> Result<Table, ReportError> {
+    let mut t = Table::new();
+    let s =
+        |f: &dyn Fn(&OrderRow) -> String| Column::Str(rows.iter().map(|r| Some(f(r))).collect());
+    let fl = |f: &dyn Fn(&OrderRow) -> Option<f64>| Column::F64(rows.iter().map(f).collect());
+    t.push("series", s(&|r| r.series.clone()))?;
+    t.push("quantity", s(&|r| r.quantity.clone()))?;
+    t.push("refine", s(&|r| r.refine.clone()))?;
+    t.push("order", fl(&|r| r.order))?;
+    t.push("order_wall", fl(&|r| r.order_wall))?;
+    t.push(
+        "fitted_levels",
+        Column::I64(rows.iter().map(|r| Some(r.fitted_levels as i64)).collect()),
+    )?;
+    t.push("target_error", fl(&|r| Some(r.target_error)))?;
+    t.push(
+        "recommended_level",
+        Column::I64(
+            rows.iter()
+                .map(|r| r.recommended.map(|x| x.0 as i64))
+                .collect(),
+        ),
+    )?;
+    t.push("recommended_spacing", fl(&|r| r.recommended.map(|x| x.1)))?;
+    t.push(
+        "recommended_horizon_factor",
+        fl(&|r| r.recommended.map(|x| x.2)),
+    )?;
+    t.push("recommended_wall_s", fl(&|r| r.recommended.map(|x| x.3)))?;
+    t.push("recommended_error", fl(&|r| r.recommended.map(|x| x.4)))?;
+    Ok(t)
+}
+
+/// Figures: for the validation series together and for each crack series alone, error against
+/// wall time and against the refined parameter (log–log, fitted slopes in the legend).
+pub(super) fn figures(
+    folder: &Path,
+    suite: &Suite,
+    rows: &[ConvergenceRow],
+) -> Result<Vec<PathBuf>, ReportError> {
+    let dir = folder.join("figures");
+    crate::report::create_dir(&dir)?;
+    let mut written = Vec::new();
+    let points = |s: &str, q: &str, x: &dyn Fn(&ConvergenceRow) -> f64| -> Vec<(f64, f64)> {
+        rows.iter()
+            .filter(|r| r.series == s && r.quantity == q && !r.is_reference && r.status == "ok")
+            .filter_map(|r| r.error.map(|e| (x(r), e)))
+            .collect()
+    };
+    let wall = |r: &ConvergenceRow| r.wall_s;
+    let refined = |r: &ConvergenceRow| {
+        if r.refine == "scene.spacing" {
+            r.spacing
+        } else {
+            r.horizon_factor
+        }
+    };
+    let x_name = |refine: &str| {
+        if refine == "scene.spacing" {
+            ("dx", "Δx (m), m fixed")
+        } else {
+            ("m", "m = δ/Δx, δ fixed")
+        }
+    };
+    // (file stem, title, x label, series)
+    let mut figs: Vec<(String, String, String, Vec<McSeries>)> = Vec::new();
+    let validation: Vec<_> = suite
+        .series
+        .iter()
+        .filter(|s| s.quantities.iter().any(|q| q == "validation"))
+        .collect();
+    if !validation.is_empty() {
+        let mk = |x: &dyn Fn(&ConvergenceRow) -> f64, only: Option<&str>| -> Vec<McSeries> {
+            validation
+                .iter()
+                .filter(|s| only.is_none_or(|o| s.refine == o))
+                .map(|s| McSeries {
+                    label: s.name.clone(),
+                    points: points(&s.name, "validation", x),
+                })
+                .filter(|m| !m.points.is_empty())
+                .collect()
+        };
+        figs.push((
+            "error_vs_wall_validation".into(),
+            "Validation error against run time".into(),
+            "wall time per run (s)".into(),
+            mk(&wall, None),
+        ));
+        for refine in ["scene.spacing", "scene.horizon_factor"] {
+            let (stem, xl) = x_name(refine);
+            figs.push((
+                format!("error_vs_{stem}_validation"),
+                "Validation error against the refined parameter".into(),
+                xl.into(),
+                mk(&refined, Some(refine)),
+            ));
+        }
+    }
+    for s in &suite.series {
+        let metrics: Vec<&String> = s.quantities.iter().filter(|q| *q != "validation").collect();
+        if metrics.is_empty() {
+            continue;
+        }
+        let mk = |x: &dyn Fn(&ConvergenceRow) -> f64| -> Vec<McSeries> {
+            metrics
+                .iter()
+                .map(|q| McSeries {
+                    label: q.to_string(),
+                    points: points(&s.name, q, x),
+                })
+                .filter(|m| !m.points.is_empty())
+                .collect()
+        };
+        figs.push((
+            format!("error_vs_wall_{}", s.name),
+            format!("{}: error against the finest level, vs run time", s.name),
+            "wall time per run (s)".into(),
+            mk(&wall),
+        ));
+        let (stem, xl) = x_name(&s.refine);
+        figs.push((
+            format!("error_vs_{stem}_{}", s.name),
+            format!("{}: error against the finest level", s.name),
+            xl.into(),
+            mk(&refined),
+        ));
+    }
+    for (name, title, xl, series) in figs {
+        if series.is_empty() {
+            continue;
+        }
+        let path = dir.join(format!("{name}.png"));
+        loglog_error(&series, &title, &xl, "error", &path)?;
+        written.push(path);
+    }
+    Ok(written)
+}
+
+pub(super) fn report(
+    suite: &Suite,
+    rows: &[ConvergenceRow],
+    orders: &[OrderRow],
+    figures: &[PathBuf],
+    folder: &Path,
+    command: &str,
+) -> String {
+    let mut s = String::new();
+    let wall: f64 = {
+        let mut seen = std::collections::HashSet::new();
+        rows.iter()
+            .filter(|r| seen.insert((r.series.clone(), r.level)))
+            .map(|r| r.wall_s)
+            .sum()
+    };
+    header(
+        &mut s,
+        "Convergence",
+        suite,
+        command,
+        wall,
+        &format!(
+            "target error of the recommendation: {} unless a series sets its own",
+            suite.target_error
+        ),
+    );
+    let _ = writeln!(
+        s,
+        "How to read it: `error` is |measured/analytic − 1| for `validation` (the scene's analytic \
+         answer) and |value − finest|/|finest| for a crack metric, measured against the finest level \
+         of its series (which is the reference and has no error of its own). `order` is the \
+         least-squares slope of log error against log Δx (error ∝ Δx^order) or against log m; \
+         `order vs wall` the slope against log wall time (how fast the error falls per unit of compute). \
+         The recommendation is the cheapest level (by bonds × steps) whose error meets the \
+         target and from which every costlier level meets it too.\n"
+    );
+    let _ = writeln!(s, "## Orders and recommendations\n");
+    let _ = writeln!(
+        s,
+        "| series | quantity | refined | order | order vs wall | levels fitted | target | recommended (cheapest level from which on the target holds) |"
+    );
+    let _ = writeln!(s, "| --- | --- | --- | --- | --- | --- | --- | --- |");
+    for o in orders {
+        let rec = match o.recommended {
+            Some((k, dx, m, w, e)) => {
+                format!("level {k}: Δx = {dx:.3e} m, m = {m}, {w:.2} s, error {e:.2e}")
+            }
+            None => "none of the levels (refine further)".into(),
+        };
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            o.series,
+            o.quantity,
+            o.refine,
+            fmt(o.order),
+            fmt(o.order_wall),
+            o.fitted_levels,
+            o.target_error,
+            rec
+        );
+    }
+    let _ = writeln!(s, "\n## Levels\n");
+    let _ = writeln!(
+        s,
+        "| series | quantity | level | Δx m | m | points | bonds | steps | wall s | status | value | reference | error (signed) |"
+    );
+    let _ = writeln!(
+        s,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for r in rows {
+        let _ = writeln!(
+            s,
+            "| {} | {} | {}{} | {:.3e} | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} |",
+            r.series,
+            r.quantity,
+            r.level,
+            if r.is_reference { " (reference)" } else { "" },
+            r.spacing,
+            r.horizon_factor,
+            r.points,
+            r.bonds,
+            r.steps,
+            r.wall_s,
+            r.status,
+            fmt(r.value),
+            fmt(r.reference),
+            if r.is_reference {
+                "–".into()
+            } else {
+                fmt(r.signed_error)
+            },
+        );
+    }
+    for sr in &suite.series {
+        if !sr.about.is_empty() {
+            let _ = writeln!(s, "\n- `{}`: {}", sr.name, sr.about);
+        }
+    }
+    let _ = writeln!(s, "\n## Figures\n");
+    for f in figures {
+        let rel = f.strip_prefix(folder).unwrap_or(f);
+        let _ = writeln!(s, "- `{}`", rel.display());
+    }
+    let _ = writeln!(
+        s,
+        "\nTables: `convergence.parquet` (the levels above), `orders.parquet` (orders and recommendations)."
+    );
+    s
+}

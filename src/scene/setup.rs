@@ -1,0 +1,140 @@
+//! What every scene turns its parameters into the same way: the material, the lattice, Δt,
+//! the edge traction, the thickness, and the homogeneous system of the validation scenes.
+
+use crate::model::{BondRules, CriticalStretch, Kernel, Lattice, Material, PlaneMode};
+use crate::scene::{ParamError, Params, RunRequest, SetupError};
+use crate::solver::{BodyLoad, PdSystem, SystemSpec};
+
+pub(crate) fn material(p: &Params) -> Result<Material, SetupError> {
+    let m = Material {
+        density: p.f64("material.density"),
+        youngs_modulus: p.f64("material.youngs_modulus"),
+        fracture_energy: p.f64("material.fracture_energy"),
+        poisson_ratio: p.f64("material.poisson_ratio"),
+        kernel: Kernel::parse(p.text("material.kernel")).unwrap_or(Kernel::Quadratic),
+        plane: if p.text("material.plane") == "strain" {
+            PlaneMode::Strain
+        } else {
+            PlaneMode::Stress
+        },
+        critical_stretch: if p.text("material.critical_stretch") == "paper-eq14" {
+            CriticalStretch::PaperEq14
+        } else {
+            CriticalStretch::Consistent
+        },
+    };
+    m.validate()?;
+    Ok(m)
+}
+
+/// Effective Δx.
+pub fn spacing(p: &Params) -> f64 {
+    p.f64("scene.spacing") / p.f64("scene.resolution")
+}
+
+/// Number of cells along an extent; the extent must hold at least `min` cells.
+pub(crate) fn cells(p: &Params, key: &str, dx: f64, min: usize) -> Result<usize, SetupError> {
+    let n = (p.f64(key) / dx).round();
+    if n < min as f64 || n > 1e6 {
+        return Err(ParamError::new(
+            key,
+            format!(
+                "{} m at Δx = {dx:e} m gives {n} points; need {min} to 1e6",
+                p.f64(key)
+            ),
+        )
+        .into());
+    }
+    Ok(n as usize)
+}
+
+pub(crate) fn lattice(p: &Params, nx: usize, ny: usize, dx: f64) -> Result<Lattice, SetupError> {
+    let m = p.f64("scene.horizon_factor");
+    Ok(Lattice::new(nx, ny, dx, m.floor() as usize)?)
+}
+
+/// Sets Δt from solver.dt or solver.dt_factor (SPEC §1.7).
+pub(crate) fn time_step(sys: &mut PdSystem, p: &Params) -> Result<(), SetupError> {
+    let allow = p.bool("solver.allow_unstable_dt");
+    let dt = match p.opt_f64("solver.dt") {
+        Some(dt) => dt,
+        None => {
+            let f = p.f64("solver.dt_factor");
+            if f > 1.0 && !allow {
+                return Err(ParamError::new(
+                    "solver.dt_factor",
+                    format!(
+                        "{f} puts Δt = {:.4e} s above the critical Δt_c = {:.4e} s \
+                         (set solver.allow_unstable_dt = true to run it anyway)",
+                        f * sys.critical_time_step(),
+                        sys.critical_time_step()
+                    ),
+                )
+                .into());
+            }
+            f * sys.critical_time_step()
+        }
+    };
+    sys.set_time_step(dt, allow)?;
+    Ok(())
+}
+
+/// A traction σ pulling the top and bottom edges outward, as the body force σ/(rows·Δx)
+/// on the `rows` outermost rows at each end (SPEC §2), so the force per unit length of edge
+/// is σ.
+pub(crate) fn edge_traction(
+    nx: usize,
+    ny: usize,
+    rows: usize,
+    sigma: f64,
+    dx: f64,
+) -> Vec<BodyLoad> {
+    let b = sigma / (rows as f64 * dx);
+    let mut loads = Vec::with_capacity(2 * rows * nx);
+    for j in 0..rows {
+        for i in 0..nx {
+            loads.push(BodyLoad {
+                i,
+                j,
+                bx: 0.0,
+                by: -b,
+            });
+            loads.push(BodyLoad {
+                i,
+                j: ny - 1 - j,
+                bx: 0.0,
+                by: b,
+            });
+        }
+    }
+    loads
+}
+
+pub(crate) fn thickness(p: &Params, dx: f64) -> f64 {
+    p.opt_f64("scene.thickness").unwrap_or(dx)
+}
+
+/// A system without notch or no-fail zone (the validation scenes), with Δt set.
+pub(crate) fn homogeneous_system(
+    req: &RunRequest,
+    nx: usize,
+    ny: usize,
+    dx: f64,
+    loads: Vec<BodyLoad>,
+) -> Result<PdSystem, SetupError> {
+    let p = req.params;
+    let mut sys = PdSystem::new(SystemSpec {
+        lattice: lattice(p, nx, ny, dx)?,
+        horizon_factor: p.f64("scene.horizon_factor"),
+        material: material(p)?,
+        bonds: BondRules {
+            heterogeneity: p.f64("heterogeneity"),
+            seed: req.seed,
+            ..BondRules::homogeneous()
+        },
+        loads,
+        damping: 0.0,
+    })?;
+    time_step(&mut sys, p)?;
+    Ok(sys)
+}
