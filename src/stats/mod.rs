@@ -15,6 +15,7 @@ pub mod mc_error;
 pub mod multiple;
 pub mod proportion;
 pub mod rank;
+pub mod signed_rank;
 pub mod ttest;
 
 pub use describe::{
@@ -31,4 +32,5 @@ pub use proportion::{Proportion, proportion_of, wilson};
 pub use rank::{
     MannWhitney, MwMethod, Spearman, average_ranks, mann_whitney, mann_whitney_with, spearman,
 };
-pub use ttest::{Paired, Welch, paired, welch};
+pub use signed_rank::{SignedRank, SignedRankOptions, SrMethod, ZeroMethod, wilcoxon_signed_rank};
+pub use ttest::{OneSampleT, Paired, Welch, one_sample_t, paired, welch};

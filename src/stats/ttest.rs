@@ -164,3 +164,68 @@ pub fn paired(pairs: &[(f64, f64)], level: f64) -> Paired {
     }
     out
 }
+
+/// One-sample t comparison of a sample against an exact reference value μ₀ (e.g. the
+/// random runs of a heterogeneity level against the one deterministic run at M = 0,
+/// SPEC §5), on the differences d_i = x_i − μ₀.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OneSampleT {
+    /// Finite values used.
+    pub n: usize,
+    /// Mean of the sample (n ≥ 1).
+    pub mean: Option<f64>,
+    /// mean − μ₀ (n ≥ 1).
+    pub diff: Option<f64>,
+    /// Sample standard deviation (n ≥ 2).
+    pub std: Option<f64>,
+    /// Standard error std/√n (n ≥ 2).
+    pub se: Option<f64>,
+    /// Lower end of diff ± t_{(1+level)/2, n−1}·se (zero width when all values are equal).
+    pub ci_low: Option<f64>,
+    /// Upper end of the interval.
+    pub ci_high: Option<f64>,
+    /// t = diff/se (`None` when se = 0).
+    pub t: Option<f64>,
+    /// n − 1 (n ≥ 2).
+    pub df: Option<f64>,
+    /// Two-sided p-value (`None` when se = 0).
+    pub p: Option<f64>,
+    /// Confidence level of the interval.
+    pub level: f64,
+}
+
+/// One-sample t-test of `xs` against the exact value `mu0` (as
+/// `scipy.stats.ttest_1samp(xs, mu0)`; the interval is its `confidence_interval(level)`
+/// shifted by −μ₀, i.e. a CI for mean − μ₀).
+///
+/// Non-finite values in `xs` are ignored; a non-finite `mu0` gives every statistic
+/// `None`. n < 2 → std, se, CI, t, df, p `None`. All values equal (se = 0) → t and p
+/// `None` (t would be ±∞ or 0/0) and a zero-width CI at diff, as for [`paired`], which
+/// this equals on the pairs (μ₀, x_i).
+pub fn one_sample_t(xs: &[f64], mu0: f64, level: f64) -> OneSampleT {
+    let x: Vec<f64> = if mu0.is_finite() {
+        xs.iter().copied().filter(|x| x.is_finite()).collect()
+    } else {
+        Vec::new()
+    };
+    let pairs: Vec<(f64, f64)> = x.iter().map(|&v| (mu0, v)).collect();
+    let d = paired(&pairs, level);
+    let mean = if d.n_pairs == x.len() {
+        super::describe::mean_var(&x).0
+    } else {
+        None // a difference overflowed: the sample is not usable as given
+    };
+    OneSampleT {
+        n: d.n_pairs,
+        mean,
+        diff: d.mean_diff,
+        std: d.std_diff,
+        se: d.se,
+        ci_low: d.ci_low,
+        ci_high: d.ci_high,
+        t: d.t,
+        df: d.df,
+        p: d.p,
+        level,
+    }
+}
