@@ -16,6 +16,7 @@ pub mod multiple;
 pub mod proportion;
 pub mod rank;
 pub mod signed_rank;
+pub mod stein;
 pub mod ttest;
 
 pub use describe::{
@@ -33,4 +34,5 @@ pub use rank::{
     MannWhitney, MwMethod, Spearman, average_ranks, mann_whitney, mann_whitney_with, spearman,
 };
 pub use signed_rank::{SignedRank, SignedRankOptions, SrMethod, ZeroMethod, wilcoxon_signed_rank};
+pub use stein::{SteinInterval, SteinPlan, stein_half_width, stein_interval, stein_plan};
 pub use ttest::{OneSampleT, Paired, Welch, one_sample_t, paired, welch};
