@@ -9,12 +9,16 @@
 //! **b − a** (second argument minus first). Mann–Whitney reports U of sample a.
 
 pub mod describe;
+pub mod design_matrix;
 pub mod dist;
 pub mod effect;
+pub mod logistic;
 pub mod mc_error;
 pub mod multiple;
+pub mod ols;
 pub mod proportion;
 pub mod rank;
+mod separation;
 pub mod signed_rank;
 pub mod stein;
 pub mod ttest;
@@ -22,17 +26,21 @@ pub mod ttest;
 pub use describe::{
     Cleaned, DEFAULT_LEVEL, Describe, clean, clean_options, complete_pairs, describe, describe_at,
 };
+pub use design_matrix::FitError;
 pub use dist::{
     normal_quantile, normal_sf, normal_two_sided_p, t_critical, t_quantile, t_two_sided_p,
     valid_level, z_critical,
 };
 pub use effect::{HedgesG, hedges_g, hedges_j};
+pub use logistic::{DEFAULT_THRESHOLD_P, Logistic, LogitFit, Separation, Threshold, logistic};
 pub use mc_error::{McError, McPoint, half_width_series, mc_error, seeds_for_half_width};
 pub use multiple::holm;
+pub use ols::{Coefficient, Ols, ols};
 pub use proportion::{Proportion, proportion_of, wilson};
 pub use rank::{
     MannWhitney, MwMethod, Spearman, average_ranks, mann_whitney, mann_whitney_with, spearman,
 };
+pub use separation::SeparationKind;
 pub use signed_rank::{SignedRank, SignedRankOptions, SrMethod, ZeroMethod, wilcoxon_signed_rank};
 pub use stein::{SteinInterval, SteinPlan, stein_half_width, stein_interval, stein_plan};
 pub use ttest::{OneSampleT, Paired, Welch, one_sample_t, paired, welch};
