@@ -5,6 +5,12 @@
 //! nulls first ([`clean_options`], [`complete_pairs`]); non-finite values that slip
 //! through are ignored. Distributions come from `statrs`.
 //!
+//! Beyond the summary tables (SPEC §5 revision 2): one-sample comparisons against an exact
+//! value ([`one_sample_t`], [`wilcoxon_signed_rank`]), Stein's two-stage seed count
+//! ([`stein_plan`]), regressions on design parameters ([`ols`], [`logistic`] with
+//! thresholds) and space-filling designs ([`sobol_points`], [`latin_hypercube`]). The fits
+//! return `Result` with a typed [`FitError`] / [`DesignError`] where no answer exists.
+//!
 //! Sign convention for two-group comparisons: differences and effect sizes are
 //! **b − a** (second argument minus first). Mann–Whitney reports U of sample a.
 
@@ -18,6 +24,7 @@ pub mod multiple;
 pub mod ols;
 pub mod proportion;
 pub mod rank;
+pub mod sampling;
 mod separation;
 pub mod signed_rank;
 pub mod stein;
@@ -39,6 +46,10 @@ pub use ols::{Coefficient, Ols, ols};
 pub use proportion::{Proportion, proportion_of, wilson};
 pub use rank::{
     MannWhitney, MwMethod, Spearman, average_ranks, mann_whitney, mann_whitney_with, spearman,
+};
+pub use sampling::{
+    DesignError, SOBOL_MAX_DIMS, SOBOL_MAX_POINTS, latin_hypercube, sobol_point, sobol_points,
+    to_ranges,
 };
 pub use separation::SeparationKind;
 pub use signed_rank::{SignedRank, SignedRankOptions, SrMethod, ZeroMethod, wilcoxon_signed_rank};
