@@ -244,6 +244,13 @@ fn signed_rank_degenerate_inputs() {
     // every p in [0, 1] on extreme values
     let big = wilcoxon_signed_rank(&[1e308, -1e308, 1e308, 5.0], 0.0, Default::default());
     assert!(big.p.is_some_and(|p| (0.0..=1.0).contains(&p)));
+    // forced exact at the limit: d_i = sin(0.37 i) + 0.05, i < 400 (distinct |d_i|):
+    // scipy.stats.wilcoxon(d, method='exact') = (35355.0, 0.04021680209098277);
+    // the normal approximation would give 0.040286386701786046
+    let d400: Vec<f64> = (0..400).map(|i| (i as f64 * 0.37).sin() + 0.05).collect();
+    let e = sr(&d400, 0.0, ZeroMethod::Wilcox, false, SrMethod::Exact);
+    assert_eq!((e.method, e.statistic), (SrMethod::Exact, Some(35355.0)));
+    close(e.p, 0.04021680209098277, 1e-10, "p exact n=400");
     // long input: forced exact beyond MAX_EXACT_N falls back to the approximation
     let long: Vec<f64> = (0..2500).map(|i| (i as f64 * 0.37).sin() + 0.01).collect();
     let l = sr(&long, 0.0, ZeroMethod::Wilcox, false, SrMethod::Exact);

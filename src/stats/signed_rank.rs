@@ -20,10 +20,11 @@
 //!
 //! The exact distributions are one computation: each non-zero difference contributes its
 //! rank or nothing with probability ½, so the law of 2R⁺ (integers, even with half-integer
-//! average ranks) is a subset-sum convolution, O(n·n(n+1)) — hand-written because no
+//! average ranks) is a subset-sum convolution, O(n³) — hand-written because no
 //! crate offers the conditional (tied) signed-rank distribution. Probabilities are kept as
 //! f64 and halved at each step (only sums of positive terms: no cancellation); tails are
-//! summed directly. Two-sided p = min(1, 2·min(P(R⁺ ≥ r⁺), P(R⁺ ≤ r⁺))).
+//! summed directly. Beyond [`MAX_EXACT_N`] non-zero differences `Exact` falls back to the
+//! normal approximation. Two-sided p = min(1, 2·min(P(R⁺ ≥ r⁺), P(R⁺ ≤ r⁺))).
 
 use super::dist::{finite, normal_sf};
 use super::rank::average_ranks;
@@ -86,9 +87,10 @@ pub struct SignedRank {
     pub ties: bool,
 }
 
-/// Largest number of differences for which the exact distribution is computed
-/// (n(n+1) ≈ 4·10⁶ cells, a few ms); beyond it the normal approximation is very accurate.
-pub const MAX_EXACT_N: usize = 2000;
+/// Largest number of non-zero differences for which the exact distribution is computed
+/// (the convolution costs ~n³/3 ≈ 2·10⁷ operations at 400); beyond it the normal
+/// approximation is within ~6e-4 of the exact p (scipy, n = 400, normal data).
+pub const MAX_EXACT_N: usize = 400;
 
 /// Largest n for which `Auto` uses the exact distribution without ties or zeros (scipy).
 const AUTO_EXACT_N: usize = 50;
