@@ -196,6 +196,11 @@ fn ols_refuses_what_it_cannot_fit() {
     assert_eq!(ols(&Y, &[&M], 1.5).unwrap().coefficients[1].ci_low, None);
     // values near the f64 range: an error, never NaN
     let huge = [1e308, -1e308, 1e308, -1e308, 1e308];
+    assert_eq!(ols(&Y[..5], &[&huge], 0.95), Err(FitError::NonFinite));
+    assert_eq!(
+        logistic(&bits("00101"), &[&huge], 0.95),
+        Err(FitError::NonFinite)
+    );
     let xs = [1.0, 2.0, 3.0, 4.0, 5.0];
     if let Ok(f) = ols(&huge, &[&xs], 0.95) {
         assert!(

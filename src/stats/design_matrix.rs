@@ -1,5 +1,5 @@
-//! The design matrix of a regression on design parameters, shared by [`super::ols`] and
-//! [`super::logistic`]: input checks, row cleaning, standardisation and the rank test.
+//! The design matrix of a regression on design parameters, shared by [`super::ols()`] and
+//! [`super::logistic()`]: input checks, row cleaning, standardisation and the rank test.
 //!
 //! Predictors are standardised, z_j = (x_j − mean_j)/sd_j, beside an intercept column of
 //! ones before any factorisation: design parameters differ by many orders of magnitude
@@ -122,12 +122,9 @@ pub(crate) fn build(
     for (j, col) in predictors.iter().enumerate() {
         let xs: Vec<f64> = rows.iter().map(|&i| col[i]).collect();
         let (mean, var) = super::describe::mean_var(&xs);
+        // n ≥ k + min_extra ≥ 2 here, so a missing mean or variance is an overflow
         let (Some(m), Some(v)) = (mean, var) else {
-            return Err(FitError::TooFewPoints {
-                n,
-                params: k,
-                needed,
-            });
+            return Err(FitError::NonFinite);
         };
         let s = v.sqrt();
         if !(s > 0.0 && s.is_finite()) {

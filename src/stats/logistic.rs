@@ -6,7 +6,7 @@
 //! standardised design ([`super::design_matrix`]), to full convergence; the covariance is
 //! the inverse Fisher information (XᵀWX)⁻¹ at the MLE and the CIs are Wald intervals
 //! β ± z·se — as statsmodels' `Logit(y, add_constant(X)).fit()` and its `conf_int()`.
-//! Before fitting, separation is tested ([`super::separation`]): then no MLE exists, and
+//! Before fitting, separation is tested (module `separation`): then no MLE exists, and
 //! [`Logistic::Separated`] carries the bracket of the threshold predictor instead.
 //!
 //! Threshold (first predictor x₁ at fixed values of the others):

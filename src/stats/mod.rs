@@ -7,7 +7,7 @@
 //!
 //! Beyond the summary tables (SPEC §5 revision 2): one-sample comparisons against an exact
 //! value ([`one_sample_t`], [`wilcoxon_signed_rank`]), Stein's two-stage seed count
-//! ([`stein_plan`]), regressions on design parameters ([`ols`], [`logistic`] with
+//! ([`stein_plan`]), regressions on design parameters ([`ols()`], [`logistic()`] with
 //! thresholds) and space-filling designs ([`sobol_points`], [`latin_hypercube`]). The fits
 //! return `Result` with a typed [`FitError`] / [`DesignError`] where no answer exists.
 //!
