@@ -46,7 +46,9 @@ pub enum SrMethod {
     #[default]
     Auto,
     /// The exact (conditional on ties and zeros) sign-flip distribution of R⁺; falls back
-    /// to the normal approximation beyond [`MAX_EXACT_N`] differences.
+    /// to the normal approximation beyond [`MAX_EXACT_N`] differences. Without ties and
+    /// zeros this is scipy's `method="exact"`; with them scipy's "exact" uses the untied
+    /// distribution at a rounded statistic, and this the permutation distribution.
     Exact,
     /// Normal approximation with the tie (and Pratt zero) correction.
     Asymptotic,
