@@ -1,7 +1,10 @@
-//! Crack metrics on synthetic damage fields with known answers (SPEC §3, §8).
+//! Crack metrics on painted damage fields with known answers (SPEC §3, §8): pure geometry.
 //!
 //! Fields are painted: every present point whose centre lies within a half-width of a
-//! polyline gets `load_damage` = 1, all others 0. Two lattices:
+//! polyline gets `load_damage` = 1, all others 0 — not what PD produces, so these tests claim
+//! only geometry (length and angle at any angle, branch counting, topology, robustness); the
+//! claims about realistic fields (bands two points wide at ≈ 0.45 with the noise of pre-broken
+//! bonds) are in `metrics_realistic.rs` and `metrics_detection.rs`. Two lattices:
 //! - plate: 400 × 200, Δx = 0.25 mm, notch tip at the centre (0.05, 0.025), nominal +x,
 //!   δ = 6Δx, mirror axis y = H = 0.025 m;
 //! - beam: 600 × 100, Δx = 1 mm, notch slot 4 mm × 40 mm at mid-span (160 points deleted),
@@ -409,7 +412,12 @@ fn no_crack() {
         (beam_field(), beam_geometry()),
     ] {
         let m = analyze_crack(&f, &g);
-        assert_eq!(m, CrackMetrics::no_crack());
+        let expected = CrackMetrics {
+            spacing: f.dx,
+            asymmetry_scale: g.horizon,
+            ..CrackMetrics::no_crack()
+        };
+        assert_eq!(m, expected);
         assert_eq!(m.branch_count, 0);
         assert_eq!(m.crack_length, 0.0);
         assert!(m.deflection_angle.is_none() && m.crack_tip.is_none());
@@ -473,36 +481,57 @@ fn asymmetry_mirror_images_and_one_sided() {
     let mut f = plate_field();
     paint(&mut f, &[g.notch_tip, (0.08, 0.035)], HALF_WIDTH * PLATE_DX);
     assert_eq!(analyze_crack(&f, &g).asymmetry_index, Some(1.0));
-    // The same through the indicator function, on all crack points, and a partial case:
-    // a horizontal segment of points in rows 100.. and its partial mirror.
+    // The same through the indicator function, and a partial case with exact counts: ten
+    // points in row 150 (columns 200–209) and five in its mirror row 49 (columns 200–204), all
+    // 50.5 rows from the axis (equal weights).
+    // Scale 0: a mirror cell must touch a crack cell, so row 150's columns 200–205 are matched
+    // (205 touches 204), 206–209 are not: 4 of 15 unmatched. Scale 2Δx: cell gaps up to 2,
+    // columns up to 204 + 1 + 2 = 207 are matched: 2 of 15.
     let mut ind = vec![false; 400 * 200];
     for i in 0..10 {
-        ind[150 * 400 + 200 + i] = true; // row 150 ↔ mirror row 49
+        ind[150 * 400 + 200 + i] = true;
     }
     let axis = MirrorAxis::Horizontal { y: 0.025 };
-    assert_eq!(asymmetry_index(&f, &ind, axis), Some(1.0));
+    assert_eq!(asymmetry_index(&f, &ind, axis, 6.0 * PLATE_DX), Some(1.0));
     for i in 0..5 {
         ind[49 * 400 + 200 + i] = true;
     }
-    // 15 points, 10 of them paired: A = 5/15 exactly... Σ|c−c′| = 2·5, Σ(c+c′) = 2·15.
-    assert_eq!(asymmetry_index(&f, &ind, axis), Some(1.0 / 3.0));
-    assert_eq!(asymmetry_index(&f, &vec![false; 400 * 200], axis), None);
+    assert_eq!(asymmetry_index(&f, &ind, axis, 0.0), Some(4.0 / 15.0));
+    assert_eq!(
+        asymmetry_index(&f, &ind, axis, 2.0 * PLATE_DX),
+        Some(2.0 / 15.0)
+    );
+    assert_eq!(
+        asymmetry_index(&f, &vec![false; 400 * 200], axis, PLATE_DX),
+        None
+    );
 }
 
 #[test]
-fn asymmetry_axis_on_a_row() {
-    // Axis through row 100 (y = y0 + 100Δx): row 100 is its own mirror, row 101 ↔ 99.
+fn asymmetry_axis_on_a_row_and_the_cell_gap() {
+    // Axis through row 100 (y = y0 + 100Δx): row 100 is its own mirror and lies on the axis
+    // (weight 0): A = 0. A second point 10 rows up, (7, 110), mirrors to (7, 90), whose cell is
+    // 9 cells from the crack cell (7, 100): matched exactly from ℓ = 9Δx on (A = 0), unmatched
+    // below (A = 10/10 = 1: the only weight is its own). Moved 3 columns sideways, (10, 110)
+    // mirrors 3 columns and 10 rows from (7, 100): cell gap √(2² + 9²) = 9.22 cells.
     let f = plate_field();
     let axis = MirrorAxis::Horizontal {
         y: f.y0 + 100.0 * PLATE_DX,
     };
     let mut ind = vec![false; 400 * 200];
     ind[100 * 400 + 7] = true;
-    assert_eq!(asymmetry_index(&f, &ind, axis), Some(0.0));
-    ind[101 * 400 + 7] = true;
-    assert_eq!(asymmetry_index(&f, &ind, axis), Some(0.5));
-    ind[99 * 400 + 7] = true;
-    assert_eq!(asymmetry_index(&f, &ind, axis), Some(0.0));
+    assert_eq!(asymmetry_index(&f, &ind, axis, 0.0), Some(0.0));
+    ind[110 * 400 + 7] = true;
+    assert_eq!(asymmetry_index(&f, &ind, axis, 9.0 * PLATE_DX), Some(0.0));
+    assert_eq!(asymmetry_index(&f, &ind, axis, 8.99 * PLATE_DX), Some(1.0));
+    ind[110 * 400 + 7] = false;
+    ind[110 * 400 + 10] = true;
+    let gap = (4.0f64 + 81.0).sqrt();
+    assert_eq!(asymmetry_index(&f, &ind, axis, gap * PLATE_DX), Some(0.0));
+    assert_eq!(
+        asymmetry_index(&f, &ind, axis, (gap - 0.01) * PLATE_DX),
+        Some(1.0)
+    );
 }
 
 #[test]

@@ -40,6 +40,15 @@ pub(crate) struct SkeletonBranches {
     pub branch_point: Option<(f64, f64)>,
     /// Skeleton end points of the counted branches, the longest first.
     pub tips: Vec<(f64, f64)>,
+    /// Skeleton points of the main path, from the root to its end (the point nearest the crack
+    /// tip), in order.
+    pub main_path: Vec<(f64, f64)>,
+    /// Index in `main_path` of `branch_point`.
+    pub split_index: Option<usize>,
+    /// With two or more branches: each counted branch's skeleton points from where it starts
+    /// (the longest: the branch point; the others: their junction) to its tip, in `tips` order.
+    /// Empty for an unbranched crack.
+    pub branch_paths: Vec<Vec<(f64, f64)>>,
 }
 
 /// Number of tree steps spanned by a chord: about a horizon (`delta / dx`), clamped to
@@ -163,13 +172,16 @@ pub(crate) fn analyse_skeleton(
     // crack at its junction.
     let significant = |j: usize, t: usize| s[t] - s[j] - radius[j] >= prune;
     let longest = best[root].unwrap_or(root);
-    let mut tips = vec![longest];
-    tips.extend(
+    // Counted branches as (junction, tip); the longest branch's junction is the branch point,
+    // known once the main path is.
+    let mut counted: Vec<(Option<usize>, usize)> = vec![(None, longest)];
+    counted.extend(
         secondary
             .iter()
             .filter(|&&(j, t)| significant(j, t))
-            .map(|&(_, t)| t),
+            .map(|&(j, t)| (Some(j), t)),
     );
+    let tips: Vec<usize> = counted.iter().map(|&(_, t)| t).collect();
 
     // Main path: root to the skeleton point nearest the crack tip.
     let nearest_tip = nearest(crack_tip);
@@ -211,11 +223,34 @@ pub(crate) fn analyse_skeleton(
             split = Some(j);
         }
     }
+    let split_index = split.and_then(|f| path.iter().position(|&a| a == f));
+    // Tree path from `t` up to `stop` (or the root), returned from `stop` to `t`.
+    let up_to = |t: usize, stop: Option<usize>| {
+        let mut out = vec![pos[t]];
+        let mut a = t;
+        while Some(a) != stop && parent[a] != u32::MAX {
+            a = parent[a] as usize;
+            out.push(pos[a]);
+        }
+        out.reverse();
+        out
+    };
+    let branch_paths = if tips.len() >= 2 {
+        counted
+            .iter()
+            .map(|&(j, t)| up_to(t, j.or(split)))
+            .collect()
+    } else {
+        Vec::new()
+    };
     Some(SkeletonBranches {
         length: if length.is_finite() { length } else { s[end] },
         count: tips.len(),
         branch_point: split.map(|f| pos[f]),
         tips: tips.iter().map(|&t| pos[t]).collect(),
+        main_path: path.iter().map(|&a| pos[a]).collect(),
+        split_index,
+        branch_paths,
     })
 }
 
