@@ -26,7 +26,8 @@ pub struct BranchDirection {
 /// Metrics of one damage field. Lengths in m, angles in degrees, points as (x, y) in m.
 #[derive(Debug, Clone, PartialEq)]
 pub struct CrackMetrics {
-    /// Number of lattice points in the crack (connected set, before hole filling).
+    /// Number of lattice points in the crack (connected set with its bridged gaps, before
+    /// hole filling).
     pub crack_points: usize,
     /// Length of the main path (0 without a crack); resolution `spacing`.
     pub crack_length: f64,
@@ -137,9 +138,11 @@ pub fn analyze_crack_at_scale(
     };
 
     let mask = crack::crack_mask(field, &lat, geometry.threshold);
+    let weak = crack::weak_mask(field, &lat, geometry.threshold);
     let seed_radius = half_width + 2.0 * dx;
-    let (mut member, cells) = crack::connected_crack(&lat, &mask, geometry.notch_tip, seed_radius);
-    drop(mask);
+    let (mut member, cells) =
+        crack::connected_crack(&lat, &mask, &weak, geometry.notch_tip, seed_radius);
+    drop((mask, weak));
     if cells.is_empty() {
         return empty;
     }

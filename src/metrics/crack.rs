@@ -22,14 +22,67 @@ pub(crate) fn crack_mask(field: &Field2D, lat: &CellGrid, threshold: f64) -> Vec
     mask
 }
 
-/// The crack: crack points 8-connected to a seed, the seeds being the crack points whose
-/// centres lie within `radius` of `tip`. When the seeds belong to several components (a point
-/// of noise damage next to the notch, a second crack from the other corner of a slot), the
-/// largest component is the crack (the first one found on ties). Returns the padded membership
-/// mask and the member cells (padded indices, in breadth-first order).
+/// Largest run of weak points (below the threshold) that [`connected_crack`] bridges.
+pub(crate) const MAX_GAP: usize = 2;
+
+/// Weak points may fill a gap: present cells with finite `load_damage` ≥ `WEAK_FRACTION` ×
+/// threshold (0.3 at the default 0.4). A point beside a crack has ≈ 0.45 (m = 6), the next
+/// row ≈ 0.34 and the one after ≈ 0.24 (`measure::beside_crack_damage` at 0.5, 1.5, 2.5 Δx), so
+/// a weak gap point is at most one row off a band, never in undamaged material.
+pub(crate) const WEAK_FRACTION: f64 = 0.75;
+
+/// Padded weak-point mask (see [`WEAK_FRACTION`]).
+pub(crate) fn weak_mask(field: &Field2D, lat: &CellGrid, threshold: f64) -> Vec<bool> {
+    crack_mask(field, lat, WEAK_FRACTION * threshold)
+}
+
+/// A bridge: the offset (di, dj) from one crack point to another and the offsets of the cells
+/// strictly between them.
+type Bridge = ((isize, isize), Vec<(isize, isize)>);
+
+/// Bridge links: offsets (di, dj) at Chebyshev distance 2..=MAX_GAP + 1 with the cells of the
+/// digital segment strictly between the two ends (rounded half away from zero, so that mirror
+/// images get mirror bridges).
+fn bridge_offsets() -> Vec<Bridge> {
+    let r = (MAX_GAP + 1) as isize;
+    let mut out = Vec::new();
+    for dj in -r..=r {
+        for di in -r..=r {
+            let k = di.abs().max(dj.abs());
+            if k < 2 {
+                continue;
+            }
+            let between = (1..k)
+                .map(|s| {
+                    let f = |d: isize| (d as f64 * s as f64 / k as f64).round() as isize;
+                    (f(di), f(dj))
+                })
+                .collect();
+            out.push(((di, dj), between));
+        }
+    }
+    out
+}
+
+/// The crack: crack points connected to a seed, the seeds being the crack points whose
+/// centres lie within `radius` of `tip`. Connected means 8-adjacent, or joined across a gap of
+/// at most [`MAX_GAP`] weak points (`weak`, see [`WEAK_FRACTION`]) on the digital segment
+/// between two crack points; the gap points become part of the crack.
+///
+/// Why the gaps: at high heterogeneity single points of a crack band drop below the threshold
+/// (the beam at M = 20 %, seed 2: band points 0.37–0.50, one in five below 0.4), and where both
+/// points of a row of the two-point band do, the band falls apart into 8-components and the
+/// crack "ends" there (results/paper-beam: 7 mm instead of 40 mm). Bridging only through weak
+/// points keeps the crack from jumping through undamaged material.
+///
+/// When the seeds belong to several components (a point of noise damage next to the notch, a
+/// second crack from the other corner of a slot), the largest component is the crack (the first
+/// one found on ties). Returns the padded membership mask and the member cells (padded indices,
+/// in breadth-first order, gap points included).
 pub(crate) fn connected_crack(
     lat: &CellGrid,
     mask: &[bool],
+    weak: &[bool],
     tip: (f64, f64),
     radius: f64,
 ) -> (Vec<bool>, Vec<usize>) {
@@ -47,6 +100,9 @@ pub(crate) fn connected_crack(
         return (member, cells);
     };
     let ring = lat.ring();
+    let bridges = bridge_offsets();
+    let w = lat.w as isize;
+    let (nx, ny) = (lat.nx as isize, lat.ny as isize);
     let mut queue = VecDeque::new();
     let mut component = Vec::new();
     for j in j_lo..=j_hi {
@@ -67,6 +123,36 @@ pub(crate) fn connected_crack(
                         member[q] = true;
                         queue.push_back(q);
                     }
+                }
+                let (pi, pj) = lat.unpad(p);
+                let (pi, pj) = (pi as isize, pj as isize);
+                for ((di, dj), between) in &bridges {
+                    let (qi, qj) = (pi + di, pj + dj);
+                    if qi < 0 || qj < 0 || qi >= nx || qj >= ny {
+                        continue;
+                    }
+                    let q = CellGrid::step(p, dj * w + di);
+                    if !mask[q] || member[q] {
+                        continue;
+                    }
+                    let at = |&(bi, bj): &(isize, isize)| CellGrid::step(p, bj * w + bi);
+                    if !between.iter().all(|b| weak[at(b)]) {
+                        continue;
+                    }
+                    for b in between {
+                        let g = at(b);
+                        if !member[g] {
+                            member[g] = true;
+                            // A crack point in the gap is explored like any other.
+                            if mask[g] {
+                                queue.push_back(g);
+                            } else {
+                                component.push(g);
+                            }
+                        }
+                    }
+                    member[q] = true;
+                    queue.push_back(q);
                 }
             }
             if component.len() > cells.len() {

@@ -11,12 +11,17 @@
 //!   point next to a clean straight crack loses about 45 % of its (volume-weighted) bonds at
 //!   m = 6, the next row about 34 %, so 0.4 marks the two rows that straddle a sharp crack and
 //!   leaves out the diffuse damage around it. A real crack is therefore a band two points wide.
-//! - **The crack** is the set of crack points 8-connected to the notch tip. The seeds are the
-//!   crack points within `notch_half_width + 2·Δx` of the tip: the tip may lie between points
-//!   (plate: its nearest points are 0.71·Δx away) or on the end face of a slot (beam: the slot
-//!   corners are 2 mm from the tip). If the seeds fall into several components (a point of
-//!   noise damage next to the notch), the largest is the crack. Damage not connected to it
-//!   is not "the crack"; every metric below uses the crack only.
+//! - **The crack** is the set of crack points connected to the notch tip: 8-adjacent, or
+//!   joined across a gap of at most two *weak* points (≥ 0.75 × threshold) on the segment
+//!   between two crack points, the gap points joining the crack. At high heterogeneity single
+//!   band points drop below the threshold by the noise of the pre-broken bonds; where both
+//!   points of a row do, a purely 8-connected crack ends there (the beam at M = 20 %, seeds 2
+//!   and 3 of results/paper-beam: 7 mm found of a crack of about 40 mm; see `crack.rs`). The
+//!   seeds are the crack points within `notch_half_width + 2·Δx` of the tip: the tip may lie
+//!   between points (plate: its nearest points are 0.71·Δx away) or on the end face of a slot
+//!   (beam: the slot corners are 2 mm from the tip). If the seeds fall into several
+//!   components, the largest is the crack. Damage not connected to it is not "the crack";
+//!   every metric below uses the crack only.
 //! - **Cleaning for the geometry** (not for the asymmetry index, which uses the crack as is):
 //!   one-point-wide chains hanging from the crack by a single neighbour are removed, up to
 //!   k ≈ δ/Δx points each (noise hairs, see `crack.rs`), and holes smaller than a horizon disc
