@@ -709,6 +709,8 @@ fn rayleigh_speed_classical_values() {
     assert!(rayleigh_speed(e, f64::NAN, 0.25, true).is_none());
 }
 
+/// The first round's windowed speeds ([`crack_speeds`], kept until the pipeline switches to
+/// `fit_crack_speeds`, tested in `metrics_speed.rs`).
 #[test]
 fn crack_speed_constant_history() {
     // Tip history at v = 800 m/s, snapshots every 0.5 µs, lengths rounded down to whole

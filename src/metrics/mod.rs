@@ -61,8 +61,12 @@
 //!   trunk on the axis followed by a branch to one side only reads ≈ 1). ℓ is a parameter
 //!   ([`analyze_crack_at_scale`]; [`analyze_crack`] uses δ): compared cell by cell, a straight
 //!   crack one row off the axis would read ≈ 1. Resolution: the scale ℓ (`asymmetry_scale`).
-//! - **Crack speeds** ([`crack_speeds`]) from the (time, crack_length) history, and the
-//!   Rayleigh speed ([`rayleigh_speed`]) to normalise them.
+//! - **Crack speeds** ([`fit_crack_speeds`]) from the (time, crack_length) history: least-
+//!   squares slopes over windows of at least 2δ of advance, fitted to the samples at which the
+//!   length grows, with initiation and end defined and a resolution per window
+//!   (`speed_fit.rs`); the Rayleigh speed ([`rayleigh_speed`]) to normalise them. The older
+//!   [`crack_speeds`] (maximum over windows of a few samples, biased high) is kept only until
+//!   the pipeline switches.
 //!
 //! Nothing here panics: an inconsistent field is analysed as a field without a crack, and a
 //! fully fragmented field (every point a crack point) gives finite answers. The cost is linear
@@ -78,6 +82,7 @@ mod field;
 mod rayleigh;
 mod skeleton;
 mod speed;
+mod speed_fit;
 
 pub use analysis::{
     BranchDirection, CrackMetrics, analyze_crack, analyze_crack_at_scale, exceeds_resolution,
@@ -87,6 +92,7 @@ pub use branching::branching_time;
 pub use field::{CrackGeometry, DEFAULT_CRACK_THRESHOLD, MirrorAxis};
 pub use rayleigh::{WaveSpeeds, rayleigh_ratio, rayleigh_speed, wave_speeds};
 pub use speed::{CrackSpeeds, crack_speeds, speed_ratio};
+pub use speed_fit::{FittedSpeeds, SpeedFit, SpeedWindow, fit_crack_speeds};
 
 #[cfg(doc)]
 use crate::common::Field2D;

@@ -1,4 +1,9 @@
-//! Crack speed from the history of the crack length.
+//! Crack speed from the history of the crack length: the windowed maximum of the first round,
+//! **superseded** by [`super::fit_crack_speeds`] (SPEC §3 revision 2: fitted over ≥ 2δ of
+//! advance). Kept, unchanged, only until the run pipeline (`measure.rs`) switches: over
+//! windows of a few samples of a length quantised to about Δx its maximum is biased high,
+//! above the Rayleigh speed at M > 0.
+//!
 //!
 //! The input is a series of (time, crack_length) samples, one per snapshot; the length is the
 //! main-path length of [`super::analyze_crack`], which grows in lattice steps of Δx to √2·Δx,
