@@ -4,9 +4,11 @@
 //! A bond is an unordered pair of present points; its one state byte is shared by both
 //! directions by construction (the solver stores pairs, not directed bonds).
 
+use crate::model::correlated::{CorrelatedField, EmpiricalCut, Quantile};
 use crate::model::heterogeneity::HeterogeneitySeed;
 use crate::model::lattice::Lattice;
 use crate::model::notch::{LatticeSegment, Segment};
+use crate::model::weibull::WeibullStrength;
 use crate::model::{Horizon, ModelError};
 
 /// Bond state byte. The values are fixed: the force loop tests them directly.
@@ -21,10 +23,36 @@ pub enum BondState {
     Unbreakable = 2,
 }
 
+/// Which heterogeneity a run has (SPEC §1.5, revision 2; study key `heterogeneity.model`).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub enum HeterogeneityModel {
+    /// Independent pre-broken bonds with probability M (the paper's model).
+    #[default]
+    Bonds,
+    /// Bonds pre-broken where a correlated Gaussian field lies below its M-quantile.
+    Correlated(CorrelatedField),
+    /// Weibull critical stretch per bond or point; M still pre-breaks independent bonds.
+    Weibull(WeibullStrength),
+}
+
+impl HeterogeneityModel {
+    /// Names of the models (study key `heterogeneity.model`).
+    pub const NAMES: [&'static str; 3] = ["bonds", "correlated", "weibull"];
+
+    /// The study-file name of this model.
+    pub fn name(&self) -> &'static str {
+        match self {
+            HeterogeneityModel::Bonds => "bonds",
+            HeterogeneityModel::Correlated(_) => "correlated",
+            HeterogeneityModel::Weibull(_) => "weibull",
+        }
+    }
+}
+
 /// How the initial bond states are decided.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BondRules {
-    /// M ∈ [0, 1): probability that a bond is pre-broken.
+    /// M ∈ [0, 1): the fraction of bonds pre-broken (a probability in `Bonds` and `Weibull`).
     pub heterogeneity: f64,
     pub seed: HeterogeneitySeed,
     /// Per padded cell: true where bonds may neither be pre-broken nor break. A bond with an end
@@ -32,9 +60,23 @@ pub struct BondRules {
     pub no_fail: Vec<bool>,
     /// Notches made by cutting every bond that crosses a segment.
     pub cuts: Vec<Segment>,
+    /// Which random pre-breaking or strength the bonds get.
+    pub model: HeterogeneityModel,
+}
+
+/// What a bond is before heterogeneity is applied.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Class {
+    /// An end point is missing, or a notch cuts it.
+    Gone,
+    /// In a no-fail zone.
+    Protected,
+    /// May be pre-broken.
+    Open,
 }
 
 impl BondRules {
+    /// No heterogeneity, no zone, no cut.
     pub fn homogeneous() -> BondRules {
         BondRules {
             heterogeneity: 0.0,
@@ -44,9 +86,11 @@ impl BondRules {
             },
             no_fail: Vec::new(),
             cuts: Vec::new(),
+            model: HeterogeneityModel::Bonds,
         }
     }
 
+    /// Checks M, the no-fail mask and the model's parameters.
     pub fn validate(&self, lattice: &Lattice) -> Result<(), ModelError> {
         let m = self.heterogeneity;
         if !(m.is_finite() && (0.0..1.0).contains(&m)) {
@@ -61,7 +105,19 @@ impl BondRules {
                 "mask does not match the lattice".to_string(),
             ));
         }
-        Ok(())
+        match &self.model {
+            HeterogeneityModel::Bonds => Ok(()),
+            HeterogeneityModel::Correlated(c) => c.validate(lattice),
+            HeterogeneityModel::Weibull(w) => w.validate(),
+        }
+    }
+
+    /// The per-bond strength, when the model has one.
+    pub fn strength(&self) -> Option<&WeibullStrength> {
+        match &self.model {
+            HeterogeneityModel::Weibull(w) => Some(w),
+            _ => None,
+        }
     }
 
     /// Calls `set(k, i, j, state)` for every half-stencil offset k of every interior cell
@@ -70,7 +126,25 @@ impl BondRules {
         &self,
         lattice: &Lattice,
         horizon: &Horizon,
-        mut set: impl FnMut(usize, usize, usize, BondState),
+        set: impl FnMut(usize, usize, usize, BondState),
+    ) -> Result<(), ModelError> {
+        self.validate(lattice)?;
+        match &self.model {
+            HeterogeneityModel::Bonds | HeterogeneityModel::Weibull(_) => {
+                self.assign_independent(lattice, horizon, set);
+                Ok(())
+            }
+            HeterogeneityModel::Correlated(c) => self.assign_correlated(c, lattice, horizon, set),
+        }
+    }
+
+    /// Calls `f(i, j, classes)` for every interior cell, with the class of each of its
+    /// half-stencil bonds, in order of j, i.
+    fn classify(
+        &self,
+        lattice: &Lattice,
+        horizon: &Horizon,
+        mut f: impl FnMut(usize, usize, &[Class]),
     ) {
         let cuts: Vec<LatticeSegment> = self
             .cuts
@@ -78,8 +152,138 @@ impl BondRules {
             .map(|s| LatticeSegment::new(s, lattice.x0, lattice.y0, lattice.dx))
             .collect();
         let nf = |idx: usize| !self.no_fail.is_empty() && self.no_fail[idx];
+        let mut classes = vec![Class::Gone; horizon.half.len()];
+        let w = lattice.width() as isize;
+        for j in 0..lattice.ny {
+            for i in 0..lattice.nx {
+                let p = lattice.index(i, j);
+                for (o, class) in horizon.half.iter().zip(classes.iter_mut()) {
+                    let q = (p as isize + o.b as isize * w + o.a as isize) as usize;
+                    *class = if !lattice.is_present(p) || !lattice.is_present(q) {
+                        Class::Gone
+                    } else {
+                        let c = (i as i64, j as i64);
+                        let d = (c.0 + o.a as i64, c.1 + o.b as i64);
+                        if cuts.iter().any(|s| s.cuts(c, d)) {
+                            Class::Gone
+                        } else if nf(p) || nf(q) {
+                            Class::Protected
+                        } else {
+                            Class::Open
+                        }
+                    };
+                }
+                f(i, j, &classes);
+            }
+        }
+    }
+
+    /// Independent draws u < M (SPEC §1.5; the rule of the paper, unchanged).
+    fn assign_independent(
+        &self,
+        lattice: &Lattice,
+        horizon: &Horizon,
+        mut set: impl FnMut(usize, usize, usize, BondState),
+    ) {
         let mut draws = vec![0.0; horizon.half.len()];
         let mut generator = (self.heterogeneity > 0.0).then(|| self.seed.generator());
+        self.classify(lattice, horizon, |i, j, classes| {
+            if let Some(g) = generator.as_mut()
+                && lattice.is_present(lattice.index(i, j))
+            {
+                g.draws(i, j, &horizon.half, &mut draws);
+            }
+            for (k, class) in classes.iter().enumerate() {
+                let state = match class {
+                    Class::Gone => BondState::Broken,
+                    Class::Protected => BondState::Unbreakable,
+                    Class::Open if draws[k] < self.heterogeneity => BondState::Broken,
+                    Class::Open => BondState::Intact,
+                };
+                set(k, i, j, state);
+            }
+        });
+    }
+
+    /// Field values below the M-quantile (module [`crate::model::correlated`]).
+    fn assign_correlated(
+        &self,
+        model: &CorrelatedField,
+        lattice: &Lattice,
+        horizon: &Horizon,
+        mut set: impl FnMut(usize, usize, usize, BondState),
+    ) -> Result<(), ModelError> {
+        let m = self.heterogeneity;
+        let field = (m > 0.0)
+            .then(|| model.bond_field(lattice, horizon, self.seed))
+            .transpose()?;
+        let cut = match (&field, model.quantile) {
+            (None, _) => None,
+            (Some(f), Quantile::Empirical) => {
+                let mut values = Vec::new();
+                self.classify(lattice, horizon, |i, j, classes| {
+                    for (k, (o, class)) in horizon.half.iter().zip(classes).enumerate() {
+                        if *class == Class::Open {
+                            values.push(f.value(i, j, k, o));
+                        }
+                    }
+                });
+                Some(EmpiricalCut::new(&mut values, m))
+            }
+            (Some(_), Quantile::Normal) => Some(EmpiricalCut {
+                value: CorrelatedField::normal_threshold(m),
+                ties: 0,
+            }),
+        };
+        let mut ties = 0;
+        self.classify(lattice, horizon, |i, j, classes| {
+            for (k, (o, class)) in horizon.half.iter().zip(classes).enumerate() {
+                let state = match class {
+                    Class::Gone => BondState::Broken,
+                    Class::Protected => BondState::Unbreakable,
+                    Class::Open => match (&field, &cut) {
+                        (Some(f), Some(c)) => {
+                            let order = f.value(i, j, k, o).total_cmp(&c.value);
+                            let broken = order.is_lt() || (order.is_eq() && ties < c.ties);
+                            if order.is_eq() && broken {
+                                ties += 1;
+                            }
+                            if broken {
+                                BondState::Broken
+                            } else {
+                                BondState::Intact
+                            }
+                        }
+                        _ => BondState::Intact,
+                    },
+                };
+                set(k, i, j, state);
+            }
+        });
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `BondRules::assign` as it was before the heterogeneity models (commit 356522d),
+    /// verbatim but for `self` → `rules`.
+    fn assign_v1(
+        rules: &BondRules,
+        lattice: &Lattice,
+        horizon: &Horizon,
+        mut set: impl FnMut(usize, usize, usize, BondState),
+    ) {
+        let cuts: Vec<LatticeSegment> = rules
+            .cuts
+            .iter()
+            .map(|s| LatticeSegment::new(s, lattice.x0, lattice.y0, lattice.dx))
+            .collect();
+        let nf = |idx: usize| !rules.no_fail.is_empty() && rules.no_fail[idx];
+        let mut draws = vec![0.0; horizon.half.len()];
+        let mut generator = (rules.heterogeneity > 0.0).then(|| rules.seed.generator());
         let w = lattice.width() as isize;
         for j in 0..lattice.ny {
             for i in 0..lattice.nx {
@@ -100,7 +304,7 @@ impl BondRules {
                             BondState::Broken
                         } else if nf(p) || nf(q) {
                             BondState::Unbreakable
-                        } else if draws[k] < self.heterogeneity {
+                        } else if draws[k] < rules.heterogeneity {
                             BondState::Broken
                         } else {
                             BondState::Intact
@@ -109,6 +313,55 @@ impl BondRules {
                     set(k, i, j, state);
                 }
             }
+        }
+    }
+
+    fn states(
+        f: impl FnOnce(&mut dyn FnMut(usize, usize, usize, BondState)),
+    ) -> Vec<(usize, usize, usize, BondState)> {
+        let mut v = Vec::new();
+        f(&mut |k, i, j, s| v.push((k, i, j, s)));
+        v
+    }
+
+    // The default model is today's rule, bond for bond: the same calls in the same order with
+    // the same states, on a lattice with a hole, a cut notch and a no-fail zone, at several M
+    // and seeds (and, with a Weibull strength, the same pre-broken bonds).
+    #[test]
+    fn bonds_model_is_the_old_rule_bit_for_bit() {
+        let mut lattice = Lattice::new(40, 30, 1e-3, 4).unwrap();
+        lattice.delete_where(|x, y| (x - 0.01).abs() < 0.002 && (y - 0.02).abs() < 0.003);
+        let horizon = Horizon::new(4.0, 1e-3).unwrap();
+        let mut no_fail = vec![false; lattice.cells()];
+        for j in 25..30 {
+            for i in 30..40 {
+                no_fail[lattice.index(i, j)] = true;
+            }
+        }
+        for (m, seed_index) in [(0.0, 0), (0.05, 0), (0.05, 3), (0.3, 1)] {
+            let mut rules = BondRules {
+                heterogeneity: m,
+                seed: HeterogeneitySeed {
+                    base_seed: 11,
+                    seed_index,
+                },
+                no_fail: no_fail.clone(),
+                cuts: vec![Segment {
+                    a: (0.0, 0.0145),
+                    b: (0.02, 0.0145),
+                }],
+                ..BondRules::homogeneous()
+            };
+            let old = states(|set| assign_v1(&rules, &lattice, &horizon, set));
+            let new = states(|set| rules.assign(&lattice, &horizon, set).unwrap());
+            assert_eq!(old, new, "M = {m}, seed {seed_index}");
+            assert!(old.iter().any(|s| s.3 == BondState::Unbreakable));
+            rules.model = HeterogeneityModel::Weibull(WeibullStrength {
+                shape: 3.0,
+                support: crate::model::StrengthSupport::Bond,
+            });
+            let weibull = states(|set| rules.assign(&lattice, &horizon, set).unwrap());
+            assert_eq!(old, weibull, "M = {m}, seed {seed_index}");
         }
     }
 }

@@ -13,6 +13,12 @@
 //!   reaches the other end) as `(j << 32) | i`;
 //! - position: offset (a, b) has the canonical index c = b·(2·60 + 1) + (a + 60), and its draw
 //!   is the u64 at 32-bit word position 2c of that stream, mapped to u = (x >> 11)·2⁻⁵³.
+//!
+//! The other models use the same key layout with another 12-byte tag, so their random numbers
+//! are independent of these draws and of each other: `pdstudy-W-v1` (per-bond Weibull
+//! strength, same streams and positions as above), `pdstudy-P-v1` (per-point Weibull strength:
+//! stream (j << 32) | i, the first u64) and `pdstudy-G-v1` (the Gaussian field, stream 0, see
+//! [`crate::model::random_field`]).
 
 use crate::model::horizon::{MAX_FACTOR, Offset};
 use rand_chacha::ChaCha8Rng;
@@ -29,22 +35,58 @@ const AMAX: i64 = MAX_FACTOR as i64;
 const ROW: i64 = 2 * AMAX + 1;
 
 impl HeterogeneitySeed {
-    fn key(&self) -> [u8; 32] {
+    /// The ChaCha8 key `tag ‖ 0⁴ ‖ base_seed (LE) ‖ seed_index (LE)`.
+    pub fn key(&self, tag: &[u8; 12]) -> [u8; 32] {
         let mut k = [0u8; 32];
-        k[..12].copy_from_slice(b"pdstudy-M-v1");
+        k[..12].copy_from_slice(tag);
         k[16..24].copy_from_slice(&self.base_seed.to_le_bytes());
         k[24..32].copy_from_slice(&self.seed_index.to_le_bytes());
         k
     }
 
-    /// A generator for this seed; reuse it across points (re-keying is the costly part).
+    /// A generator of the pre-broken draws for this seed; reuse it across points (re-keying
+    /// is the costly part).
     pub fn generator(&self) -> BondDraws {
         BondDraws {
-            rng: ChaCha8Rng::from_seed(self.key()),
+            rng: ChaCha8Rng::from_seed(self.key(b"pdstudy-M-v1")),
         }
+    }
+
+    /// A generator of per-bond strength draws (independent of [`Self::generator`]).
+    pub fn strength_draws(&self) -> BondDraws {
+        BondDraws {
+            rng: ChaCha8Rng::from_seed(self.key(b"pdstudy-W-v1")),
+        }
+    }
+
+    /// A generator of per-point strength draws.
+    pub fn point_draws(&self) -> PointDraws {
+        PointDraws {
+            rng: ChaCha8Rng::from_seed(self.key(b"pdstudy-P-v1")),
+        }
+    }
+
+    /// The key of this seed's Gaussian random field.
+    pub fn field_key(&self) -> [u8; 32] {
+        self.key(b"pdstudy-G-v1")
     }
 }
 
+/// One uniform per lattice point.
+pub struct PointDraws {
+    rng: ChaCha8Rng,
+}
+
+impl PointDraws {
+    /// The draw u ∈ [0, 1) of cell (i, j).
+    pub fn draw(&mut self, i: usize, j: usize) -> f64 {
+        self.rng.set_stream(((j as u64) << 32) | i as u64);
+        self.rng.set_word_pos(0);
+        (self.rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+}
+
+/// One uniform per bond, in the layout described at the top of this file.
 pub struct BondDraws {
     rng: ChaCha8Rng,
 }

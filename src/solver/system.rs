@@ -180,7 +180,7 @@ impl PdSystem {
             let band = &mut bands[j / grid.band_rows];
             let l = j - band.j0;
             band.state[(k * band.rows + l) * grid.nx + i] = s as u8;
-        });
+        })?;
         let mut family_weight = vec![0.0; lattice.nx * lattice.ny];
         let mut sys_loads = vec![Vec::new(); bands.len()];
         for ld in &loads {
