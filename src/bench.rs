@@ -85,6 +85,7 @@ pub fn plate_system(cfg: &BenchConfig) -> Result<PdSystem, ModelError> {
             a: (0.0, 0.5 * h),
             b: (0.5 * w, 0.5 * h),
         }],
+        ..BondRules::homogeneous()
     };
     PdSystem::new(SystemSpec {
         lattice,

@@ -127,6 +127,7 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
             seed: req.seed,
             no_fail,
             cuts: Vec::new(),
+            ..BondRules::homogeneous()
         },
         loads: Vec::new(),
         damping: 0.0,

@@ -59,6 +59,7 @@ pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
             seed: req.seed,
             no_fail,
             cuts,
+            ..BondRules::homogeneous()
         },
         loads,
         damping: 0.0,
