@@ -22,6 +22,13 @@
 //! sum is therefore taken in the same order on 1 or many threads: results are bit-identical.
 //! Rust never fuses a·b + c into an FMA on its own and vector sqrt/div are correctly rounded, so
 //! the AVX-512, AVX2 and portable versions give bit-identical results too.
+//!
+//! # Per-pair critical stretch (Weibull strength, SPEC §1.5 revision 2)
+//! Every model but `weibull` has one critical length |ξ|(1 + s0) per offset ([`PairCoef`]).
+//! The Weibull model stores one per pair in [`Band::rcrit`] (f32, the layout of the state,
+//! allocated only then). The loops are generic over where they read it ([`CritRows`]) and
+//! monomorphised per band, so the per-offset path compiles to the code it was and stays
+//! bit-identical, with no per-step cost.
 
 /// Constants of one half-stencil offset (a, b).
 #[derive(Debug, Clone, Copy)]
@@ -41,6 +48,70 @@ pub(crate) struct PairCoef {
     pub energy: f64,
     /// v_c: the weight of the bond in the damage index (eq 8).
     pub weight: f64,
+}
+
+/// Where a row of pairs reads its critical lengths |ξ|(1 + s_c).
+trait Critical: Copy {
+    /// The first n pairs (so that the loop's bounds checks fold away).
+    fn first(self, n: usize) -> Self;
+    /// The critical length of pair i of the row, m.
+    fn at(self, i: usize) -> f64;
+}
+
+/// One critical length for the whole row (every pair of one offset).
+#[derive(Clone, Copy)]
+struct PerOffset(f64);
+
+impl Critical for PerOffset {
+    #[inline(always)]
+    fn first(self, _: usize) -> Self {
+        self
+    }
+    #[inline(always)]
+    fn at(self, _: usize) -> f64 {
+        self.0
+    }
+}
+
+/// One critical length per pair (a row of [`Band::rcrit`]).
+impl Critical for &[f32] {
+    #[inline(always)]
+    fn first(self, n: usize) -> Self {
+        &self[..n]
+    }
+    #[inline(always)]
+    fn at(self, i: usize) -> f64 {
+        self[i] as f64
+    }
+}
+
+/// Which critical lengths a band's loop reads: per offset ([`Offsets`]) or per pair ([`Pairs`]).
+trait CritRows {
+    type Row<'a>: Critical;
+    /// The row of pairs starting at `s0` in the band's layout, along offset `c`.
+    fn row<'a>(rcrit: &'a [f32], c: &PairCoef, s0: usize, nx: usize) -> Self::Row<'a>;
+}
+
+/// Every model but Weibull: |ξ|(1 + s0) of the offset.
+struct Offsets;
+
+impl CritRows for Offsets {
+    type Row<'a> = PerOffset;
+    #[inline(always)]
+    fn row(_: &[f32], c: &PairCoef, _: usize, _: usize) -> PerOffset {
+        PerOffset(c.rcrit)
+    }
+}
+
+/// The Weibull model: [`Band::rcrit`].
+struct Pairs;
+
+impl CritRows for Pairs {
+    type Row<'a> = &'a [f32];
+    #[inline(always)]
+    fn row<'a>(rcrit: &'a [f32], _: &PairCoef, s0: usize, nx: usize) -> &'a [f32] {
+        &rcrit[s0..s0 + nx]
+    }
 }
 
 /// Row geometry shared by all bands.
@@ -82,6 +153,11 @@ pub(crate) struct Band {
     /// Scratch rows for same-row pairs, kept so the force pass allocates nothing per step.
     tx: Vec<f64>,
     ty: Vec<f64>,
+    /// Per-pair critical lengths |ξ|(1 + s_c), m, in the layout of `state`; empty unless the
+    /// Weibull model gives each bond its own s_c. f32 rounded up (s_c never shrinks): the
+    /// relative error of s_c is below 2⁻²⁴(1 + s_c)/s_c ≈ 6e-5 at s_c = 1e-3, and the array is
+    /// half the size of f64 (the loop streams it).
+    pub rcrit: Vec<f32>,
 }
 
 impl Band {
@@ -98,6 +174,7 @@ impl Band {
             broken_pairs: Vec::new(),
             tx: vec![0.0; grid.nx],
             ty: vec![0.0; grid.nx],
+            rcrit: Vec::new(),
         }
     }
 
@@ -143,7 +220,7 @@ impl Isa {
 /// Pair force of one row of pairs; returns whether any breakable bond reached s0.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_row(
+fn pair_row<R: Critical>(
     ux_p: &[f64],
     uy_p: &[f64],
     ux_q: &[f64],
@@ -154,8 +231,10 @@ fn pair_row(
     fx_q: &mut [f64],
     fy_q: &mut [f64],
     c: &PairCoef,
+    rc: R,
 ) -> bool {
     let n = st.len();
+    let rc = rc.first(n);
     let (ux_p, uy_p, ux_q, uy_q) = (&ux_p[..n], &uy_p[..n], &ux_q[..n], &uy_q[..n]);
     let (fx_p, fy_p, fx_q, fy_q) = (
         &mut fx_p[..n],
@@ -169,7 +248,7 @@ fn pair_row(
         let ey = c.ay + (uy_q[i] - uy_p[i]);
         let r = (ex * ex + ey * ey).sqrt();
         let s = st[i];
-        let over = r >= c.rcrit;
+        let over = r >= rc.at(i);
         let live = (s == 2) | ((s == 1) & !over);
         broke |= (s == 1) & over;
         // c s V_j (ξ+η)/|ξ+η| with s = (r − |ξ|)/|ξ| (eq 7, 9).
@@ -188,7 +267,7 @@ fn pair_row(
 /// index of the row in `fx, fy`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_row_same(
+fn pair_row_same<R: Critical>(
     ux: &[f64],
     uy: &[f64],
     gp: usize,
@@ -199,8 +278,10 @@ fn pair_row_same(
     tx: &mut [f64],
     ty: &mut [f64],
     c: &PairCoef,
+    rc: R,
 ) -> bool {
     let n = st.len();
+    let rc = rc.first(n);
     let gq = (gp as isize + c.a) as usize;
     let (ux_p, uy_p, ux_q, uy_q) = (
         &ux[gp..gp + n],
@@ -215,7 +296,7 @@ fn pair_row_same(
         let ey = c.ay + (uy_q[i] - uy_p[i]);
         let r = (ex * ex + ey * ey).sqrt();
         let s = st[i];
-        let over = r >= c.rcrit;
+        let over = r >= rc.at(i);
         let live = (s == 2) | ((s == 1) & !over);
         broke |= (s == 1) & over;
         let g = c.cfl * (r - c.len) / r;
@@ -240,7 +321,7 @@ fn pair_row_same(
 /// Forces of one band: `fx, fy` are the band's rows of the padded force arrays (`rows·width`),
 /// `ux, uy` the whole padded displacement arrays.
 #[inline(always)]
-fn band_forces_impl(
+fn band_forces_impl<C: CritRows>(
     grid: &Grid,
     pairs: &[PairCoef],
     ux: &[f64],
@@ -257,6 +338,7 @@ fn band_forces_impl(
         pending,
         tx,
         ty,
+        rcrit,
         ..
     } = band;
     fx.fill(0.0);
@@ -270,8 +352,9 @@ fn band_forces_impl(
             let s0 = (k * rows + l) * nx;
             let st = &state[s0..s0 + nx];
             let lp = l * w + grid.pad;
+            let rc = C::row(rcrit, c, s0, nx);
             let broke = if c.b == 0 {
-                pair_row_same(ux, uy, gp, st, fx, fy, lp, tx, ty, c)
+                pair_row_same(ux, uy, gp, st, fx, fy, lp, tx, ty, c, rc)
             } else {
                 let gq = (gp as isize + (c.b * w) as isize + c.a) as usize;
                 let (uxp, uyp) = (&ux[gp..gp + nx], &uy[gp..gp + nx]);
@@ -292,6 +375,7 @@ fn band_forces_impl(
                         &mut fxh[cq..cq + nx],
                         &mut fyh[cq..cq + nx],
                         c,
+                        rc,
                     )
                 } else {
                     let h = (lq - rows) * w + cq;
@@ -306,6 +390,7 @@ fn band_forces_impl(
                         &mut halo_x[h..h + nx],
                         &mut halo_y[h..h + nx],
                         c,
+                        rc,
                     )
                 }
             };
@@ -318,7 +403,7 @@ fn band_forces_impl(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi2")]
-fn band_forces_avx512(
+fn band_forces_avx512<C: CritRows>(
     grid: &Grid,
     pairs: &[PairCoef],
     ux: &[f64],
@@ -327,12 +412,12 @@ fn band_forces_avx512(
     fx: &mut [f64],
     fy: &mut [f64],
 ) {
-    band_forces_impl(grid, pairs, ux, uy, band, fx, fy)
+    band_forces_impl::<C>(grid, pairs, ux, uy, band, fx, fy)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi2")]
-fn band_forces_avx2(
+fn band_forces_avx2<C: CritRows>(
     grid: &Grid,
     pairs: &[PairCoef],
     ux: &[f64],
@@ -341,7 +426,7 @@ fn band_forces_avx2(
     fx: &mut [f64],
     fy: &mut [f64],
 ) {
-    band_forces_impl(grid, pairs, ux, uy, band, fx, fy)
+    band_forces_impl::<C>(grid, pairs, ux, uy, band, fx, fy)
 }
 
 /// Forces of one band, then the state flips and dissipated energy of the bonds that broke.
@@ -356,18 +441,38 @@ pub(crate) fn band_forces(
     fx: &mut [f64],
     fy: &mut [f64],
 ) {
-    match isa {
-        // SAFETY: `Isa::detect` saw these features on this CPU.
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { band_forces_avx512(grid, pairs, ux, uy, band, fx, fy) },
-        #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { band_forces_avx2(grid, pairs, ux, uy, band, fx, fy) },
-        _ => band_forces_impl(grid, pairs, ux, uy, band, fx, fy),
+    if band.rcrit.is_empty() {
+        dispatch::<Offsets>(isa, grid, pairs, ux, uy, band, fx, fy);
+    } else {
+        dispatch::<Pairs>(isa, grid, pairs, ux, uy, band, fx, fy);
     }
     settle_breaks(grid, pairs, ux, uy, band);
 }
 
-/// Flips to broken the bonds that reached s0 in the rows the force pass flagged, and books
+/// The band's force pass on the chosen instruction set.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn dispatch<C: CritRows>(
+    isa: Isa,
+    grid: &Grid,
+    pairs: &[PairCoef],
+    ux: &[f64],
+    uy: &[f64],
+    band: &mut Band,
+    fx: &mut [f64],
+    fy: &mut [f64],
+) {
+    match isa {
+        // SAFETY: `Isa::detect` saw these features on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { band_forces_avx512::<C>(grid, pairs, ux, uy, band, fx, fy) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { band_forces_avx2::<C>(grid, pairs, ux, uy, band, fx, fy) },
+        _ => band_forces_impl::<C>(grid, pairs, ux, uy, band, fx, fy),
+    }
+}
+
+/// Flips to broken the bonds that reached s_c in the rows the force pass flagged, and books
 /// their energy at the moment of breaking as dissipated (SPEC §1.8). Same arithmetic as
 /// [`pair_row`], so it finds exactly the bonds the force pass dropped.
 fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: &mut Band) {
@@ -387,9 +492,15 @@ fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: 
             state,
             rows,
             broken_pairs,
+            rcrit,
             ..
         } = band;
         let s0 = (k * *rows + l) * nx;
+        // Per pair for the Weibull model, else per offset (as in the force pass).
+        let rc = |i: usize| match rcrit.is_empty() {
+            true => c.rcrit,
+            false => rcrit[s0 + i] as f64,
+        };
         for (i, s) in state[s0..s0 + nx].iter_mut().enumerate() {
             if *s != 1 {
                 continue;
@@ -397,7 +508,7 @@ fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: 
             let ex = c.ax + (ux[gq + i] - ux[gp + i]);
             let ey = c.ay + (uy[gq + i] - uy[gp + i]);
             let r = (ex * ex + ey * ey).sqrt();
-            if r >= c.rcrit {
+            if r >= rc(i) {
                 *s = 0;
                 broken_pairs.push((k as u32, l as u32, i as u32));
                 let st = (r - c.len) / c.len;

@@ -181,6 +181,21 @@ impl PdSystem {
             let l = j - band.j0;
             band.state[(k * band.rows + l) * grid.nx + i] = s as u8;
         })?;
+        // Weibull strength: a critical length per pair, allocated only for this model.
+        if let Some(w) = bonds.strength() {
+            for band in &mut bands {
+                band.rcrit = vec![f32::INFINITY; band.state.len()];
+            }
+            w.assign(&lattice, &horizon, bonds.seed, |k, i, j, x| {
+                let band = &mut bands[j / grid.band_rows];
+                let rc = pairs[k].len * (1.0 + law.s0 * x);
+                let mut r = rc as f32;
+                if (r as f64) < rc {
+                    r = r.next_up();
+                }
+                band.rcrit[(k * band.rows + j - band.j0) * grid.nx + i] = r;
+            });
+        }
         let mut family_weight = vec![0.0; lattice.nx * lattice.ny];
         let mut sys_loads = vec![Vec::new(); bands.len()];
         for ld in &loads {
@@ -587,9 +602,14 @@ fn sum_sq(v: &[f64]) -> f64 {
 }
 
 impl PdSystem {
-    /// Bytes of bond state, and of all per-run solver arrays.
+    /// Bytes of bond state (with the Weibull model's critical lengths), and of all per-run
+    /// solver arrays.
     pub fn memory_bytes(&self) -> (usize, usize) {
-        let state: usize = self.bands.iter().map(|b| b.state.len()).sum();
+        let state: usize = self
+            .bands
+            .iter()
+            .map(|b| b.state.len() + 4 * b.rcrit.len())
+            .sum();
         let halos: usize = self
             .bands
             .iter()
