@@ -4,6 +4,9 @@
 //! Reference values come from scipy 1.17.1 (the calls are quoted where used). Every tolerance
 //! is 4 standard deviations of the estimator, derived in the comment above it; the draws are
 //! deterministic, so a test that passes once passes always.
+//!
+//! One file for the task's tests (~580 lines): each test carries the derivation of its
+//! tolerance, and they share the lattice and rule helpers.
 
 mod common;
 

@@ -8,15 +8,22 @@
 //! Λ = DFT₂(c) with c[kx, ky] = C(h·√(min(kx, m_x−kx)² + min(ky, m_y−ky)²)). When every Λ ≥ 0,
 //! Y = DFT₂(√(Λ/m_x m_y) ⊙ (Z₁ + iZ₂)) with Z₁, Z₂ independent standard normals has Re Y
 //! exactly N(0, C) on the grid. The torus is enlarged until the smallest eigenvalue is ≥ 0 up to
-//! rounding; what remains negative is clipped to 0 and reported ([`Embedding::clipped`]).
+//! rounding; what remains negative is clipped to 0 and reported ([`Embedding::clipped`]), and a
+//! field whose clipping would change its variance by more than [`MAX_CLIPPED`] is refused. On
+//! the paper plate (799 × 399 midpoint grid, torus 1600 × 800) no enlargement is needed up to
+//! λ = 4δ for either covariance: the smallest eigenvalue is +6e-7 of the largest (exponential)
+//! or −2e-16 (Gaussian, rounding; clipped 5e-15). Negative eigenvalues appear when λ nears the
+//! lattice size (e.g. a 20 × 20 grid at λ = 10 cells, Gaussian: −1.6e-3 on the minimal torus).
 //!
 //! Random numbers (documented so that anyone can regenerate a field): ChaCha8 keyed with the
 //! caller's 32-byte key, stream 0, read sequentially; torus cell (kx, ky) in order kx-major
 //! (index kx·m_y + ky) takes two u64 words x₁, x₂ → u = (x >> 11)·2⁻⁵³, and Box–Muller gives
 //! Z₁ + iZ₂ = √(−2 ln(1 − u₁))·e^{2πi u₂}. The FFT is rustfft's scalar planner, whose
-//! algorithm choice depends only on the length (the SIMD planners could round differently on
-//! another CPU), so a field is a pure function of (grid, covariance, λ, key) on any machine and
-//! any number of threads (the FFT is single-threaded).
+//! algorithm choice depends only on the length (its SIMD planners pick kernels by CPU and could
+//! round differently elsewhere), and it runs on one thread: a field is a pure function of
+//! (grid, covariance, λ, key) on any number of threads, and across machines as far as libm's
+//! exp, ln, sin and cos agree. For one key and one torus size, fields at different λ or
+//! covariance are filtered from the same noise (common random numbers across λ).
 
 use crate::model::ModelError;
 use rand_chacha::ChaCha8Rng;
@@ -109,9 +116,14 @@ impl GaussianField {
 /// six orders of margin.
 const ROUNDING: f64 = 1e-10;
 
-/// Torus enlargements tried (each ×1.5 per axis) before clipping. The paper plate's torus at
-/// λ = 4δ, Gaussian covariance, reaches 3.4× the minimal size at most (measured, see the tests).
+/// Torus enlargements tried (each ×1.5 per axis, 3.4× in all) before clipping: enough for λ up to
+/// about the lattice size (a 20 × 20 grid at λ = 20 cells clips 6e-6 after three), beyond which
+/// the memory grows faster than the clipping falls.
 const MAX_ENLARGEMENTS: usize = 3;
+
+/// The largest clipping accepted (the sampled variance is then within 0.1 % of 1, far below
+/// what one lattice's field can resolve); beyond it λ is too long for the lattice.
+pub const MAX_CLIPPED: f64 = 1e-3;
 
 /// Samples a field with correlation `covariance`, length `lambda` (m, ≥ 0) on an nx × ny grid of
 /// spacing `spacing` (m), from the ChaCha8 key `key`.
@@ -148,6 +160,17 @@ pub fn sample(
         mx = fast_size(mx + mx / 2);
         my = fast_size(my + my / 2);
     };
+    if embedding.clipped > MAX_CLIPPED {
+        return Err(ModelError::invalid(
+            "heterogeneity.correlation_length",
+            format!(
+                "λ = {lambda:.4e} m is too long for a {nx} × {ny} grid of spacing {spacing:.4e} m: \
+                 its circulant embedding stays indefinite (clipping would add {:.2e} to the \
+                 variance)",
+                embedding.clipped
+            ),
+        ));
+    }
     // Z in the transposed (kx-major) layout the eigenvalues come in, scaled by √(Λ/m).
     let mut rng = ChaCha8Rng::from_seed(key);
     let mut buf: Vec<Complex<f64>> = sqrt_lambda
@@ -273,6 +296,23 @@ mod tests {
         assert_eq!(fast_size(1596), 1600);
         assert_eq!(fast_size(796), 800);
         assert_eq!(fast_size(11), 12);
+    }
+
+    // The torus grows until the embedding is non-negative definite (20 × 20 grid, Gaussian,
+    // λ = 10 cells: smallest eigenvalue −1.6e-3 of the largest on the minimal 40 × 40 torus,
+    // −9.5e-11 on 90 × 90, numpy.fft.fft2 of the same first row); λ = 40 cells stays indefinite
+    // (clipping 1.9e-2 after three enlargements) and is refused.
+    #[test]
+    fn torus_grows_until_non_negative_definite() {
+        let k = [3u8; 32];
+        let f = sample(20, 20, 1.0, Covariance::Gaussian, 10.0, k).unwrap();
+        assert_eq!((f.embedding.mx, f.embedding.my), (90, 90));
+        assert!(f.embedding.min_eigenvalue >= -ROUNDING && f.embedding.clipped < 1e-8);
+        let err = sample(20, 20, 1.0, Covariance::Gaussian, 40.0, k).unwrap_err();
+        assert_eq!(err.key, "heterogeneity.correlation_length");
+        let small = sample(20, 20, 1.0, Covariance::Exponential, 5.0, k).unwrap();
+        assert_eq!((small.embedding.mx, small.embedding.my), (40, 40));
+        assert_eq!(small.embedding.clipped, 0.0);
     }
 
     #[test]
