@@ -4,7 +4,7 @@
 //! c_R = 1309.12 m/s (E = 13.3 GPa, ρ = 2460 kg/m³, ν = 1/3, plane stress; checked in
 //! `metrics_synthetic.rs`).
 
-use pdstudy::metrics::{SpeedFit, crack_speeds, fit_crack_speeds, rayleigh_speed};
+use pdstudy::metrics::{SpeedFit, fit_crack_speeds, rayleigh_speed};
 use rand_chacha::ChaCha8Rng;
 use rand_chacha::rand_core::{Rng, SeedableRng};
 
@@ -145,8 +145,7 @@ fn jumping_front_stays_below_rayleigh() {
             (mean - v).abs() <= s.mean_speed_resolution.unwrap(),
             "seed {seed}: mean {mean}"
         );
-        let old = crack_speeds(&h, 3, DELTA).max_crack_speed.unwrap();
-        old_above += usize::from(old > c_r);
+        old_above += usize::from(three_sample_max(&h) > c_r);
     }
     assert!(
         old_above >= 9,
@@ -213,4 +212,12 @@ fn initiation_end_and_degenerate_histories() {
     }
     // Same history, same numbers.
     assert_eq!(fit_crack_speeds(&h, &fit()), fit_crack_speeds(&h, &fit()));
+}
+
+/// The first round's estimator, for the comparison above: the largest growth of the measured
+/// length over three consecutive samples divided by their time span.
+fn three_sample_max(h: &[(f64, f64)]) -> f64 {
+    h.windows(3)
+        .map(|w| (w[2].1 - w[0].1) / (w[2].0 - w[0].0))
+        .fold(0.0, f64::max)
 }

@@ -13,7 +13,7 @@
 use pdstudy::common::Field2D;
 use pdstudy::metrics::{
     CrackGeometry, CrackMetrics, MirrorAxis, analyze_crack, asymmetry_index, branching_time,
-    crack_speeds, rayleigh_ratio, rayleigh_speed, speed_ratio, wave_speeds,
+    rayleigh_ratio, rayleigh_speed, speed_ratio, wave_speeds,
 };
 
 const PLATE_DX: f64 = 0.25e-3;
@@ -709,51 +709,12 @@ fn rayleigh_speed_classical_values() {
     assert!(rayleigh_speed(e, f64::NAN, 0.25, true).is_none());
 }
 
-/// The first round's windowed speeds ([`crack_speeds`], kept until the pipeline switches to
-/// `fit_crack_speeds`, tested in `metrics_speed.rs`).
+/// The speed ratio to c_R is the speed over c_R, None without either.
 #[test]
-fn crack_speed_constant_history() {
-    // Tip history at v = 800 m/s, snapshots every 0.5 µs, lengths rounded down to whole
-    // lattice steps (Δx = 0.25 mm) as a lattice measurement would be; growth starts at
-    // t = 5 µs and stops at t = 45 µs (then the run continues idle to 60 µs).
-    let v = 800.0;
-    let dx = PLATE_DX;
-    let history: Vec<(f64, f64)> = (0..=120)
-        .map(|k| {
-            let t = k as f64 * 0.5e-6;
-            let l = (v * (t - 5e-6).clamp(0.0, 40e-6) / dx).floor() * dx;
-            (t, l)
-        })
-        .collect();
-    // Window 8 samples = 3.2 mm of growth (about two horizons).
-    let s = crack_speeds(&history, 8, 2.0 * dx);
-    let max = s.max_crack_speed.unwrap();
-    let mean = s.mean_crack_speed.unwrap();
-    // max: within 1 % + the lattice quantisation of one Δx over the window.
-    assert!(
-        (max / v - 1.0).abs() < 0.01 + dx / (8.0 * 0.5e-6 * v),
-        "{max}"
-    );
-    assert!((mean / v - 1.0).abs() < 0.01, "{mean}");
-    // Exact (unquantised) history: both within 1e-9.
-    let exact: Vec<(f64, f64)> = (0..=120)
-        .map(|k| {
-            let t = k as f64 * 0.5e-6;
-            (t, v * (t - 5e-6).clamp(0.0, 40e-6))
-        })
-        .collect();
-    let s = crack_speeds(&exact, 4, 2.0 * dx);
-    assert!((s.max_crack_speed.unwrap() / v - 1.0).abs() < 1e-9);
-    assert!((s.mean_crack_speed.unwrap() / v - 1.0).abs() < 1e-9);
+fn speed_ratio_is_the_speed_over_the_rayleigh_speed() {
     let c_r = rayleigh_speed(13.3e9, 2460.0, 1.0 / 3.0, true);
-    let ratio = speed_ratio(s.max_crack_speed, c_r).unwrap();
-    assert!((ratio - v / c_r.unwrap()).abs() < 1e-9);
-    // Degenerate histories.
-    assert_eq!(crack_speeds(&[], 3, 0.0).max_crack_speed, None);
-    assert_eq!(crack_speeds(&[(0.0, 0.0)], 3, 0.0).mean_crack_speed, None);
-    let flat = crack_speeds(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)], 5, 0.0);
-    assert_eq!(flat.max_crack_speed, Some(0.0));
-    assert_eq!(flat.mean_crack_speed, None);
-    let nan = crack_speeds(&[(f64::NAN, 1.0), (0.0, 0.0), (1.0, f64::INFINITY)], 1, 0.0);
-    assert_eq!(nan.max_crack_speed, None);
+    let ratio = speed_ratio(Some(800.0), c_r).unwrap();
+    assert!((ratio - 800.0 / c_r.unwrap()).abs() < 1e-15);
+    assert_eq!(speed_ratio(None, c_r), None);
+    assert_eq!(speed_ratio(Some(800.0), None), None);
 }

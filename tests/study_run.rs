@@ -328,6 +328,11 @@ fn summary_and_comparisons_agree_with_the_runs() {
     else {
         panic!("summary columns")
     };
+    let (Some(Column::I64(n)), Some(Column::Bool(det))) =
+        (summary.column("n"), summary.column("deterministic"))
+    else {
+        panic!("summary n, deterministic")
+    };
     let mut checked = 0;
     for k in 0..summary.rows() {
         if metric[k].as_deref() != Some("initial_damage") {
@@ -337,21 +342,32 @@ fn summary_and_comparisons_agree_with_the_runs() {
             .filter(|&i| m[i] == sm[k] && l[i] == sl[k])
             .map(|i| v[i].unwrap())
             .collect();
-        assert_eq!(vals.len(), 3);
+        assert_eq!(vals.len(), 3, "three planned seeds");
         let mu = vals.iter().sum::<f64>() / 3.0;
         assert!((mean[k].unwrap() / mu - 1.0).abs() < 1e-12);
-        // t(0.975, 2) = 4.302652729911275 (scipy.stats.t.ppf(0.975, 2))
-        let hw = 4.302652729911275 * sd[k].unwrap() / 3f64.sqrt();
-        assert!(
-            (mean[k].unwrap() - lo[k].unwrap() - hw).abs() <= 1e-9 * hw.max(1e-300),
-            "{k}"
-        );
+        if sm[k] == Some(0.0) {
+            // M = 0: one deterministic run, its copies not counted: n = 1, exact, no interval.
+            assert_eq!((n[k], det[k]), (Some(1), Some(true)), "{k}");
+            assert!(lo[k].is_none() && sd[k].is_none(), "{k}");
+        } else {
+            assert_eq!((n[k], det[k]), (Some(3), Some(false)), "{k}");
+            // t(0.975, 2) = 4.302652729911275 (scipy.stats.t.ppf(0.975, 2))
+            let hw = 4.302652729911275 * sd[k].unwrap() / 3f64.sqrt();
+            assert!(
+                (mean[k].unwrap() - lo[k].unwrap() - hw).abs() <= 1e-9 * hw.max(1e-300),
+                "{k}"
+            );
+        }
         checked += 1;
     }
     assert_eq!(checked, 4);
     let (cmp, _) = read_parquet(&d.join("out/comparisons.parquet")).unwrap();
-    let Some(Column::Str(kind)) = cmp.column("comparison") else {
-        panic!()
+    let (Some(Column::Str(kind)), Some(Column::Str(test)), Some(Column::I64(na))) = (
+        cmp.column("comparison"),
+        cmp.column("test"),
+        cmp.column("n_a"),
+    ) else {
+        panic!("comparison, test, n_a")
     };
     let pairs = kind.iter().filter(|k| k.as_deref() == Some("pair")).count();
     let trends = kind
@@ -362,6 +378,14 @@ fn summary_and_comparisons_agree_with_the_runs() {
         pairs, trends,
         "two M levels: one pair and one trend per metric and load"
     );
+    for k in 0..cmp.rows() {
+        match kind[k].as_deref() {
+            // M = 0 against M = 5 %: the random runs against the exact value.
+            Some("pair") => assert_eq!(test[k].as_deref(), Some("one-sample t"), "{k}"),
+            // Each distinct run once: 1 (M = 0) + 3 (M = 5 %), never 6.
+            _ => assert!(na[k].is_some_and(|n| n <= 4), "{k}: {:?}", na[k]),
+        }
+    }
     assert!(d.join("out/report.md").exists());
     assert!(d.join("out/figures/initial_damage_vs_M.png").exists());
 }

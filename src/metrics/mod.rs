@@ -64,9 +64,9 @@
 //! - **Crack speeds** ([`fit_crack_speeds`]) from the (time, crack_length) history: least-
 //!   squares slopes over windows of at least 2δ of advance, fitted to the samples at which the
 //!   length grows, with initiation and end defined and a resolution per window
-//!   (`speed_fit.rs`); the Rayleigh speed ([`rayleigh_speed`]) to normalise them. The older
-//!   [`crack_speeds`] (maximum over windows of a few samples, biased high) is kept only until
-//!   the pipeline switches.
+//!   (`speed_fit.rs`); the Rayleigh speed ([`rayleigh_speed`]) to normalise them. (The first
+//!   round's maximum over windows of three samples of a length quantised to ~Δx read above
+//!   c_R on a front jumping across pre-broken bonds; `tests/metrics_speed.rs` shows it.)
 //!
 //! Nothing here panics: an inconsistent field is analysed as a field without a crack, and a
 //! fully fragmented field (every point a crack point) gives finite answers. The cost is linear
@@ -81,7 +81,6 @@ mod direction;
 mod field;
 mod rayleigh;
 mod skeleton;
-mod speed;
 mod speed_fit;
 
 pub use analysis::{
@@ -91,8 +90,7 @@ pub use asymmetry::asymmetry_index;
 pub use branching::branching_time;
 pub use field::{CrackGeometry, DEFAULT_CRACK_THRESHOLD, MirrorAxis};
 pub use rayleigh::{WaveSpeeds, rayleigh_ratio, rayleigh_speed, wave_speeds};
-pub use speed::{CrackSpeeds, crack_speeds, speed_ratio};
-pub use speed_fit::{FittedSpeeds, SpeedFit, SpeedWindow, fit_crack_speeds};
+pub use speed_fit::{FittedSpeeds, SpeedFit, SpeedWindow, fit_crack_speeds, speed_ratio};
 
 #[cfg(doc)]
 use crate::common::Field2D;

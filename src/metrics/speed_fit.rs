@@ -195,3 +195,11 @@ fn window(ks: &[usize], h: &[(f64, f64)], reach: &[f64], dx: f64) -> Option<Spee
     };
     (w.speed.is_finite() && w.resolution.is_finite() && w.time.is_finite()).then_some(w)
 }
+
+/// Ratio of a speed to the Rayleigh speed, when both are defined and c_R > 0.
+pub fn speed_ratio(speed: Option<f64>, rayleigh: Option<f64>) -> Option<f64> {
+    match (speed, rayleigh) {
+        (Some(v), Some(c)) if c > 0.0 && (v / c).is_finite() => Some(v / c),
+        _ => None,
+    }
+}

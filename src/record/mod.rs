@@ -12,7 +12,9 @@ mod store;
 mod values;
 
 pub use history::CrackHistory;
-pub use names::{METRICS, MetricKind, MetricSet, UnknownMetric, metric_kind};
+pub use names::{
+    METRICS, MetricKind, MetricSet, RESOLVED_BY, UnknownMetric, metric_kind, resolution_metric,
+};
 pub use run::{Cost, MetricValue, RunRecord};
 pub use store::{Store, StoreError};
 pub use values::{RunMetrics, metric_value};

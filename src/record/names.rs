@@ -3,20 +3,28 @@
 use crate::scene::params::nearest;
 
 /// Every metric a study can ask for (SPEC §3), by its column name.
-pub const METRICS: [&str; 26] = [
+pub const METRICS: [&str; 34] = [
     "crack_length",
     "crack_tip_x",
     "crack_tip_y",
     "deflection_angle",
     "abs_deflection",
+    "deflection_resolution",
+    "lateral_offset",
+    "abs_lateral_offset",
     "branch_count",
     "branched",
     "branching_time",
     "branch_point_x",
     "branch_point_y",
+    "branch_angle_high",
+    "branch_angle_low",
+    "branch_angle_resolution",
     "asymmetry_index",
     "max_crack_speed",
     "mean_crack_speed",
+    "max_speed_resolution",
+    "mean_speed_resolution",
     "max_speed_ratio",
     "mean_speed_ratio",
     "peak_load",
@@ -33,14 +41,40 @@ pub const METRICS: [&str; 26] = [
 ];
 
 /// Metrics that need the crack's history (the samples during the run), not just its end.
-const HISTORY: [&str; 6] = [
+const HISTORY: [&str; 8] = [
     "branched",
     "branching_time",
     "max_crack_speed",
     "mean_crack_speed",
     "max_speed_ratio",
     "mean_speed_ratio",
+    "max_speed_resolution",
+    "mean_speed_resolution",
 ];
+
+/// The metric that carries a metric's resolution run by run (SPEC §3 revision 2), where the
+/// resolution depends on the run (the fitted length of an angle, the sampling of a speed);
+/// requesting the metric requests its resolution too. Lengths and positions have the lattice
+/// spacing as their resolution and branching times the sample interval: those come from the
+/// parameters and need no column.
+pub const RESOLVED_BY: [(&str, &str); 8] = [
+    ("deflection_angle", "deflection_resolution"),
+    ("abs_deflection", "deflection_resolution"),
+    ("branch_angle_high", "branch_angle_resolution"),
+    ("branch_angle_low", "branch_angle_resolution"),
+    ("max_crack_speed", "max_speed_resolution"),
+    ("max_speed_ratio", "max_speed_resolution"),
+    ("mean_crack_speed", "mean_speed_resolution"),
+    ("mean_speed_ratio", "mean_speed_resolution"),
+];
+
+/// The metric holding `metric`'s run-by-run resolution, if it has one.
+pub fn resolution_metric(metric: &str) -> Option<&'static str> {
+    RESOLVED_BY
+        .iter()
+        .find(|(m, _)| *m == metric)
+        .map(|(_, r)| *r)
+}
 
 /// How a metric is typed in the tables.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -86,7 +120,8 @@ impl MetricSet {
         }
     }
 
-    /// Parses metric names (duplicates dropped); an unknown one is an error naming the nearest
+    /// Parses metric names (duplicates dropped; each metric's resolution metric added after
+    /// the names given, see [`RESOLVED_BY`]); an unknown one is an error naming the nearest
     /// valid name.
     pub fn parse<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<MetricSet, UnknownMetric> {
         let mut out = Vec::new();
@@ -107,6 +142,13 @@ impl MetricSet {
                         hint,
                     });
                 }
+            }
+        }
+        let resolutions: Vec<&'static str> =
+            out.iter().filter_map(|m| resolution_metric(m)).collect();
+        for r in resolutions {
+            if !out.contains(&r) {
+                out.push(r);
             }
         }
         Ok(MetricSet { names: out })

@@ -16,6 +16,11 @@ pub struct RunMetrics {
     pub deflection_angle: Option<f64>,
     /// |deflection_angle|, degrees.
     pub abs_deflection: Option<f64>,
+    /// The angle one Δx makes over the fitted trunk, degrees: deflections below it are not
+    /// resolved by the lattice.
+    pub deflection_resolution: Option<f64>,
+    /// Signed distance of the trunk's end (tip, or branch point) from the notch axis, m.
+    pub lateral_offset: Option<f64>,
     /// Branches at the end (0 without a crack).
     pub branch_count: Option<i64>,
     /// Whether the crack branched (from the history).
@@ -24,12 +29,20 @@ pub struct RunMetrics {
     pub branching_time: Option<f64>,
     /// Where the first counted branch leaves the main path, m.
     pub branch_point: Option<(f64, f64)>,
+    /// With two or more branches: the largest and the smallest branch angle, degrees.
+    pub branch_angles: Option<(f64, f64)>,
+    /// The coarser of the two branch angles' resolutions, degrees.
+    pub branch_angle_resolution: Option<f64>,
     /// Mirror asymmetry of the crack, in [0, 1].
     pub asymmetry_index: Option<f64>,
     /// Largest crack speed, m/s.
     pub max_crack_speed: Option<f64>,
     /// Mean crack speed, m/s.
     pub mean_crack_speed: Option<f64>,
+    /// Resolution of the largest speed, m/s.
+    pub max_speed_resolution: Option<f64>,
+    /// Resolution of the mean speed, m/s.
+    pub mean_speed_resolution: Option<f64>,
     /// max_crack_speed / c_R.
     pub max_speed_ratio: Option<f64>,
     /// mean_crack_speed / c_R.
@@ -71,19 +84,35 @@ impl RunMetrics {
             mat.plane.poisson_ratio(),
             mat.plane == crate::model::PlaneMode::Stress,
         );
+        // Speeds are fitted over windows of at least 2δ of crack advance (SPEC §3 revision 2);
+        // a quasi-static history is ordered by increment, not time, and has no speed.
+        let fit = metrics::SpeedFit::for_horizon(out.frame.map_or(0.0, |f| f.horizon), out.dx);
         let (branching_time, speeds) = match crack {
             Some(c) => {
                 let bt = metrics::branching_time(&c.branch_history);
-                let sp = dynamic.then(|| {
-                    metrics::crack_speeds(
-                        &c.length_history,
-                        3,
-                        out.frame.map_or(0.0, |f| f.horizon),
-                    )
-                });
+                let sp = dynamic.then(|| metrics::fit_crack_speeds(&c.length_history, &fit));
                 (bt, sp)
             }
             None => (None, None),
+        };
+        let speeds = speeds.as_ref();
+        // The two branches that bound the crack's spread: the largest and smallest angle.
+        let angles: Vec<(f64, Option<f64>)> = fin
+            .map(|m| {
+                m.branches
+                    .iter()
+                    .filter_map(|b| b.angle.map(|a| (a, b.angle_resolution)))
+                    .collect()
+            })
+            .unwrap_or_default();
+        let high = angles.iter().copied().max_by(|a, b| a.0.total_cmp(&b.0));
+        let low = angles.iter().copied().min_by(|a, b| a.0.total_cmp(&b.0));
+        let (branch_angles, branch_angle_resolution) = match (high, low) {
+            (Some(h), Some(l)) if angles.len() >= 2 => (
+                Some((h.0, l.0)),
+                h.1.zip(l.1).map(|(a, b)| a.max(b)).or(h.1).or(l.1),
+            ),
+            _ => (None, None),
         };
         let has_history = crack.is_some_and(|c| !c.branch_history.is_empty());
         let crack_length = fin.map(|m| m.crack_length);
@@ -92,14 +121,20 @@ impl RunMetrics {
             crack_tip: fin.and_then(|m| m.crack_tip),
             deflection_angle: fin.and_then(|m| m.deflection_angle),
             abs_deflection: fin.and_then(|m| m.abs_deflection),
+            deflection_resolution: fin.and_then(|m| m.deflection_resolution),
+            lateral_offset: fin.and_then(|m| m.lateral_offset),
             branch_count: fin.map(|m| m.branch_count as i64),
             // Branching is a property of the history: without samples it is undefined.
             branched: has_history.then_some(branching_time.is_some()),
             branching_time: if dynamic { branching_time } else { None },
             branch_point: fin.and_then(|m| m.branch_point),
+            branch_angles,
+            branch_angle_resolution,
             asymmetry_index: fin.and_then(|m| m.asymmetry_index),
             max_crack_speed: speeds.and_then(|s| s.max_crack_speed),
             mean_crack_speed: speeds.and_then(|s| s.mean_crack_speed),
+            max_speed_resolution: speeds.and_then(|s| s.max_speed_resolution),
+            mean_speed_resolution: speeds.and_then(|s| s.mean_speed_resolution),
             max_speed_ratio: metrics::speed_ratio(speeds.and_then(|s| s.max_crack_speed), rayleigh),
             mean_speed_ratio: metrics::speed_ratio(
                 speeds.and_then(|s| s.mean_crack_speed),
@@ -132,14 +167,22 @@ pub fn metric_value(m: &RunMetrics, name: &str) -> Option<MetricValue> {
         "crack_tip_y" => f(m.crack_tip.map(|p| p.1)),
         "deflection_angle" => f(m.deflection_angle),
         "abs_deflection" => f(m.abs_deflection),
+        "deflection_resolution" => f(m.deflection_resolution),
+        "lateral_offset" => f(m.lateral_offset),
+        "abs_lateral_offset" => f(m.lateral_offset.map(f64::abs)),
         "branch_count" => m.branch_count.map(MetricValue::Int),
         "branched" => m.branched.map(MetricValue::Bool),
         "branching_time" => f(m.branching_time),
         "branch_point_x" => f(m.branch_point.map(|p| p.0)),
         "branch_point_y" => f(m.branch_point.map(|p| p.1)),
+        "branch_angle_high" => f(m.branch_angles.map(|a| a.0)),
+        "branch_angle_low" => f(m.branch_angles.map(|a| a.1)),
+        "branch_angle_resolution" => f(m.branch_angle_resolution),
         "asymmetry_index" => f(m.asymmetry_index),
         "max_crack_speed" => f(m.max_crack_speed),
         "mean_crack_speed" => f(m.mean_crack_speed),
+        "max_speed_resolution" => f(m.max_speed_resolution),
+        "mean_speed_resolution" => f(m.mean_speed_resolution),
         "max_speed_ratio" => f(m.max_speed_ratio),
         "mean_speed_ratio" => f(m.mean_speed_ratio),
         "peak_load" => f(m.peak_load),

@@ -125,7 +125,7 @@ pub fn write(
             .iter()
             .map(|g| FigGroup {
                 label: label(&g.grid),
-                values: g.runs.iter().filter_map(|r| r.value(metric)).collect(),
+                values: g.values(metric),
             })
             .collect();
         let title = format!("{metric}: distribution per grid point");
@@ -135,12 +135,13 @@ pub fn write(
             name.clone(),
             figures::strip_plot(&strips, &title, metric, &dir.join(&name)),
         )?;
+        // A deterministic point has no Monte-Carlo error: more seeds are the same run.
         let mc: Vec<McSeries> = groups
             .iter()
+            .filter(|g| !g.deterministic)
             .map(|g| {
                 let runs: Vec<(f64, f64)> = g
-                    .runs
-                    .iter()
+                    .distinct()
                     .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
                     .collect();
                 McSeries {
@@ -169,13 +170,10 @@ pub fn write(
     let curves: Vec<Curve> = groups
         .iter()
         .flat_map(|g| {
-            g.runs
-                .iter()
-                .filter(|r| !r.curve.is_empty())
-                .map(|r| Curve {
-                    label: label(&g.grid),
-                    points: r.curve.iter().map(|(d, f)| (d * 1e3, *f)).collect(),
-                })
+            g.distinct().filter(|r| !r.curve.is_empty()).map(|r| Curve {
+                label: label(&g.grid),
+                points: r.curve.iter().map(|(d, f)| (d * 1e3, *f)).collect(),
+            })
         })
         .collect();
     if !curves.is_empty() {

@@ -1,49 +1,175 @@
 //! `comparisons.parquet` (SPEC §4–5): for each metric and each combination of the other grid
-//! axes (e.g. each load), every pair of heterogeneity levels M_a < M_b: the difference of
-//! means (b − a) with its Welch CI, Welch t and p, the paired t on runs paired by seed index
-//! (common random numbers make them paired), Mann–Whitney U and p, Hedges' g, and Holm-adjusted
-//! p over the family of all pairs of that metric; plus, per metric and combination, a
-//! monotone-trend test of the metric against M (Spearman ρ and p) as rows with
-//! `comparison = "trend"`.
+//! axes (e.g. each load), every pair of heterogeneity levels M_a < M_b, and a monotone-trend
+//! test of the metric against M (`comparison = "trend"`).
+//!
+//! Which test a pair gets depends on what its levels are (SPEC §5: a copy is not a replicate):
+//! - two random levels (`test = "welch"`): the difference of means (b − a) with its Welch CI,
+//!   Welch t and p, the paired t on runs paired by seed index (common random numbers make them
+//!   paired), Mann–Whitney U and p, Hedges' g;
+//! - a random level against a deterministic one (`test = "one-sample t"`; M = 0 is one run with
+//!   an exact value): the one-sample t of the random level's runs against the exact value (its
+//!   difference, CI and p), the Wilcoxon signed-rank test against it (scipy's defaults: zeros
+//!   dropped, no continuity correction, exact for small n), and the one-sample Hedges' g;
+//! - two deterministic levels (`test = "exact"`): the exact difference, no test.
+//!
+//! `p` is the primary test's p (Welch or one-sample t) and `p_holm` its Holm adjustment over
+//! the family of the metric's pairs. Each pair carries the metric's resolution (the coarser of
+//! the two levels', `resolution.rs`) and `below_resolution` when |difference| is smaller: such
+//! a difference is not a finding, whatever its p. Trend rows (Spearman ρ of the metric against
+//! M) count each distinct run once.
 
 use crate::common::Value;
-use crate::report::groups::{Group, label, numeric, summarised};
-use crate::stats::{hedges_g, holm, mann_whitney, paired, spearman, welch};
+use crate::report::groups::{Group, label, summarised};
+use crate::report::resolution::pair_resolution;
+use crate::stats::{
+    SignedRankOptions, hedges_g, hedges_j, holm, mann_whitney, one_sample_t, paired, spearman,
+    welch, wilcoxon_signed_rank,
+};
 use crate::study::StudyFile;
 use crate::table::{Column, Table, TableError};
 
+/// One comparison row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// Metric.
     pub metric: String,
+    /// `pair` or `trend`.
     pub comparison: &'static str,
+    /// The primary test: `welch`, `one-sample t`, `exact` (pairs) or `spearman` (trend).
+    pub test: &'static str,
     /// The other grid axes' values, e.g. "load=2000000".
     pub context: String,
+    /// The same as (key, value).
     pub context_values: Vec<(String, Value)>,
+    /// M of the first level (the smallest, for a trend).
     pub m_a: Option<f64>,
+    /// M of the second level (the largest, for a trend).
     pub m_b: Option<f64>,
+    /// Distinct runs with a value at level a (for a trend: all levels).
     pub n_a: usize,
+    /// Distinct runs with a value at level b.
     pub n_b: usize,
+    /// Whether level a is one deterministic run.
+    pub deterministic_a: bool,
+    /// Whether level b is one deterministic run.
+    pub deterministic_b: bool,
+    /// b − a.
     pub diff: Option<f64>,
+    /// CI of b − a.
     pub diff_ci_low: Option<f64>,
+    /// CI of b − a.
     pub diff_ci_high: Option<f64>,
+    /// The primary test's two-sided p.
+    pub p: Option<f64>,
+    /// Holm-adjusted `p` over the metric's pairs.
+    pub p_holm: Option<f64>,
+    /// Welch t (two random levels).
     pub welch_t: Option<f64>,
+    /// Welch df.
     pub welch_df: Option<f64>,
+    /// Welch p.
     pub welch_p: Option<f64>,
-    pub welch_p_holm: Option<f64>,
+    /// One-sample t (a random level against an exact value).
+    pub one_sample_t: Option<f64>,
+    /// Seed-paired runs (two random levels).
     pub paired_n: usize,
+    /// Mean paired difference.
     pub paired_diff: Option<f64>,
+    /// Paired t.
     pub paired_t: Option<f64>,
+    /// Paired p.
     pub paired_p: Option<f64>,
+    /// Holm-adjusted paired p.
     pub paired_p_holm: Option<f64>,
+    /// Mann–Whitney U of level a (two random levels).
     pub mwu_u: Option<f64>,
+    /// Mann–Whitney p.
     pub mwu_p: Option<f64>,
+    /// Wilcoxon signed-rank p against the exact value (one-sample rows).
+    pub wilcoxon_p: Option<f64>,
+    /// Hedges' g (b − a), one-sample for one-sample rows.
     pub hedges_g: Option<f64>,
+    /// The metric's resolution for this pair.
+    pub resolution: Option<f64>,
+    /// |diff| below the resolution.
+    pub below_resolution: Option<bool>,
+    /// Spearman ρ (trend rows).
     pub spearman_rho: Option<f64>,
+    /// Spearman p (trend rows).
     pub spearman_p: Option<f64>,
+}
+
+impl Row {
+    fn empty(metric: &str, comparison: &'static str, test: &'static str) -> Row {
+        Row {
+            metric: metric.to_string(),
+            comparison,
+            test,
+            context: String::new(),
+            context_values: Vec::new(),
+            m_a: None,
+            m_b: None,
+            n_a: 0,
+            n_b: 0,
+            deterministic_a: false,
+            deterministic_b: false,
+            diff: None,
+            diff_ci_low: None,
+            diff_ci_high: None,
+            p: None,
+            p_holm: None,
+            welch_t: None,
+            welch_df: None,
+            welch_p: None,
+            one_sample_t: None,
+            paired_n: 0,
+            paired_diff: None,
+            paired_t: None,
+            paired_p: None,
+            paired_p_holm: None,
+            mwu_u: None,
+            mwu_p: None,
+            wilcoxon_p: None,
+            hedges_g: None,
+            resolution: None,
+            below_resolution: None,
+            spearman_rho: None,
+            spearman_p: None,
+        }
+    }
 }
 
 const M: &str = "heterogeneity";
 
+/// The grid values of a group without axis `skip`.
+fn context_of(g: &Group, skip: usize) -> Vec<(String, Value)> {
+    g.grid
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != skip)
+        .map(|(_, x)| x.clone())
+        .collect()
+}
+
+/// One-sample comparison of a random level's values with a deterministic level's exact value;
+/// `sign` = +1 when the random level is b (b − a = mean − exact), −1 when it is a.
+fn one_sample(row: &mut Row, random: &[f64], exact: f64, sign: f64, level: f64) {
+    let t = one_sample_t(random, exact, level);
+    let sr = wilcoxon_signed_rank(random, exact, SignedRankOptions::default());
+    row.diff = t.diff.map(|d| sign * d);
+    let (lo, hi) = (t.ci_low.map(|x| sign * x), t.ci_high.map(|x| sign * x));
+    (row.diff_ci_low, row.diff_ci_high) = if sign > 0.0 { (lo, hi) } else { (hi, lo) };
+    row.one_sample_t = t.t.map(|x| sign * x);
+    row.p = t.p;
+    row.wilcoxon_p = sr.p;
+    // One-sample Hedges' g: (mean − exact)/s with the small-sample correction J(n − 1).
+    row.hedges_g = match (t.diff, t.std, t.df) {
+        (Some(d), Some(s), Some(df)) if s > 0.0 => hedges_j(df).map(|j| sign * j * d / s),
+        _ => None,
+    };
+}
+
+/// Every comparison row of the study (empty without a heterogeneity axis).
 pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     let Some(mi) = study.grid.iter().position(|(k, _)| k == M) else {
         return Vec::new();
@@ -52,13 +178,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     // Contexts: the other axes' values, in first-seen order.
     let mut contexts: Vec<Vec<(String, Value)>> = Vec::new();
     for g in groups {
-        let c: Vec<(String, Value)> = g
-            .grid
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| *i != mi)
-            .map(|(_, x)| x.clone())
-            .collect();
+        let c = context_of(g, mi);
         if !contexts.contains(&c) {
             contexts.push(c);
         }
@@ -69,126 +189,127 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
         for ctx in &contexts {
             let mut levels: Vec<(f64, &Group)> = groups
                 .iter()
-                .filter(|g| {
-                    let c: Vec<(String, Value)> = g
-                        .grid
-                        .iter()
-                        .enumerate()
-                        .filter(|(i, _)| *i != mi)
-                        .map(|(_, x)| x.clone())
-                        .collect();
-                    c == *ctx
-                })
-                .filter_map(|g| numeric(&g.grid[mi].1).map(|m| (m, g)))
+                .filter(|g| context_of(g, mi) == *ctx)
+                .filter_map(|g| g.grid[mi].1.as_f64().map(|m| (m, g)))
                 .collect();
             levels.sort_by(|a, b| a.0.total_cmp(&b.0));
-            let vals =
-                |g: &Group| -> Vec<f64> { g.runs.iter().filter_map(|r| r.value(metric)).collect() };
             for i in 0..levels.len() {
                 for j in i + 1..levels.len() {
-                    let (ma, ga) = levels[i];
-                    let (mb, gb) = levels[j];
-                    let (a, b) = (vals(ga), vals(gb));
-                    let w = welch(&a, &b, level);
-                    let pairs: Vec<(f64, f64)> = ga
-                        .runs
-                        .iter()
-                        .filter_map(|ra| {
-                            let rb = gb.runs.iter().find(|rb| rb.seed_index == ra.seed_index)?;
-                            Some((ra.value(metric)?, rb.value(metric)?))
-                        })
-                        .collect();
-                    let p = paired(&pairs, level);
-                    let u = mann_whitney(&a, &b);
-                    let g = hedges_g(&a, &b);
-                    out.push(Row {
-                        metric: metric.to_string(),
-                        comparison: "pair",
-                        context: label(ctx),
-                        context_values: ctx.clone(),
-                        m_a: Some(ma),
-                        m_b: Some(mb),
-                        n_a: a.len(),
-                        n_b: b.len(),
-                        diff: w.diff,
-                        diff_ci_low: w.ci_low,
-                        diff_ci_high: w.ci_high,
-                        welch_t: w.t,
-                        welch_df: w.df,
-                        welch_p: w.p,
-                        welch_p_holm: None,
-                        paired_n: p.n_pairs,
-                        paired_diff: p.mean_diff,
-                        paired_t: p.t,
-                        paired_p: p.p,
-                        paired_p_holm: None,
-                        mwu_u: u.u_a,
-                        mwu_p: u.p,
-                        hedges_g: g.g,
-                        spearman_rho: None,
-                        spearman_p: None,
-                    });
+                    out.push(pair_row(metric, ctx, levels[i], levels[j], level));
                 }
             }
+            // Spearman over the distinct runs: a deterministic level contributes one value.
             let xy: Vec<(f64, f64)> = levels
                 .iter()
-                .flat_map(|(m, g)| {
-                    g.runs
-                        .iter()
-                        .filter_map(move |r| r.value(metric).map(|v| (*m, v)))
-                })
+                .flat_map(|(m, g)| g.values(metric).into_iter().map(move |v| (*m, v)))
                 .collect();
             let s = spearman(&xy);
-            out.push(Row {
-                metric: metric.to_string(),
-                comparison: "trend",
-                context: label(ctx),
-                context_values: ctx.clone(),
-                m_a: levels.first().map(|l| l.0),
-                m_b: levels.last().map(|l| l.0),
-                n_a: xy.len(),
-                n_b: 0,
-                diff: None,
-                diff_ci_low: None,
-                diff_ci_high: None,
-                welch_t: None,
-                welch_df: None,
-                welch_p: None,
-                welch_p_holm: None,
-                paired_n: 0,
-                paired_diff: None,
-                paired_t: None,
-                paired_p: None,
-                paired_p_holm: None,
-                mwu_u: None,
-                mwu_p: None,
-                hedges_g: None,
-                spearman_rho: s.rho,
-                spearman_p: s.p,
-            });
+            let mut row = Row::empty(metric, "trend", "spearman");
+            row.context = label(ctx);
+            row.context_values = ctx.clone();
+            row.m_a = levels.first().map(|l| l.0);
+            row.m_b = levels.last().map(|l| l.0);
+            row.n_a = xy.len();
+            row.spearman_rho = s.rho;
+            row.spearman_p = s.p;
+            row.p = s.p;
+            out.push(row);
         }
         // Holm over the family of this metric's pair comparisons.
         let idx: Vec<usize> = (first..out.len())
             .filter(|&k| out[k].comparison == "pair")
             .collect();
-        let wp = holm(&idx.iter().map(|&k| out[k].welch_p).collect::<Vec<_>>());
-        let pp = holm(&idx.iter().map(|&k| out[k].paired_p).collect::<Vec<_>>());
+        let pp = holm(&idx.iter().map(|&k| out[k].p).collect::<Vec<_>>());
+        let pd = holm(&idx.iter().map(|&k| out[k].paired_p).collect::<Vec<_>>());
         for (n, &k) in idx.iter().enumerate() {
-            out[k].welch_p_holm = wp[n];
-            out[k].paired_p_holm = pp[n];
+            out[k].p_holm = pp[n];
+            out[k].paired_p_holm = pd[n];
         }
     }
     out
 }
 
+fn pair_row(
+    metric: &str,
+    ctx: &[(String, Value)],
+    (ma, ga): (f64, &Group),
+    (mb, gb): (f64, &Group),
+    level: f64,
+) -> Row {
+    let (a, b) = (ga.values(metric), gb.values(metric));
+    let test = match (ga.deterministic, gb.deterministic) {
+        (false, false) => "welch",
+        (true, true) => "exact",
+        _ => "one-sample t",
+    };
+    let mut row = Row::empty(metric, "pair", test);
+    row.context = label(ctx);
+    row.context_values = ctx.to_vec();
+    row.m_a = Some(ma);
+    row.m_b = Some(mb);
+    row.n_a = a.len();
+    row.n_b = b.len();
+    row.deterministic_a = ga.deterministic;
+    row.deterministic_b = gb.deterministic;
+    match (ga.deterministic, gb.deterministic) {
+        (false, false) => {
+            let w = welch(&a, &b, level);
+            row.diff = w.diff;
+            row.diff_ci_low = w.ci_low;
+            row.diff_ci_high = w.ci_high;
+            row.welch_t = w.t;
+            row.welch_df = w.df;
+            row.welch_p = w.p;
+            row.p = w.p;
+            let pairs: Vec<(f64, f64)> = ga
+                .distinct()
+                .filter_map(|ra| {
+                    let rb = gb.distinct().find(|rb| rb.seed_index == ra.seed_index)?;
+                    Some((ra.value(metric)?, rb.value(metric)?))
+                })
+                .collect();
+            let p = paired(&pairs, level);
+            row.paired_n = p.n_pairs;
+            row.paired_diff = p.mean_diff;
+            row.paired_t = p.t;
+            row.paired_p = p.p;
+            let u = mann_whitney(&a, &b);
+            row.mwu_u = u.u_a;
+            row.mwu_p = u.p;
+            row.hedges_g = hedges_g(&a, &b).g;
+        }
+        (true, false) => {
+            if let Some(&exact) = a.first() {
+                one_sample(&mut row, &b, exact, 1.0, level);
+            }
+        }
+        (false, true) => {
+            if let Some(&exact) = b.first() {
+                one_sample(&mut row, &a, exact, -1.0, level);
+            }
+        }
+        (true, true) => {
+            if let (Some(x), Some(y)) = (a.first(), b.first()) {
+                row.diff = Some(y - x);
+            }
+        }
+    }
+    row.resolution = pair_resolution(metric, ga, gb);
+    row.below_resolution = row.diff.zip(row.resolution).map(|(d, r)| d.abs() < r);
+    row
+}
+
+/// The comparisons table.
 pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
     let mut t = Table::new();
     let s = |g: &dyn Fn(&Row) -> String| Column::Str(rows.iter().map(|r| Some(g(r))).collect());
     let f = |g: &dyn Fn(&Row) -> Option<f64>| Column::F64(rows.iter().map(g).collect());
     let i =
         |g: &dyn Fn(&Row) -> usize| Column::I64(rows.iter().map(|r| Some(g(r) as i64)).collect());
+    let b = |g: &dyn Fn(&Row) -> Option<bool>| Column::Bool(rows.iter().map(g).collect());
     t.push("metric", s(&|r| r.metric.clone()))?;
     t.push("comparison", s(&|r| r.comparison.to_string()))?;
+    t.push("test", s(&|r| r.test.to_string()))?;
     t.push("context", s(&|r| r.context.clone()))?;
     for (key, _) in study.grid.iter().filter(|(k, _)| k != M) {
         t.push(
@@ -199,7 +320,7 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
                         r.context_values
                             .iter()
                             .find(|(k, _)| k == key)
-                            .and_then(|(_, v)| numeric(v))
+                            .and_then(|(_, v)| v.as_f64())
                     })
                     .collect(),
             ),
@@ -209,13 +330,17 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
     t.push("m_b", f(&|r| r.m_b))?;
     t.push("n_a", i(&|r| r.n_a))?;
     t.push("n_b", i(&|r| r.n_b))?;
+    t.push("deterministic_a", b(&|r| Some(r.deterministic_a)))?;
+    t.push("deterministic_b", b(&|r| Some(r.deterministic_b)))?;
     t.push("diff_b_minus_a", f(&|r| r.diff))?;
     t.push("diff_ci_low", f(&|r| r.diff_ci_low))?;
     t.push("diff_ci_high", f(&|r| r.diff_ci_high))?;
+    t.push("p", f(&|r| r.p))?;
+    t.push("p_holm", f(&|r| r.p_holm))?;
     t.push("welch_t", f(&|r| r.welch_t))?;
     t.push("welch_df", f(&|r| r.welch_df))?;
     t.push("welch_p", f(&|r| r.welch_p))?;
-    t.push("welch_p_holm", f(&|r| r.welch_p_holm))?;
+    t.push("one_sample_t", f(&|r| r.one_sample_t))?;
     t.push("paired_n", i(&|r| r.paired_n))?;
     t.push("paired_diff", f(&|r| r.paired_diff))?;
     t.push("paired_t", f(&|r| r.paired_t))?;
@@ -223,8 +348,95 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
     t.push("paired_p_holm", f(&|r| r.paired_p_holm))?;
     t.push("mann_whitney_u", f(&|r| r.mwu_u))?;
     t.push("mann_whitney_p", f(&|r| r.mwu_p))?;
+    t.push("wilcoxon_p", f(&|r| r.wilcoxon_p))?;
     t.push("hedges_g", f(&|r| r.hedges_g))?;
+    t.push("resolution", f(&|r| r.resolution))?;
+    t.push("below_resolution", b(&|r| r.below_resolution))?;
     t.push("spearman_rho", f(&|r| r.spearman_rho))?;
     t.push("spearman_p", f(&|r| r.spearman_p))?;
     Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::record::{Cost, MetricValue, RunRecord};
+    use crate::scene::Status;
+
+    fn rec(seed: u64, value: f64, copy_of: Option<u64>) -> RunRecord {
+        RunRecord {
+            key: format!("k{seed}"),
+            study: "t".into(),
+            index: seed,
+            point: 0,
+            grid: Vec::new(),
+            seed_index: seed,
+            base_seed: 1,
+            status: Status::Ok,
+            message: None,
+            stop_reason: String::new(),
+            metrics: vec![("crack_length".into(), Some(MetricValue::Float(value)))],
+            cost: Cost::none(1),
+            curve: Vec::new(),
+            version: String::new(),
+            shard: None,
+            copy_of,
+        }
+    }
+
+    fn group<'a>(m: f64, runs: Vec<&'a RunRecord>, deterministic: bool) -> Group<'a> {
+        Group {
+            point: 0,
+            grid: vec![("heterogeneity".into(), Value::Float(m))],
+            planned: runs.len(),
+            runs,
+            deterministic,
+            spacing: 1e-3,
+            sample_interval: None,
+        }
+    }
+
+    // A random level against a deterministic one is a one-sample test of the random runs
+    // against the exact value; the copies of the deterministic run count for nothing.
+    // Reference (scipy 1.17): ttest_1samp([1.2, 1.5, 0.9, 1.4, 1.3], 1.0) gives t =
+    // 2.525343242128887, p = 0.0649859103421206, CI of the mean − 1 [−0.02585251909870223,
+    // 0.5458525190987022]; wilcoxon([0.2, 0.5, −0.1, 0.4, 0.3]) gives p = 0.125 (exact).
+    #[test]
+    fn a_deterministic_level_is_one_exact_value() {
+        let zero = [
+            rec(0, 1.0, None),
+            rec(1, 1.0, Some(0)),
+            rec(2, 1.0, Some(0)),
+        ];
+        let b = [1.2, 1.5, 0.9, 1.4, 1.3];
+        let random: Vec<RunRecord> = b
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| rec(k as u64, v, None))
+            .collect();
+        let ga = group(0.0, zero.iter().collect(), true);
+        let gb = group(0.05, random.iter().collect(), false);
+        let r = pair_row("crack_length", &[], (0.0, &ga), (0.05, &gb), 0.95);
+        assert_eq!(r.test, "one-sample t");
+        assert_eq!((r.n_a, r.n_b), (1, 5));
+        assert!((r.diff.unwrap() - 0.26).abs() < 1e-12);
+        assert!((r.one_sample_t.unwrap() - 2.525343242128887).abs() < 1e-9);
+        assert!((r.p.unwrap() - 0.0649859103421206).abs() < 1e-9);
+        assert!((r.diff_ci_low.unwrap() + 0.02585251909870223).abs() < 1e-9);
+        assert!((r.diff_ci_high.unwrap() - 0.5458525190987022).abs() < 1e-9);
+        assert!((r.wilcoxon_p.unwrap() - 0.125).abs() < 1e-12);
+        assert!(r.welch_p.is_none() && r.mwu_p.is_none() && r.paired_p.is_none());
+        // The same pair the other way round: b − a changes sign, the p does not.
+        let s = pair_row("crack_length", &[], (0.0, &gb), (0.05, &ga), 0.95);
+        assert!((s.diff.unwrap() + 0.26).abs() < 1e-12);
+        assert!((s.diff_ci_low.unwrap() + 0.5458525190987022).abs() < 1e-9);
+        assert!((s.p.unwrap() - r.p.unwrap()).abs() < 1e-15);
+        // Resolution Δx = 1 mm against a difference of 0.26 (m): resolved.
+        assert_eq!(r.below_resolution, Some(false));
+        // Two deterministic levels: the exact difference, no test.
+        let other = [rec(0, 1.5, None)];
+        let gc = group(0.1, other.iter().collect(), true);
+        let e = pair_row("crack_length", &[], (0.0, &ga), (0.1, &gc), 0.95);
+        assert_eq!((e.test, e.diff, e.p), ("exact", Some(0.5), None));
+    }
 }

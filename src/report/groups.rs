@@ -14,11 +14,32 @@ pub struct Group<'a> {
     pub runs: Vec<&'a RunRecord>,
     /// Planned runs of this grid point.
     pub planned: usize,
+    /// Whether its runs cannot depend on the seed: one run, the other seeds' records copies
+    /// of it (SPEC §5). Such a point is one observation with an exact value.
+    pub deterministic: bool,
+    /// The lattice spacing Δx of its runs, m: the resolution of lengths and positions.
+    pub spacing: f64,
+    /// The crack sampling interval of its runs, s, if the scene has one: the resolution of
+    /// branching times.
+    pub sample_interval: Option<f64>,
 }
 
-/// A grid value as a number, if it is one.
-pub fn numeric(v: &Value) -> Option<f64> {
-    v.as_f64()
+impl<'a> Group<'a> {
+    /// The distinct runs: every stored record that is not a copy of another (a deterministic
+    /// point has one). Statistics count these, never the copies.
+    pub fn distinct(&self) -> impl Iterator<Item = &'a RunRecord> + '_ {
+        self.runs.iter().copied().filter(|r| r.copy_of.is_none())
+    }
+
+    /// A metric's usable values over the distinct runs, in seed order.
+    pub fn values(&self, metric: &str) -> Vec<f64> {
+        self.distinct().filter_map(|r| r.value(metric)).collect()
+    }
+
+    /// A yes/no metric over the distinct runs, in seed order.
+    pub fn flags(&self, metric: &str) -> Vec<bool> {
+        self.distinct().filter_map(|r| r.flag(metric)).collect()
+    }
 }
 
 /// `load=2000000, heterogeneity=0.05`: the short label of a grid point.
@@ -51,6 +72,9 @@ pub fn groups<'a>(plan: &Plan, recs: &'a [Option<RunRecord>]) -> Vec<Group<'a>> 
             grid: p.values.clone(),
             runs: Vec::new(),
             planned: 0,
+            deterministic: p.deterministic,
+            spacing: crate::scene::spacing(&p.params),
+            sample_interval: p.params.opt_f64("metrics.sample_interval"),
         })
         .collect();
     for (run, rec) in plan.runs.iter().zip(recs) {

@@ -1,6 +1,7 @@
 //! `report.md`: what was run, the tables a reader needs, plain-language findings with their
 //! p-values, the Monte-Carlo error against run time, and links to the figures.
 
+use crate::record;
 use crate::report::Collected;
 use crate::report::comparisons;
 use crate::report::groups::{Group, label};
@@ -118,88 +119,39 @@ pub fn render(r: &ReportInput) -> String {
         100.0 * s.output_options.confidence_level
     );
 
+    let physical =
+        |m: &str| !HEALTH.contains(&m) && !record::RESOLVED_BY.iter().any(|(_, r)| *r == m);
     let _ = writeln!(o, "## Findings\n");
-    let trends: Vec<&comparisons::Row> = r
-        .comparisons
-        .iter()
-        .filter(|x| x.comparison == "trend" && x.spearman_rho.is_some())
-        .collect();
-    if trends.is_empty() {
-        let _ = writeln!(
-            o,
-            "No trend against M could be tested (the study has no `heterogeneity` axis, or too few valid runs).\n"
-        );
-    }
-    for t in &trends {
-        let rho = t.spearman_rho.unwrap_or(0.0);
-        let sig = t.spearman_p.is_some_and(|q| q < 0.05);
-        let verb = match (sig, rho > 0.0) {
-            (true, true) => "rises with M",
-            (true, false) => "falls with M",
-            (false, _) => "shows no significant monotone trend with M",
-        };
-        let _ = writeln!(
-            o,
-            "- `{}` {verb} ({}): Spearman ρ = {:.3}, p = {}, n = {}",
-            t.metric,
-            t.context,
-            rho,
-            p(t.spearman_p),
-            t.n_a
-        );
-    }
-    let sig: Vec<&comparisons::Row> = r
-        .comparisons
-        .iter()
-        .filter(|x| x.comparison == "pair" && x.welch_p_holm.is_some_and(|q| q < 0.05))
-        .collect();
-    let _ = writeln!(o);
-    if sig.is_empty() {
-        let _ = writeln!(
-            o,
-            "No pair of heterogeneity levels differs at Holm-adjusted p < 0.05 (Welch).\n"
-        );
-    } else {
-        let _ = writeln!(
-            o,
-            "Pairs of heterogeneity levels that differ at Holm-adjusted p < 0.05 (Welch):\n"
-        );
-        let _ = writeln!(
-            o,
-            "| metric | context | M_a → M_b | difference (CI) | Welch p (Holm) | paired p (Holm) | Hedges g |"
-        );
-        let _ = writeln!(o, "| --- | --- | --- | --- | --- | --- | --- |");
-        for x in sig {
-            let _ = writeln!(
-                o,
-                "| {} | {} | {} → {} | {} [{}, {}] | {} ({}) | {} ({}) | {} |",
-                x.metric,
-                x.context,
-                num(x.m_a),
-                num(x.m_b),
-                num(x.diff),
-                num(x.diff_ci_low),
-                num(x.diff_ci_high),
-                p(x.welch_p),
-                p(x.welch_p_holm),
-                p(x.paired_p),
-                p(x.paired_p_holm),
-                num(x.hedges_g)
-            );
-        }
-        let _ = writeln!(o);
-    }
     let _ = writeln!(
         o,
-        "All pairs, tests and effect sizes: `comparisons.parquet`.\n"
+        "Physical metrics only (numerical health and controls follow in their own section). \
+         Every run counts once: a deterministic grid point (M = 0) is one run with an exact value, \
+         its seeds' records are copies, and a level is compared with it by a one-sample test. \
+         A difference smaller than the metric's resolution (the angle one Δx makes over the \
+         fitted length, one Δx for lengths and offsets, the sample interval for times) is \
+         reported as below resolution, not as an effect.\n"
+    );
+    findings(&mut o, r, &physical);
+    let _ = writeln!(o, "## Numerical health and controls\n");
+    let _ = writeln!(
+        o,
+        "Not findings: the energy balance error, the largest displacement, non-finite values, the \
+         metrics' resolutions, the initial damage (≈ M by construction) and the material's \
+         Rayleigh speed. Their summaries are below and in `summary.parquet`.\n"
+    );
+    let _ = writeln!(
+        o,
+        "All pairs, tests, effect sizes and resolutions: `comparisons.parquet`.\n"
     );
 
     let _ = writeln!(o, "## Summary per metric\n");
     let _ = writeln!(
         o,
-        "Mean with its confidence interval, the CI half-width (the Monte-Carlo error), the compute time \
-         spent on the grid point and how many seeds in all would halve the half-width. Proportions \
-         (`branched`) use the Wilson interval. Everything: `summary.parquet`.\n"
+        "Mean with its confidence interval, the CI half-width (the Monte-Carlo error), the metric's \
+         resolution, the compute time spent on the grid point and how many seeds in all would halve \
+         the half-width. Proportions (`branched`) use the Wilson interval. A deterministic point \
+         is one run: its value is exact, with no interval. n counts distinct runs. Everything: \
+         `summary.parquet`.\n"
     );
     let mut metrics: Vec<&str> = Vec::new();
     for row in r.summary {
@@ -211,9 +163,9 @@ pub fn render(r: &ReportInput) -> String {
         let _ = writeln!(o, "### `{m}`\n");
         let _ = writeln!(
             o,
-            "| grid point | n valid / n | mean | CI | half-width | median | wall s | seeds to halve |"
+            "| grid point | n valid / n | mean | CI | half-width | resolution | median | wall s | seeds to halve |"
         );
-        let _ = writeln!(o, "| --- | --- | --- | --- | --- | --- | --- | --- |");
+        let _ = writeln!(o, "| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
         for row in r.summary.iter().filter(|x| x.metric == m) {
             let g = r
                 .groups
@@ -221,15 +173,19 @@ pub fn render(r: &ReportInput) -> String {
                 .find(|g| g.point == row.point)
                 .map(|g| label(&g.grid))
                 .unwrap_or_default();
+            let ci = if row.deterministic {
+                "exact (one deterministic run)".to_string()
+            } else {
+                format!("[{}, {}]", num(row.ci_low), num(row.ci_high))
+            };
             let _ = writeln!(
                 o,
-                "| {g} | {} / {} | {} | [{}, {}] | {} | {} | {:.1} | {} |",
+                "| {g} | {} / {} | {} | {ci} | {} | {} | {} | {:.1} | {} |",
                 row.n_valid,
                 row.n,
                 num(row.mean),
-                num(row.ci_low),
-                num(row.ci_high),
                 num(row.half_width),
+                num(row.resolution),
                 num(row.median),
                 row.wall_s,
                 row.seeds_to_halve.map_or("–".into(), |x| x.to_string())
@@ -245,4 +201,135 @@ pub fn render(r: &ReportInput) -> String {
         let _ = writeln!(o);
     }
     o
+}
+
+/// Numerical health and controls: reported, never findings.
+const HEALTH: [&str; 8] = [
+    "energy_error",
+    "max_displacement",
+    "non_finite",
+    "validation_value",
+    "validation_error",
+    "initial_damage",
+    "final_damage",
+    "rayleigh_speed",
+];
+
+/// The trend and pair findings of the metrics `keep` selects.
+fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
+    let trends: Vec<&comparisons::Row> = r
+        .comparisons
+        .iter()
+        .filter(|x| x.comparison == "trend" && x.spearman_rho.is_some() && keep(&x.metric))
+        .collect();
+    if trends.is_empty() {
+        let _ = writeln!(
+            o,
+            "No trend against M could be tested (the study has no `heterogeneity` axis, or too few valid runs).\n"
+        );
+    }
+    for t in &trends {
+        let rho = t.spearman_rho.unwrap_or(0.0);
+        let sig = t.spearman_p.is_some_and(|q| q < 0.05);
+        // The largest difference between the level means against the resolution.
+        let pairs: Vec<&comparisons::Row> = r
+            .comparisons
+            .iter()
+            .filter(|x| x.comparison == "pair" && x.metric == t.metric && x.context == t.context)
+            .collect();
+        let spread = pairs
+            .iter()
+            .filter_map(|x| x.diff.map(f64::abs))
+            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
+        let res = pairs
+            .iter()
+            .filter_map(|x| x.resolution)
+            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
+        let below = matches!((spread, res), (Some(d), Some(q)) if d < q);
+        let verb = match (sig, rho > 0.0, below) {
+            (true, _, true) => "changes with M by less than its resolution",
+            (true, true, false) => "rises with M",
+            (true, false, false) => "falls with M",
+            (false, _, _) => "shows no significant monotone trend with M",
+        };
+        let tail = match (below, res) {
+            (true, Some(q)) => format!(
+                " (largest difference between levels {}, resolution {}: below the lattice resolution)",
+                num(spread),
+                num(Some(q))
+            ),
+            _ => String::new(),
+        };
+        let _ = writeln!(
+            o,
+            "- `{}` {verb} ({}): Spearman ρ = {:.3}, p = {}, n = {} distinct runs{tail}",
+            t.metric,
+            t.context,
+            rho,
+            p(t.spearman_p),
+            t.n_a
+        );
+    }
+    let sig: Vec<&comparisons::Row> = r
+        .comparisons
+        .iter()
+        .filter(|x| x.comparison == "pair" && keep(&x.metric) && x.p_holm.is_some_and(|q| q < 0.05))
+        .collect();
+    let _ = writeln!(o);
+    if sig.is_empty() {
+        let _ = writeln!(
+            o,
+            "No pair of heterogeneity levels differs at Holm-adjusted p < 0.05.\n"
+        );
+        return;
+    }
+    let _ = writeln!(
+        o,
+        "Pairs of heterogeneity levels that differ at Holm-adjusted p < 0.05 (the test each row \
+         names; difference b − a with its CI; Hedges' g; one-sample rows also give the Wilcoxon \
+         signed-rank p):\n"
+    );
+    let _ = writeln!(
+        o,
+        "| metric | context | M_a → M_b | test | n_a, n_b | difference (CI) | p (Holm) | Wilcoxon p | Hedges g | resolution | verdict |"
+    );
+    let _ = writeln!(
+        o,
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+    );
+    for x in sig {
+        let na = if x.deterministic_a {
+            "1 (exact)".to_string()
+        } else {
+            x.n_a.to_string()
+        };
+        let nb = if x.deterministic_b {
+            "1 (exact)".to_string()
+        } else {
+            x.n_b.to_string()
+        };
+        let verdict = if x.below_resolution == Some(true) {
+            "below resolution"
+        } else {
+            "finding"
+        };
+        let _ = writeln!(
+            o,
+            "| {} | {} | {} → {} | {} | {na}, {nb} | {} [{}, {}] | {} ({}) | {} | {} | {} | {verdict} |",
+            x.metric,
+            x.context,
+            num(x.m_a),
+            num(x.m_b),
+            x.test,
+            num(x.diff),
+            num(x.diff_ci_low),
+            num(x.diff_ci_high),
+            p(x.p),
+            p(x.p_holm),
+            p(x.wilcoxon_p),
+            num(x.hedges_g),
+            num(x.resolution),
+        );
+    }
+    let _ = writeln!(o);
 }

@@ -10,6 +10,7 @@ pub mod comparisons;
 pub mod groups;
 mod markdown;
 mod metadata;
+mod resolution;
 mod runs_table;
 pub mod snapshots;
 pub mod suite_tables;

@@ -1,9 +1,15 @@
 //! `summary.parquet`: tidy, one row per grid point and metric (SPEC §4–5): n, n_valid, mean,
 //! std, sem, t-based CI at the study's level, median, min, max; proportions (`branched`) with a
-//! Wilson interval; the compute time spent and the seeds needed for a target half-width.
+//! Wilson interval; the compute time spent and the seeds needed for a target half-width; the
+//! metric's resolution there.
+//!
+//! Only distinct runs count: a deterministic grid point (M = 0: every seed is the same run) is
+//! one observation, n = 1, its exact value with no interval, flagged `deterministic`; its
+//! proportion is 0 or 1 exactly (SPEC §5). Copies never count as replicates.
 
 use crate::common::Value;
 use crate::report::groups::{Group, summarised};
+use crate::report::resolution::resolution;
 use crate::stats::{describe_at, mc_error, wilson};
 use crate::study::StudyFile;
 use crate::table::{Column, Table, TableError};
@@ -11,11 +17,20 @@ use crate::table::{Column, Table, TableError};
 /// One summary row.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Row {
+    /// Grid point.
     pub point: usize,
+    /// Metric.
     pub metric: String,
+    /// `mean` or `proportion`.
     pub kind: &'static str,
+    /// Distinct stored runs.
     pub n: usize,
+    /// Of those, with a usable value.
     pub n_valid: usize,
+    /// One run stands for every seed: its value is exact, with no interval.
+    pub deterministic: bool,
+    /// The metric's resolution at this point (`resolution.rs`).
+    pub resolution: Option<f64>,
     pub mean: Option<f64>,
     pub std: Option<f64>,
     pub sem: Option<f64>,
@@ -35,7 +50,8 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     let level = study.output_options.confidence_level;
     let mut out = Vec::new();
     for g in groups {
-        let wall: f64 = g.runs.iter().map(|r| r.cost.wall_s).sum();
+        let wall: f64 = g.distinct().map(|r| r.cost.wall_s).sum();
+        let n = g.distinct().count();
         for (metric, is_flag) in summarised(study) {
             let target = study
                 .output_options
@@ -44,9 +60,14 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 .find(|(m, _)| m == metric)
                 .map(|(_, h)| *h);
             if is_flag {
-                let flags: Vec<bool> = g.runs.iter().filter_map(|r| r.flag(metric)).collect();
+                let flags = g.flags(metric);
                 let k = flags.iter().filter(|b| **b).count() as u64;
-                let p = wilson(k, flags.len() as u64, level);
+                let mut p = wilson(k, flags.len() as u64, level);
+                if g.deterministic {
+                    // 0 or 1 exactly: no sampling, no interval.
+                    p.ci_low = None;
+                    p.ci_high = None;
+                }
                 let hw = match (p.ci_low, p.ci_high) {
                     (Some(a), Some(b)) => Some(0.5 * (b - a)),
                     _ => None,
@@ -55,8 +76,10 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                     point: g.point,
                     metric: metric.to_string(),
                     kind: "proportion",
-                    n: g.runs.len(),
+                    n,
                     n_valid: flags.len(),
+                    deterministic: g.deterministic,
+                    resolution: None,
                     mean: p.p_hat,
                     std: None,
                     sem: None,
@@ -73,20 +96,22 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 });
                 continue;
             }
-            let vals: Vec<f64> = g.runs.iter().filter_map(|r| r.value(metric)).collect();
+            let vals = g.values(metric);
             let d = describe_at(&vals, level);
             let runs: Vec<(f64, f64)> = g
-                .runs
-                .iter()
+                .distinct()
                 .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
                 .collect();
-            let mc = mc_error(&runs, target, level);
+            // More seeds cannot narrow the interval of a deterministic point: it has none.
+            let mc = (!g.deterministic).then(|| mc_error(&runs, target, level));
             out.push(Row {
                 point: g.point,
                 metric: metric.to_string(),
                 kind: "mean",
-                n: g.runs.len(),
+                n,
                 n_valid: vals.len(),
+                deterministic: g.deterministic,
+                resolution: resolution(metric, g),
                 mean: d.mean,
                 std: d.std,
                 sem: d.sem,
@@ -98,8 +123,8 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 half_width: d.half_width(),
                 wall_s: wall,
                 target_half_width: target,
-                seeds_for_target: mc.seeds_for_target,
-                seeds_to_halve: mc.seeds_to_halve,
+                seeds_for_target: mc.as_ref().and_then(|m| m.seeds_for_target),
+                seeds_to_halve: mc.as_ref().and_then(|m| m.seeds_to_halve),
             });
         }
     }
@@ -169,6 +194,10 @@ pub fn table(study: &StudyFile, groups: &[Group], rows: &[Row]) -> Result<Table,
     )?;
     t.push("n", i(&|r| Some(r.n as u64)))?;
     t.push("n_valid", i(&|r| Some(r.n_valid as u64)))?;
+    t.push(
+        "deterministic",
+        Column::Bool(rows.iter().map(|r| Some(r.deterministic)).collect()),
+    )?;
     t.push("mean", f(&|r| r.mean))?;
     t.push("std", f(&|r| r.std))?;
     t.push("sem", f(&|r| r.sem))?;
@@ -182,6 +211,7 @@ pub fn table(study: &StudyFile, groups: &[Group], rows: &[Row]) -> Result<Table,
     t.push("min", f(&|r| r.min))?;
     t.push("max", f(&|r| r.max))?;
     t.push("ci_half_width", f(&|r| r.half_width))?;
+    t.push("resolution", f(&|r| r.resolution))?;
     t.push("wall_s", f(&|r| Some(r.wall_s)))?;
     t.push("target_half_width", f(&|r| r.target_half_width))?;
     t.push("seeds_for_target", i(&|r| r.seeds_for_target))?;

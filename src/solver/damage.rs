@@ -118,6 +118,7 @@ mod tests {
                     a: (0.0, 0.5 * h),
                     b: (0.5 * nx as f64 * dx, 0.5 * h),
                 }],
+                ..BondRules::homogeneous()
             },
             loads,
             damping: 0.0,

@@ -156,6 +156,7 @@ pub fn load_damage(specimen: &Specimen, damage: &Damage) -> Field2D {
         },
         no_fail: Vec::new(),
         cuts: specimen.cuts.clone(),
+        ..BondRules::homogeneous()
     };
     let segments: Vec<((f64, f64), (f64, f64))> = damage
         .cracks
@@ -175,53 +176,55 @@ pub fn load_damage(specimen: &Specimen, damage: &Damage) -> Field2D {
     let mut diffuse_rng = ChaCha8Rng::seed_from_u64(0xD1FF_05E0 ^ damage.seed);
     let mut initial = vec![0.0f64; nx * ny];
     let mut intact = vec![0.0f64; nx * ny];
-    rules.assign(lat, hz, |k, i, j, state| {
-        if state == BondState::Broken {
-            return;
-        }
-        let o = hz.half[k];
-        let (qi, qj) = ((i as i64 + o.a as i64) as usize, j + o.b as usize);
-        let w = o.volume_factor;
-        let (p, q) = (j * nx + i, qj * nx + qi);
-        initial[p] += w;
-        initial[q] += w;
-        let c = lat.position(i, j);
-        let d = lat.position(qi, qj);
-        let near = c.0.max(d.0) >= x_lo
-            && c.0.min(d.0) <= x_hi
-            && c.1.max(d.1) >= y_lo
-            && c.1.min(d.1) <= y_hi;
-        let opens = |a: (f64, f64), b: (f64, f64)| {
-            damage.opening.is_none_or(|w| {
-                let (sx, sy) = (b.0 - a.0, b.1 - a.1);
-                let (bx, by) = (d.0 - c.0, d.1 - c.1);
-                // |ξ| |sin θ| = |s × ξ| / |s|; breaks when W |sin θ| ≥ |ξ|.
-                let normal = (sx * by - sy * bx).abs() / sx.hypot(sy);
-                w * normal >= bx.hypot(by).powi(2)
-            })
-        };
-        let mut broken = near
-            && segments
-                .iter()
-                .any(|&(a, b)| crosses(a, b, c, d) && opens(a, b));
-        if near
-            && !broken
-            && let Some(df) = damage.diffuse
-        {
-            let mid = (0.5 * (c.0 + d.0), 0.5 * (c.1 + d.1));
-            if segments
-                .iter()
-                .any(|&(a, b)| seg_dist(mid, a, b) <= df.width)
-            {
-                let u = (diffuse_rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
-                broken = u < df.probability;
+    rules
+        .assign(lat, hz, |k, i, j, state| {
+            if state == BondState::Broken {
+                return;
             }
-        }
-        if !broken {
-            intact[p] += w;
-            intact[q] += w;
-        }
-    });
+            let o = hz.half[k];
+            let (qi, qj) = ((i as i64 + o.a as i64) as usize, j + o.b as usize);
+            let w = o.volume_factor;
+            let (p, q) = (j * nx + i, qj * nx + qi);
+            initial[p] += w;
+            initial[q] += w;
+            let c = lat.position(i, j);
+            let d = lat.position(qi, qj);
+            let near = c.0.max(d.0) >= x_lo
+                && c.0.min(d.0) <= x_hi
+                && c.1.max(d.1) >= y_lo
+                && c.1.min(d.1) <= y_hi;
+            let opens = |a: (f64, f64), b: (f64, f64)| {
+                damage.opening.is_none_or(|w| {
+                    let (sx, sy) = (b.0 - a.0, b.1 - a.1);
+                    let (bx, by) = (d.0 - c.0, d.1 - c.1);
+                    // |ξ| |sin θ| = |s × ξ| / |s|; breaks when W |sin θ| ≥ |ξ|.
+                    let normal = (sx * by - sy * bx).abs() / sx.hypot(sy);
+                    w * normal >= bx.hypot(by).powi(2)
+                })
+            };
+            let mut broken = near
+                && segments
+                    .iter()
+                    .any(|&(a, b)| crosses(a, b, c, d) && opens(a, b));
+            if near
+                && !broken
+                && let Some(df) = damage.diffuse
+            {
+                let mid = (0.5 * (c.0 + d.0), 0.5 * (c.1 + d.1));
+                if segments
+                    .iter()
+                    .any(|&(a, b)| seg_dist(mid, a, b) <= df.width)
+                {
+                    let u = (diffuse_rng.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64);
+                    broken = u < df.probability;
+                }
+            }
+            if !broken {
+                intact[p] += w;
+                intact[q] += w;
+            }
+        })
+        .expect("the independent-bonds model never fails");
     let mut field = Field2D::zeros(nx, ny, dx, lat.x0, lat.y0);
     field.present = vec![false; nx * ny];
     for j in 0..ny {

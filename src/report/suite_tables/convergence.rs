@@ -34,6 +34,11 @@ pub struct ConvergenceRow {
     pub error_kind: &'static str,
     /// The finest level of a quantity measured against the finest level.
     pub is_reference: bool,
+    /// Runs behind `value` (seeds of a random material; 1 otherwise).
+    pub n: usize,
+    /// CI of `signed_error` at the suite's 95 %: Welch on the level's and the reference's
+    /// seeds (a one-sample t when one of them is a single run); None with one run each.
+    pub signed_error_ci: Option<(f64, f64)>,
 }
 
 /// Fitted orders and the recommendation of one series and quantity.
@@ -50,12 +55,15 @@ pub struct OrderRow {
     pub target_error: f64,
     /// The cheapest level meeting the target: (level, Δx, m, wall s, error).
     pub recommended: Option<(usize, f64, f64, f64, f64)>,
+    /// Why no order is given, when none is.
+    pub note: String,
 }
 
-pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<ConvergenceRow> {
+/// One row per series level and quantity; a level of several seeds is their mean.
+pub fn convergence_rows<'a>(suite: &Suite, results: &'a [CaseResult]) -> Vec<ConvergenceRow> {
     let mut rows = Vec::new();
     for series in &suite.series {
-        let levels: Vec<(usize, &CaseResult)> = series
+        let levels: Vec<(usize, &'a CaseResult)> = series
             .levels
             .iter()
             .enumerate()
@@ -72,23 +80,29 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                 Err(_) => (f64::NAN, f64::NAN),
             }
         };
-        // The finest level: most points, then the largest m; only a run that ended `ok` can
+        // Each level's distinct `ok` runs (its seeds; one for a deterministic material).
+        let runs = |cr: &'a CaseResult| -> Vec<&'a crate::record::RunRecord> {
+            cr.records
+                .iter()
+                .filter(|r| r.is_ok() && r.copy_of.is_none())
+                .collect()
+        };
+        // The finest level: most points, then the largest m; only a level with `ok` runs can
         // be the reference (none: no errors against it, never a silent fallback).
         let finest = levels
             .iter()
-            .filter_map(|(k, cr)| cr.records.first().map(|r| (*k, r, geometry(cr).1)))
-            .filter(|(_, r, _)| r.is_ok())
-            .max_by(|a, b| {
-                a.1.cost
-                    .points
-                    .cmp(&b.1.cost.points)
-                    .then(a.2.total_cmp(&b.2))
+            .filter_map(|(k, cr)| {
+                runs(cr)
+                    .first()
+                    .map(|r| (*k, *cr, r.cost.points, geometry(cr).1))
             })
-            .map(|(k, r, _)| (k, r));
+            .max_by(|a, b| a.2.cmp(&b.2).then(a.3.total_cmp(&b.3)))
+            .map(|(k, cr, _, _)| (k, cr));
         for q in &series.quantities {
             for (k, cr) in &levels {
                 let (spacing, m) = geometry(cr);
-                let Some(r) = cr.records.first() else {
+                let mine = runs(cr);
+                let Some(r) = mine.first().copied().or(cr.records.first()) else {
                     rows.push(ConvergenceRow {
                         series: series.name.clone(),
                         scene: series.scene.clone(),
@@ -108,29 +122,54 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                         signed_error: None,
                         error_kind: "relative",
                         is_reference: false,
+                        n: 0,
+                        signed_error_ci: None,
                     });
                     continue;
                 };
-                let (value, reference, signed, kind, is_ref) = if q == "validation" {
+                let mean =
+                    |v: &[f64]| (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+                let (value, reference, signed, kind, is_ref, ci, n) = if q == "validation" {
                     let v = float(r, "validation_value");
                     let e = float(r, "validation_error");
                     let reference = match (v, e) {
                         (Some(v), Some(e)) if e > -1.0 => Some(v / (1.0 + e)),
                         _ => None,
                     };
-                    (v, reference, e, "relative", false)
+                    (v, reference, e, "relative", false, None, 1)
                 } else {
-                    let v = float(r, q);
-                    let reference = finest.and_then(|(_, fr)| float(fr, q));
+                    let vals: Vec<f64> = mine.iter().filter_map(|r| float(r, q)).collect();
+                    let refs: Vec<f64> = finest
+                        .map(|(_, fr)| runs(fr).iter().filter_map(|r| float(r, q)).collect())
+                        .unwrap_or_default();
+                    let (v, reference) = (mean(&vals), mean(&refs));
                     let is_ref = finest.is_some_and(|(fk, _)| fk == *k);
-                    let (signed, kind) = match (v, reference) {
-                        (Some(v), Some(rf)) if rf != 0.0 => (Some((v - rf) / rf.abs()), "relative"),
-                        (Some(v), Some(rf)) => (Some(v - rf), "absolute"),
-                        _ => (None, "relative"),
+                    let (signed, kind, scale) = match (v, reference) {
+                        (Some(v), Some(rf)) if rf != 0.0 => {
+                            (Some((v - rf) / rf.abs()), "relative", rf.abs())
+                        }
+                        (Some(v), Some(rf)) => (Some(v - rf), "absolute", 1.0),
+                        _ => (None, "relative", 1.0),
                     };
-                    (v, reference, signed, kind, is_ref)
+                    // The error of a mean over seeds has a CI: Welch for two random levels,
+                    // one-sample t against a single (deterministic) reference run.
+                    let ci = if is_ref {
+                        None
+                    } else if refs.len() >= 2 && vals.len() >= 2 {
+                        let w = crate::stats::welch(&refs, &vals, 0.95);
+                        w.ci_low.zip(w.ci_high)
+                    } else if vals.len() >= 2 {
+                        let t = crate::stats::one_sample_t(&vals, reference.unwrap_or(0.0), 0.95);
+                        t.ci_low.zip(t.ci_high)
+                    } else {
+                        None
+                    };
+                    let ci = ci.map(|(a, b)| (a / scale, b / scale));
+                    (v, reference, signed, kind, is_ref, ci, vals.len())
                 };
                 let error = signed.map(f64::abs);
+                let wall =
+                    mine.iter().map(|r| r.cost.wall_s).sum::<f64>() / mine.len().max(1) as f64;
                 rows.push(ConvergenceRow {
                     series: series.name.clone(),
                     scene: series.scene.clone(),
@@ -142,7 +181,7 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                     points: r.cost.points,
                     bonds: r.cost.bonds,
                     steps: r.cost.steps,
-                    wall_s: r.cost.wall_s,
+                    wall_s: wall,
                     status: r.status.name().to_string(),
                     value,
                     reference,
@@ -150,6 +189,8 @@ pub fn convergence_rows(suite: &Suite, results: &[CaseResult]) -> Vec<Convergenc
                     signed_error: signed,
                     error_kind: kind,
                     is_reference: is_ref,
+                    n,
+                    signed_error_ci: ci,
                 });
             }
         }
@@ -176,18 +217,54 @@ pub fn order_rows(suite: &Suite, rows: &[ConvergenceRow]) -> Vec<OrderRow> {
                     r.horizon_factor
                 }
             };
-            let order = loglog_slope(
-                &usable
-                    .iter()
-                    .map(|r| (x(r), r.error.unwrap_or(0.0)))
-                    .collect::<Vec<_>>(),
-            );
-            let order_wall = loglog_slope(
-                &usable
-                    .iter()
-                    .map(|r| (r.wall_s, r.error.unwrap_or(0.0)))
-                    .collect::<Vec<_>>(),
-            );
+            // An order is a slope of log error: it means something only where the error falls
+            // monotonically as the parameter is refined (Δx down, m up). Where the error changes
+            // sign or crosses zero between levels (tension at fixed m tends to the patch-test
+            // error; a crack metric can cross its reference by accident) no order is defined.
+            let mut along: Vec<&&ConvergenceRow> = usable.clone();
+            along.sort_by(|a, b| {
+                let (xa, xb) = (x(a), x(b));
+                if series.refine == "scene.spacing" {
+                    xb.total_cmp(&xa)
+                } else {
+                    xa.total_cmp(&xb)
+                }
+            });
+            let errors: Vec<f64> = along.iter().map(|r| r.error.unwrap_or(0.0)).collect();
+            let signs_agree = along
+                .windows(2)
+                .all(|w| w[0].signed_error.unwrap_or(0.0) * w[1].signed_error.unwrap_or(0.0) > 0.0);
+            let monotone = errors.windows(2).all(|w| w[1] < w[0]) && signs_agree;
+            let (order, order_wall, note) = if usable.len() < 2 {
+                (
+                    None,
+                    None,
+                    "no order: fewer than two levels with an error".to_string(),
+                )
+            } else if !monotone {
+                (
+                    None,
+                    None,
+                    "no order: the error does not fall monotonically, with one sign, as the level is refined"
+                        .to_string(),
+                )
+            } else {
+                (
+                    loglog_slope(
+                        &along
+                            .iter()
+                            .map(|r| (x(r), r.error.unwrap_or(0.0)))
+                            .collect::<Vec<_>>(),
+                    ),
+                    loglog_slope(
+                        &along
+                            .iter()
+                            .map(|r| (r.wall_s, r.error.unwrap_or(0.0)))
+                            .collect::<Vec<_>>(),
+                    ),
+                    String::new(),
+                )
+            };
             // The cheapest level (by work, bonds × steps: deterministic, unlike wall time on a
             // shared machine) that meets the target and from which every costlier level meets
             // it too: an error that dips below the target once, e.g. where it changes sign, is
@@ -223,6 +300,7 @@ pub fn order_rows(suite: &Suite, rows: &[ConvergenceRow]) -> Vec<OrderRow> {
                 fitted_levels: usable.len(),
                 target_error: series.target_error,
                 recommended,
+                note,
             });
         }
     }
@@ -260,6 +338,15 @@ pub(super) fn table(rows: &[ConvergenceRow]) -> Result<Table, ReportError> {
         "is_reference",
         Column::Bool(rows.iter().map(|r| Some(r.is_reference)).collect()),
     )?;
+    t.push("n", int(&|r| r.n as u64))?;
+    t.push(
+        "signed_error_ci_low",
+        fl(&|r| r.signed_error_ci.map(|c| c.0)),
+    )?;
+    t.push(
+        "signed_error_ci_high",
+        fl(&|r| r.signed_error_ci.map(|c| c.1)),
+    )?;
     Ok(t)
 }
 
@@ -293,6 +380,7 @@ pub(super) fn orders_table(rows: &[OrderRow]) -> Result<Table, ReportError> {
     )?;
     t.push("recommended_wall_s", fl(&|r| r.recommended.map(|x| x.3)))?;
     t.push("recommended_error", fl(&|r| r.recommended.map(|x| x.4)))?;
+    t.push("note", s(&|r| r.note.clone()))?;
     Ok(t)
 }
 
@@ -436,6 +524,9 @@ pub(super) fn report(
          of its series (which is the reference and has no error of its own). `order` is the \
          least-squares slope of log error against log Δx (error ∝ Δx^order) or against log m; \
          `order vs wall` the slope against log wall time (how fast the error falls per unit of compute). \
+         An order is fitted only where the error falls monotonically, with one sign, as the level \
+         is refined; elsewhere the table says that no order is defined. A level of a random \
+         material (M > 0) is the mean over its seeds (n), and its error carries a 95 % interval. \
          The recommendation is the cheapest level (by bonds × steps) whose error meets the \
          target and from which every costlier level meets it too.\n"
     );
@@ -458,7 +549,11 @@ pub(super) fn report(
             o.series,
             o.quantity,
             o.refine,
-            fmt(o.order),
+            if o.note.is_empty() {
+                fmt(o.order)
+            } else {
+                o.note.clone()
+            },
             fmt(o.order_wall),
             o.fitted_levels,
             o.target_error,
@@ -468,16 +563,16 @@ pub(super) fn report(
     let _ = writeln!(s, "\n## Levels\n");
     let _ = writeln!(
         s,
-        "| series | quantity | level | Δx m | m | points | bonds | steps | wall s | status | value | reference | error (signed) |"
+        "| series | quantity | level | Δx m | m | points | bonds | steps | wall s per run | status | n | value | reference | error (signed) [95 % CI] |"
     );
     let _ = writeln!(
         s,
-        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
+        "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
     for r in rows {
         let _ = writeln!(
             s,
-            "| {} | {} | {}{} | {:.3e} | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} |",
+            "| {} | {} | {}{} | {:.3e} | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} | {} |",
             r.series,
             r.quantity,
             r.level,
@@ -489,12 +584,21 @@ pub(super) fn report(
             r.steps,
             r.wall_s,
             r.status,
+            r.n,
             fmt(r.value),
             fmt(r.reference),
             if r.is_reference {
                 "–".into()
             } else {
-                fmt(r.signed_error)
+                match r.signed_error_ci {
+                    Some((a, b)) => format!(
+                        "{} [{}, {}]",
+                        fmt(r.signed_error),
+                        fmt(Some(a)),
+                        fmt(Some(b))
+                    ),
+                    None => fmt(r.signed_error),
+                }
             },
         );
     }

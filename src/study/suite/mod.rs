@@ -98,6 +98,9 @@ pub struct Series {
     pub levels: Vec<usize>,
     /// The error the recommendation must meet (the suite's unless the series sets one).
     pub target_error: f64,
+    /// Seeds per level: above 1 (a random material), each level's value is the mean over its
+    /// seeds and its error carries a confidence interval.
+    pub seeds: u64,
 }
 
 /// A validated suite file.
@@ -157,7 +160,8 @@ pub(crate) const CASE_KEYS: [&str; 8] = [
     "metrics",
     "snapshots",
 ];
-pub(crate) const SERIES_KEYS: [&str; 10] = [
+pub(crate) const SERIES_KEYS: [&str; 11] = [
+    "seeds",
     "name",
     "target_error",
     "scene",

@@ -243,6 +243,11 @@ impl Suite {
         timeout: Option<&toml::Value>,
     ) -> Result<(), StudyError> {
         ctx.keys(t, at, &SERIES_KEYS)?;
+        let seeds = match t.get("seeds") {
+            None => 1,
+            Some(toml::Value::Integer(i)) if *i >= 1 => *i as u64,
+            Some(_) => return Err(ctx.err(&format!("{at}.seeds"), "expected an integer ≥ 1")),
+        };
         let scene = ctx
             .text(t, at, "scene")?
             .ok_or_else(|| ctx.err(&format!("{at}.scene"), "is required"))?;
@@ -323,7 +328,7 @@ impl Suite {
             let spec = CaseSpec {
                 dir: format!("{name}-{k}"),
                 scene: &scene,
-                seeds: 1,
+                seeds: seeds as i64,
                 base_seed,
                 timeout,
                 set,
@@ -349,6 +354,7 @@ impl Suite {
         }
         let target_error = ctx.positive(t, at, "target_error", self.target_error)?;
         self.series.push(Series {
+            seeds,
             target_error,
             name,
             scene,
