@@ -1,25 +1,44 @@
-//! Figures: damage and displacement nephograms (PNG or SVG, embedded font, no system
-//! font library), paper-style sequences of panels, and legacy VTK output for ParaView.
+//! Figures: study charts on plotters' chart builder ([`chart`]), damage and displacement
+//! nephograms with crop windows, outlines and multi-panel grids, and legacy VTK output for
+//! ParaView. PNG or SVG, in an embedded font (no system font library).
 //!
-//! Coordinates are SI (m); y increases upwards in every figure. Lattice values are
-//! row-major, index `j * nx + i`, with cell (i, j) centred at `(x0 + i·dx, y0 + j·dx)`.
+//! Plain data in, files out: this module imports only [`crate::common`] and knows nothing
+//! of studies, records or scenes. Coordinates are SI (m); y increases upwards in every
+//! figure. Lattice values are row-major, index `j * nx + i`, with cell (i, j) centred at
+//! `(x0 + i·dx, y0 + j·dx)`. No function panics on bad input; every file is written
+//! atomically.
 
+pub mod chart;
 mod colormap;
 mod font;
+mod legacy;
 mod nephogram;
-pub mod study;
+mod render;
+mod text;
 mod vtk;
 
 pub use crate::common::Field2D;
 use std::path::{Path, PathBuf};
 
 pub use colormap::{BACKGROUND_COLOR, ColorMap, NAN_COLOR};
-pub use nephogram::{nephogram, sequence};
-pub use study::{
+pub use legacy::{
     CiPoint, CiSeries, Curve, Group, McSeries, curves, loglog_error, loglog_slope, mc_error,
     metric_vs_m, probability_vs_load, strip_plot,
 };
+pub use nephogram::{
+    Downsample, LengthUnit, NephogramOptions, OUTLINE_COLOR, Outline, Panel, PanelGrid, PanelRow,
+    ValueRange, Window, nephogram, panel_grid, sequence,
+};
 pub use vtk::{VtkFields, VtkLayout, write_vtk};
+
+/// TO BE REMOVED with [`legacy`]: the old path of the study-figure functions, still used by
+/// `src/report/suite.rs`.
+pub mod study {
+    pub use super::legacy::{
+        CiPoint, CiSeries, Curve, Group, McSeries, curves, loglog_error, loglog_slope, mc_error,
+        metric_vs_m, probability_vs_load, strip_plot,
+    };
+}
 
 /// Errors of the figure module (no function of this module panics on bad input).
 #[derive(Debug, thiserror::Error)]
@@ -27,7 +46,7 @@ pub enum FigureError {
     /// The lattice field is inconsistent (sizes, spacing, origin).
     #[error("invalid field: {0}")]
     InvalidField(String),
-    /// The options are unusable (image width, value range, columns, …).
+    /// The options are unusable (image size, value range, crop window, columns, …).
     #[error("invalid figure options: {0}")]
     InvalidOptions(String),
     /// The output path's extension names no supported format.
@@ -109,142 +128,6 @@ pub(crate) fn validate_grid(
         )));
     }
     Ok(n)
-}
-
-/// How the colour range of a nephogram is chosen.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub enum ValueRange {
-    /// Fixed range, e.g. damage 0..1. Values outside are clamped to the end colours.
-    Fixed {
-        /// Value at the bottom colour.
-        min: f64,
-        /// Value at the top colour.
-        max: f64,
-    },
-    /// Minimum to maximum of the finite values of present points.
-    #[default]
-    Auto,
-    /// −a..a with a the largest |value| (finite, present): for signed fields.
-    SymmetricAuto,
-}
-
-/// Unit of the axes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum LengthUnit {
-    /// Millimetres when the domain is smaller than 5 m, metres otherwise.
-    #[default]
-    Auto,
-    /// Metres.
-    Metre,
-    /// Millimetres.
-    Millimetre,
-}
-
-/// How several lattice cells that fall into one image pixel are combined
-/// (only matters when the image has fewer pixels than the lattice has cells).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
-pub enum Downsample {
-    /// Largest value: keeps one-cell-wide cracks visible in damage maps.
-    Max,
-    /// Mean value: for smooth signed fields such as displacement.
-    #[default]
-    Mean,
-    /// The value of the middle cell.
-    Nearest,
-}
-
-/// Options of one nephogram (one panel of a [`sequence`]).
-#[derive(Debug, Clone, PartialEq)]
-pub struct NephogramOptions {
-    /// Title, e.g. "damage, M = 5 %, σ = 2 MPa". Empty: no title line.
-    pub title: String,
-    /// Time in steps Δt, shown as "t = 1200 Δt".
-    pub time_steps: Option<u64>,
-    /// Time in seconds, shown with an SI prefix ("41.3 µs"). Non-finite: not shown.
-    pub time_seconds: Option<f64>,
-    /// Colour range.
-    pub range: ValueRange,
-    /// Colour map.
-    pub colormap: ColorMap,
-    /// Colour-bar label, e.g. "damage φ" or "uₓ (m)".
-    pub colorbar_label: String,
-    /// Image width in pixels (200..=8000); the height follows from the domain's aspect
-    /// ratio. In a [`sequence`], the first panel's width is the whole figure's width.
-    pub width_px: u32,
-    /// Axis unit.
-    pub length_unit: LengthUnit,
-    /// Combination of cells per pixel when downsampling.
-    pub downsample: Downsample,
-}
-
-impl Default for NephogramOptions {
-    fn default() -> Self {
-        Self {
-            title: String::new(),
-            time_steps: None,
-            time_seconds: None,
-            range: ValueRange::Auto,
-            colormap: ColorMap::Turbo,
-            colorbar_label: String::new(),
-            width_px: 1200,
-            length_unit: LengthUnit::Auto,
-            downsample: Downsample::Mean,
-        }
-    }
-}
-
-impl NephogramOptions {
-    /// Damage map preset: range 0..1, turbo, label "damage φ", max-downsampling.
-    pub fn damage(title: impl Into<String>) -> Self {
-        Self {
-            title: title.into(),
-            range: ValueRange::Fixed { min: 0.0, max: 1.0 },
-            colormap: ColorMap::Turbo,
-            colorbar_label: "damage φ".into(),
-            downsample: Downsample::Max,
-            ..Self::default()
-        }
-    }
-
-    /// Signed displacement preset: range symmetric about 0, cool–warm, mean-downsampling.
-    pub fn displacement(title: impl Into<String>, label: impl Into<String>) -> Self {
-        Self {
-            title: title.into(),
-            range: ValueRange::SymmetricAuto,
-            colormap: ColorMap::CoolWarm,
-            colorbar_label: label.into(),
-            downsample: Downsample::Mean,
-            ..Self::default()
-        }
-    }
-
-    /// Sets the time in steps and seconds.
-    pub fn at_time(mut self, steps: u64, seconds: f64) -> Self {
-        self.time_steps = Some(steps);
-        self.time_seconds = Some(seconds);
-        self
-    }
-}
-
-/// Output format, from the path's extension.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub(crate) enum ImageFormat {
-    Png,
-    Svg,
-}
-
-impl ImageFormat {
-    pub(crate) fn from_path(path: &Path) -> Result<Self, FigureError> {
-        let ext = path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(|e| e.to_ascii_lowercase());
-        match ext.as_deref() {
-            Some("png") => Ok(ImageFormat::Png),
-            Some("svg") => Ok(ImageFormat::Svg),
-            _ => Err(FigureError::UnsupportedFormat(path.to_path_buf())),
-        }
-    }
 }
 
 /// Writes `bytes` to `path` atomically (crate::common::write_atomic).
