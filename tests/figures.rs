@@ -1,7 +1,7 @@
-//! Tests of the figure module: PNG/SVG nephograms, sequences, VTK files.
+//! Tests of the figure module: PNG/SVG nephograms, sequences, VTK files. The nephograms of
+//! realistic crack fields (crop, outlines, panel grids) are in `figures_nephogram.rs`.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use pdstudy::figures::{
     BACKGROUND_COLOR, ColorMap, Field2D, FigureError, NAN_COLOR, NephogramOptions, ValueRange,
@@ -18,9 +18,6 @@ struct OutDir {
 impl OutDir {
     fn join(&self, name: &str) -> PathBuf {
         self.path.join(name)
-    }
-    fn display(&self) -> std::path::Display<'_> {
-        self.path.display()
     }
 }
 
@@ -433,91 +430,4 @@ fn vtk_polydata_has_only_present_points() {
     present.scalars[1].0 = "present".into();
     assert!(write_vtk(&present, &path).is_err());
     assert!(write_vtk(&VtkFields::default(), &path).is_err());
-}
-
-/// Synthetic branched crack on the plate lattice (400 × 200, Δx = 0.25 mm).
-fn branched_crack() -> Field2D {
-    let dx = 2.5e-4;
-    let segs = [
-        ((0.0, 0.025), (0.05, 0.025)),
-        ((0.05, 0.025), (0.068, 0.025)),
-        ((0.068, 0.025), (0.1, 0.037)),
-        ((0.068, 0.025), (0.1, 0.012)),
-        ((0.083, 0.0306), (0.095, 0.041)),
-    ];
-    let mut seed = 12345u64;
-    field(400, 200, dx, |i, j| {
-        seed = seed
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        let noise = ((seed >> 33) as f64 / (1u64 << 31) as f64) * 0.1;
-        let (x, y) = ((i as f64 + 0.5) * dx, (j as f64 + 0.5) * dx);
-        let d = segs
-            .iter()
-            .map(|&((ax, ay), (bx, by))| {
-                let (vx, vy) = (bx - ax, by - ay);
-                let t = (((x - ax) * vx + (y - ay) * vy) / (vx * vx + vy * vy)).clamp(0.0, 1.0);
-                ((x - ax - t * vx).powi(2) + (y - ay - t * vy).powi(2)).sqrt()
-            })
-            .fold(f64::INFINITY, f64::min);
-        (0.05 + noise * 0.3 + 0.95 * (-(d / (1.5 * dx)).powi(2)).exp()).min(1.0)
-    })
-}
-
-/// Signed horizontal displacement of the beam (600 × 100, Δx = 1 mm) with the notch slot.
-fn beam_displacement() -> Field2D {
-    let dx = 1e-3;
-    let mut f = field(600, 100, dx, |i, j| {
-        let (x, y) = ((i as f64 + 0.5) * dx - 0.3, (j as f64 + 0.5) * dx);
-        let bending = -2e-5 * x / 0.3 * (y - 0.05) / 0.05;
-        let opening = 1.5e-5 * x.signum() * (-(x.abs() / 0.01)).exp() * (1.0 - y / 0.1).max(0.0);
-        bending + opening
-    });
-    f.present = (0..600 * 100)
-        .map(|k| !((298..302).contains(&(k % 600)) && k / 600 < 40))
-        .collect();
-    f
-}
-
-#[test]
-fn showcase_images_render_fast() {
-    let dir = out_dir("showcase");
-    let crack = branched_crack();
-    let beam = beam_displacement();
-    let opts = NephogramOptions::damage("damage, M = 5 %, σ = 2 MPa").at_time(1200, 41.3e-6);
-    let t = Instant::now();
-    nephogram(&crack, &opts, &dir.join("plate_damage.png")).expect("plate");
-    let t_plate = t.elapsed();
-    let mut bopts = NephogramOptions::displacement("horizontal displacement, M = 2.5 %", "uₓ (m)")
-        .at_time(5400, 0.012);
-    bopts.width_px = 1400;
-    let t = Instant::now();
-    nephogram(&beam, &bopts, &dir.join("beam_ux.png")).expect("beam");
-    let t_beam = t.elapsed();
-    nephogram(&crack, &opts, &dir.join("plate_damage.svg")).expect("plate svg");
-    let panels: Vec<_> = [0.0, 0.3, 0.6, 1.0]
-        .iter()
-        .enumerate()
-        .map(|(k, &s)| {
-            let mut f = crack.clone();
-            for j in 0..f.ny {
-                for i in 0..f.nx {
-                    if (i as f64) > 200.0 + 200.0 * s {
-                        let v = &mut f.values[j * f.nx + i];
-                        *v = v.min(0.08);
-                    }
-                }
-            }
-            let o = NephogramOptions::damage("M = 5 %").at_time(400 * k as u64, k as f64 * 13.8e-6);
-            (f, o)
-        })
-        .collect();
-    let t = Instant::now();
-    sequence(&panels, 2, &dir.join("plate_sequence.png")).expect("sequence");
-    let t_seq = t.elapsed();
-    println!(
-        "render times: plate 400×200 {t_plate:?}, beam 600×100 {t_beam:?}, sequence of 4 {t_seq:?}; files in {}",
-        dir.display()
-    );
-    assert!(t_plate.as_secs_f64() < 3.0 && t_beam.as_secs_f64() < 3.0);
 }

@@ -24,11 +24,12 @@ impl PowerFit {
     /// Least-squares fit of log10(y) on log10(x) over the points with finite, positive
     /// coordinates; `None` with fewer than two distinct x.
     pub fn of(points: &[(f64, f64)]) -> Option<Self> {
-        let lp: Vec<(f64, f64)> = points
+        let usable: Vec<(f64, f64)> = points
             .iter()
+            .copied()
             .filter(|(x, y)| x.is_finite() && y.is_finite() && *x > 0.0 && *y > 0.0)
-            .map(|(x, y)| (x.log10(), y.log10()))
             .collect();
+        let lp: Vec<(f64, f64)> = usable.iter().map(|(x, y)| (x.log10(), y.log10())).collect();
         if lp.len() < 2 {
             return None;
         }
@@ -41,13 +42,13 @@ impl PowerFit {
             return None;
         }
         let slope = sxy / sxx;
-        let lo = lp.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
-        let hi = lp.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+        let x_min = usable.iter().map(|p| p.0).fold(f64::INFINITY, f64::min);
+        let x_max = usable.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
         slope.is_finite().then_some(Self {
             slope,
             intercept: my - slope * mx,
-            x_min: 10f64.powf(lo),
-            x_max: 10f64.powf(hi),
+            x_min,
+            x_max,
         })
     }
 
@@ -110,6 +111,21 @@ mod tests {
         });
         assert!((f.slope + 0.5).abs() < 1e-12, "{}", f.slope);
         assert!((f.at(100.0) - 0.3).abs() < 1e-12);
+        // Noisy points: the least-squares line in log–log space as numpy and scipy give it,
+        // `np.polyfit(np.log10(x), np.log10(y), 1)` and `scipy.stats.linregress` of the
+        // same: slope -0.49017752560714345, intercept -0.31791861305633257. The same sums in
+        // another order: agreement to rounding (1e-12).
+        let x = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0];
+        let y = [0.5, 0.31, 0.26, 0.17, 0.13, 0.085];
+        let pts: Vec<(f64, f64)> = x.iter().copied().zip(y).collect();
+        let f = PowerFit::of(&pts).unwrap_or(f);
+        assert!(
+            (f.slope + 0.490_177_525_607_143_45).abs() < 1e-12,
+            "{}",
+            f.slope
+        );
+        assert!((f.intercept + 0.317_918_613_056_332_57).abs() < 1e-12);
+        assert_eq!((f.x_min, f.x_max), (1.0, 32.0));
         assert_eq!(PowerFit::of(&[(1.0, 1.0)]), None);
         assert_eq!(PowerFit::of(&[(1.0, 1.0), (1.0, 2.0)]), None);
         assert_eq!(PowerFit::of(&[(f64::NAN, 1.0), (-1.0, 2.0)]), None);

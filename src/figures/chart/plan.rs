@@ -49,6 +49,13 @@ fn with_n(label: &str, suffix: &str) -> String {
     }
 }
 
+/// Whether a series draws intervals or exact points: those are dodged apart.
+fn dodged(s: &Series) -> bool {
+    s.points
+        .iter()
+        .any(|p| matches!(p.interval, Interval::Ci { .. } | Interval::Exact))
+}
+
 fn has_ci(s: &Series) -> bool {
     s.points
         .iter()
@@ -139,13 +146,13 @@ impl Plan {
     }
 }
 
-/// Pixel offsets of the series with intervals, symmetric about the true x, at most 9 px
-/// apart and never more than half the smallest gap between x positions.
+/// Pixel offsets of the series with intervals or exact points, symmetric about the true x,
+/// at most 9 px apart and never more than half the smallest gap between x positions.
 fn dodge(chart: &Chart, x: Option<&AxisPlan>, plot_w: i32) -> Vec<f64> {
     let mut out = vec![0.0; chart.layers.len()];
     let Some(x) = x else { return out };
     let ci: Vec<usize> = (0..chart.layers.len())
-        .filter(|&k| matches!(&chart.layers[k], Layer::Series(s) if has_ci(s)))
+        .filter(|&k| matches!(&chart.layers[k], Layer::Series(s) if dodged(s)))
         .collect();
     if ci.len() < 2 {
         return out;
@@ -206,16 +213,18 @@ fn legend_entries(chart: &Chart, paints: &[Paint]) -> Vec<LegendEntry> {
                 if label.is_empty() {
                     continue;
                 }
+                // A series of exact values only shows its marker hollow, as drawn.
+                let filled = s.points.iter().any(|q| q.interval != Interval::Exact);
                 let glyph = if s.join {
                     Glyph::Line {
                         color: c,
                         width: 2,
                         dashed: false,
-                        marker: Some((p.marker, true)),
+                        marker: Some((p.marker, filled)),
                         bar: has_ci(s),
                     }
                 } else {
-                    Glyph::Marker(p.marker, c, true)
+                    Glyph::Marker(p.marker, c, filled)
                 };
                 out.push(LegendEntry::new(&label, glyph));
             }
@@ -264,7 +273,7 @@ fn legend_entries(chart: &Chart, paints: &[Paint]) -> Vec<LegendEntry> {
     }
     if any_exact {
         out.push(LegendEntry::new(
-            "hollow: exact value, one deterministic run (n = 1, no interval)",
+            "exact value (deterministic, n = 1)",
             Glyph::Marker(Marker::Circle, BLACK.to_rgba(), false),
         ));
     }
