@@ -127,8 +127,8 @@ enum GroupLabels {
     Across(Vec<String>),
     /// Wrapped at spaces into at most three centred lines each.
     Wrapped(Vec<Vec<String>>),
-    /// Vertical, reading upwards, shortened to [`VLABEL_MAX`].
-    Vertical(Vec<String>),
+    /// Vertical, reading upwards: lines side by side, each at most [`VLABEL_MAX`] long.
+    Vertical(Vec<Vec<String>>),
 }
 
 impl GroupLabels {
@@ -144,10 +144,14 @@ impl GroupLabels {
         {
             return Self::Wrapped(wrapped);
         }
+        // Vertical: as many lines side by side as the column holds (at most three), of
+        // about equal length; what still does not fit is shortened with "…".
+        let line = text_size("Ag", TICK).1.max(1) * 6 / 5;
+        let max_lines = (((slot - 4.0) / line as f64).floor() as usize).clamp(1, 3);
         Self::Vertical(
             groups
                 .iter()
-                .map(|g| ellipsize(&g.label, TICK, VLABEL_MAX))
+                .map(|g| vertical_lines(&g.label, max_lines))
                 .collect(),
         )
     }
@@ -158,9 +162,36 @@ impl GroupLabels {
         match self {
             Self::Across(_) => line,
             Self::Wrapped(l) => line * l.iter().map(Vec::len).max().unwrap_or(1) as i32,
-            Self::Vertical(l) => l.iter().map(|s| text_size(s, TICK).0).max().unwrap_or(0),
+            Self::Vertical(l) => l
+                .iter()
+                .flatten()
+                .map(|s| text_size(s, TICK).0)
+                .max()
+                .unwrap_or(0),
         }
     }
+}
+
+/// The fewest lines (up to `max_lines`) of about equal length that hold `label` vertically.
+fn vertical_lines(label: &str, max_lines: usize) -> Vec<String> {
+    let total = text_size(label, TICK).0;
+    for nl in 1..=max_lines {
+        let w = ((total as f64 / nl as f64 * 1.1) as i32 + 4).min(VLABEL_MAX);
+        let lines = wrap(label, w);
+        if lines.len() <= nl && lines.iter().all(|l| text_size(l, TICK).0 <= VLABEL_MAX) {
+            return lines;
+        }
+    }
+    let mut lines = wrap(label, VLABEL_MAX);
+    if lines.len() > max_lines {
+        let rest = lines[max_lines - 1..].join(" ");
+        lines.truncate(max_lines - 1);
+        lines.push(rest);
+    }
+    lines
+        .iter()
+        .map(|l| ellipsize(l, TICK, VLABEL_MAX))
+        .collect()
 }
 
 /// Greedy word wrap at spaces to `max_w` px (a longer word stays on its own line).
@@ -395,9 +426,15 @@ impl StripFigure<'_> {
                 let style = font(TICK)
                     .transform(FontTransform::Rotate270)
                     .pos(Pos::new(HPos::Right, VPos::Top));
-                for (k, t) in l.iter().enumerate() {
-                    root.draw_text(t, &style, (col(k) - line / 2, top))
-                        .map_err(draw_err)?;
+                // Lines side by side at 1.2 × the text height, centred on the column, the
+                // first line leftmost.
+                let step = line * 6 / 5;
+                for (k, lines) in l.iter().enumerate() {
+                    let nl = lines.len() as i32;
+                    for (i, t) in lines.iter().enumerate() {
+                        let x = col(k) - line / 2 + (2 * i as i32 - (nl - 1)) * step / 2;
+                        root.draw_text(t, &style, (x, top)).map_err(draw_err)?;
+                    }
                 }
             }
         }
