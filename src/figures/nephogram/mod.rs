@@ -123,13 +123,13 @@ impl Default for NephogramOptions {
 }
 
 impl NephogramOptions {
-    /// Damage map preset: range 0..1, turbo, label "damage φ", max-downsampling.
+    /// Damage map preset: range 0..1, turbo, label "damage φ (-)", max-downsampling.
     pub fn damage(title: impl Into<String>) -> Self {
         Self {
             title: title.into(),
             range: ValueRange::Fixed { min: 0.0, max: 1.0 },
             colormap: ColorMap::Turbo,
-            colorbar_label: "damage φ".into(),
+            colorbar_label: "damage φ (-)".into(),
             downsample: Downsample::Max,
             ..Self::default()
         }
