@@ -179,18 +179,18 @@ struct Layers<'a> {
 impl Layers<'_> {
     /// The drawable runs of a polyline (split where a point cannot be drawn).
     fn runs(&self, pts: impl Iterator<Item = (f64, f64)>) -> Vec<Vec<(f64, f64)>> {
-        let mut out = vec![Vec::new()];
+        let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
+        let mut cur = Vec::new();
         for (x, y) in pts {
             match (self.x.t(x), self.y.t(y)) {
-                (Some(a), Some(b)) => out.last_mut().map(|r| r.push((a, b))).unwrap_or(()),
-                _ => {
-                    if out.last().is_some_and(|r| !r.is_empty()) {
-                        out.push(Vec::new());
-                    }
-                }
+                (Some(a), Some(b)) => cur.push((a, b)),
+                _ if !cur.is_empty() => out.push(std::mem::take(&mut cur)),
+                _ => {}
             }
         }
-        out.retain(|r| !r.is_empty());
+        if !cur.is_empty() {
+            out.push(cur);
+        }
         out
     }
 
