@@ -51,6 +51,16 @@ fn field(nx: usize, ny: usize, dx: f64, mut f: impl FnMut(usize, usize) -> f64) 
     Field2D::new(nx, ny, dx, 0.5 * dx, 0.5 * dx, values)
 }
 
+/// Whether `dir` holds no temporary file of the atomic writer (`.<name>.<pid>.<n>.tmp`).
+fn no_temporaries(dir: &Path) -> bool {
+    std::fs::read_dir(dir)
+        .map(|d| {
+            d.flatten()
+                .all(|e| !e.file_name().to_string_lossy().ends_with(".tmp"))
+        })
+        .unwrap_or(false)
+}
+
 /// Width and height from the PNG signature and IHDR chunk.
 fn png_size(path: &Path) -> (u32, u32) {
     let b = std::fs::read(path).expect("read png");
@@ -88,10 +98,7 @@ fn png_left_right_halves_match_colormap() {
     let f = field(40, 20, 1e-3, |i, _| if i < 20 { 0.0 } else { 1.0 });
     let opts = NephogramOptions::damage("halves test").at_time(10, 1e-6);
     nephogram(&f, &opts, &path).expect("render");
-    assert!(
-        !dir.join("halves.png.tmp").exists(),
-        "temp file left behind"
-    );
+    assert!(no_temporaries(&dir.path), "temporary file left behind");
     let (w, h) = png_size(&path);
     assert_eq!(w, opts.width_px);
     assert!(h > 100 && h < w, "height {h}");
@@ -388,7 +395,7 @@ fn vtk_structured_points_counts() {
     let dir = out_dir("vtk");
     let path = dir.join("field.vtk");
     write_vtk(&vtk_fields(VtkLayout::StructuredPoints), &path).expect("vtk");
-    assert!(!dir.join("field.vtk.tmp").exists());
+    assert!(no_temporaries(&dir.path), "temporary file left behind");
     let bytes = std::fs::read(&path).unwrap();
     let found = parse_vtk(&bytes);
     let names: Vec<&str> = found.iter().map(|(s, _)| s.as_str()).collect();

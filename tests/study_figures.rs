@@ -53,9 +53,15 @@ fn check_png(p: &Path) {
     let w = u32::from_be_bytes([b[16], b[17], b[18], b[19]]);
     let h = u32::from_be_bytes([b[20], b[21], b[22], b[23]]);
     assert_eq!((w, h), (1200, 760), "{p:?}: size");
-    let mut tmp = p.as_os_str().to_owned();
-    tmp.push(".tmp");
-    assert!(!Path::new(&tmp).exists(), "temporary file left behind");
+    // The atomic writer's temporary files are `.<name>.<pid>.<n>.tmp` beside the target.
+    let dir = p.parent().unwrap_or(Path::new("."));
+    let left = std::fs::read_dir(dir)
+        .map(|d| {
+            d.flatten()
+                .any(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        })
+        .unwrap_or(true);
+    assert!(!left, "temporary file left behind in {dir:?}");
 }
 
 fn check_svg(p: &Path, title: &str) {
