@@ -1,5 +1,7 @@
-//! Study figures (SPEC §6): every figure kind on synthetic data, PNG and SVG, with
-//! degenerate inputs (NaN, None, single points, empty groups, 40 curves).
+//! Study figures (SPEC §6) through the functions `src/report` calls today (adapters over
+//! `figures::chart`, to be removed with them): every figure kind on synthetic data, PNG and
+//! SVG, with degenerate inputs (NaN, None, single points, empty groups, 40 curves). The chart
+//! API itself: `figures_charts.rs` (pixels) and `figures_gallery.rs`.
 //!
 //! Set `PDSTUDY_FIG_DIR` to keep the files for inspection (default: a temp dir, removed).
 
@@ -51,9 +53,15 @@ fn check_png(p: &Path) {
     let w = u32::from_be_bytes([b[16], b[17], b[18], b[19]]);
     let h = u32::from_be_bytes([b[20], b[21], b[22], b[23]]);
     assert_eq!((w, h), (1200, 760), "{p:?}: size");
-    let mut tmp = p.as_os_str().to_owned();
-    tmp.push(".tmp");
-    assert!(!Path::new(&tmp).exists(), "temporary file left behind");
+    // The atomic writer's temporary files are `.<name>.<pid>.<n>.tmp` beside the target.
+    let dir = p.parent().unwrap_or(Path::new("."));
+    let left = std::fs::read_dir(dir)
+        .map(|d| {
+            d.flatten()
+                .any(|e| e.file_name().to_string_lossy().ends_with(".tmp"))
+        })
+        .unwrap_or(true);
+    assert!(!left, "temporary file left behind in {dir:?}");
 }
 
 fn check_svg(p: &Path, title: &str) {
