@@ -303,7 +303,7 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
             seed: req.seed,
             no_fail,
             cuts: Vec::new(),
-            ..BondRules::homogeneous()
+            model: setup::heterogeneity_model(p),
         },
         loads: Vec::new(),
         damping: 0.0,

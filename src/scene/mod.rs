@@ -64,10 +64,10 @@ pub trait Scene: Sync {
     }
 
     /// Whether a run with these parameters cannot depend on the seed: then every seed of a grid
-    /// point is the same run, run once and counted once (SPEC §5). Independent pre-broken bonds
-    /// draw nothing at M = 0.
+    /// point is the same run, run once and counted once (SPEC §5). Pre-broken bonds (independent
+    /// or from a correlated field) draw nothing at M = 0; Weibull strengths are random at any M.
     fn is_deterministic(&self, params: &Params) -> bool {
-        params.f64("heterogeneity") == 0.0
+        params.f64("heterogeneity") == 0.0 && params.text("heterogeneity.model") != "weibull"
     }
 }
 

@@ -224,7 +224,7 @@ pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
             seed: req.seed,
             no_fail,
             cuts,
-            ..BondRules::homogeneous()
+            model: setup::heterogeneity_model(p),
         },
         loads,
         damping: 0.0,

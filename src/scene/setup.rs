@@ -1,7 +1,10 @@
 //! What every scene turns its parameters into the same way: the material, the lattice, Δt,
 //! the edge traction, the thickness, and the homogeneous system of the validation scenes.
 
-use crate::model::{BondRules, CriticalStretch, Kernel, Lattice, Material, PlaneMode};
+use crate::model::{
+    BondRules, BondSampling, CorrelatedField, Covariance, CriticalStretch, HeterogeneityModel,
+    Kernel, Lattice, Material, PlaneMode, Quantile, StrengthSupport, WeibullStrength,
+};
 use crate::scene::{ParamError, Params, RunRequest, SetupError};
 use crate::solver::{BodyLoad, PdSystem, SystemSpec};
 
@@ -114,6 +117,31 @@ pub(crate) fn thickness(p: &Params, dx: f64) -> f64 {
     p.opt_f64("scene.thickness").unwrap_or(dx)
 }
 
+/// The heterogeneity model of `heterogeneity.*` (SPEC §1.5); the correlation length defaults
+/// to δ = m·Δx. The choice keys are checked by the parameter registry, so an unknown name
+/// cannot reach here.
+pub(crate) fn heterogeneity_model(p: &Params) -> HeterogeneityModel {
+    match p.text("heterogeneity.model") {
+        "correlated" => HeterogeneityModel::Correlated(CorrelatedField {
+            correlation_length: p
+                .opt_f64("heterogeneity.correlation_length")
+                .unwrap_or_else(|| p.f64("scene.horizon_factor") * spacing(p)),
+            covariance: Covariance::parse(p.text("heterogeneity.covariance"))
+                .unwrap_or(Covariance::Exponential),
+            sampling: BondSampling::parse(p.text("heterogeneity.sampling"))
+                .unwrap_or(BondSampling::Midpoint),
+            quantile: Quantile::parse(p.text("heterogeneity.quantile"))
+                .unwrap_or(Quantile::Empirical),
+        }),
+        "weibull" => HeterogeneityModel::Weibull(WeibullStrength {
+            shape: p.f64("heterogeneity.weibull_shape"),
+            support: StrengthSupport::parse(p.text("heterogeneity.weibull_support"))
+                .unwrap_or(StrengthSupport::Bond),
+        }),
+        _ => HeterogeneityModel::Bonds,
+    }
+}
+
 /// A system without notch or no-fail zone (the validation scenes), with Δt set.
 pub(crate) fn homogeneous_system(
     req: &RunRequest,
@@ -130,6 +158,7 @@ pub(crate) fn homogeneous_system(
         bonds: BondRules {
             heterogeneity: p.f64("heterogeneity"),
             seed: req.seed,
+            model: heterogeneity_model(p),
             ..BondRules::homogeneous()
         },
         loads,

@@ -1,7 +1,9 @@
 //! The parameter keys every scene shares (geometry scale, material, heterogeneity, time step)
 //! and their defaults; each scene adds its own keys in its file ([`with_common`]).
 
-use crate::scene::params::{Kind, POSITIVE, ParamSpec, Value};
+use crate::model::weibull::SHAPE_RANGE;
+use crate::model::{BondSampling, Covariance, HeterogeneityModel, Quantile, StrengthSupport};
+use crate::scene::params::{Kind, NON_NEGATIVE, POSITIVE, ParamSpec, Value};
 
 /// A parameter spec (a `const fn`, so that scenes can list theirs in constants).
 pub(crate) const fn spec(
@@ -95,12 +97,58 @@ const COMMON: &[ParamSpec] = &[
     spec(
         "heterogeneity",
         "",
-        "M: probability that a bond is pre-broken",
+        "M: the fraction of bonds pre-broken",
         Kind::Float {
             min: 0.0,
             max: 0.999_999,
             open_min: false,
         },
+    ),
+    spec(
+        "heterogeneity.model",
+        "",
+        "bonds: independent pre-broken bonds (the paper's); correlated: pre-broken where a Gaussian random field lies below its M-quantile; weibull: a Weibull critical stretch per bond or point (SPEC §1.5)",
+        Kind::Choice(&HeterogeneityModel::NAMES),
+    ),
+    spec(
+        "heterogeneity.correlation_length",
+        "m",
+        "correlated: the field's correlation length λ (default δ)",
+        NON_NEGATIVE,
+    ),
+    spec(
+        "heterogeneity.covariance",
+        "",
+        "correlated: exp(−r/λ) or exp(−r²/λ²)",
+        Kind::Choice(&Covariance::NAMES),
+    ),
+    spec(
+        "heterogeneity.sampling",
+        "",
+        "correlated: a bond's value is the field at its midpoint, or the mean of its end points (rescaled to unit variance)",
+        Kind::Choice(&BondSampling::NAMES),
+    ),
+    spec(
+        "heterogeneity.quantile",
+        "",
+        "correlated: empirical (exactly a fraction M broken) or normal (Φ⁻¹(M): M on average)",
+        Kind::Choice(&Quantile::NAMES),
+    ),
+    spec(
+        "heterogeneity.weibull_shape",
+        "",
+        "weibull: the shape k of the critical-stretch factor (scale chosen so that the mean fracture energy stays G0)",
+        Kind::Float {
+            min: SHAPE_RANGE.0,
+            max: SHAPE_RANGE.1,
+            open_min: false,
+        },
+    ),
+    spec(
+        "heterogeneity.weibull_support",
+        "",
+        "weibull: one factor per bond, or per point averaged onto its bonds",
+        Kind::Choice(&StrengthSupport::NAMES),
     ),
     spec(
         "solver.dt_factor",
@@ -154,6 +202,15 @@ pub(crate) fn common_defaults(rho: f64, e: f64, g: f64) -> Vec<(&'static str, Va
             Value::Text("consistent".into()),
         ),
         f("heterogeneity", 0.0),
+        ("heterogeneity.model", Value::Text("bonds".into())),
+        (
+            "heterogeneity.covariance",
+            Value::Text("exponential".into()),
+        ),
+        ("heterogeneity.sampling", Value::Text("midpoint".into())),
+        ("heterogeneity.quantile", Value::Text("empirical".into())),
+        f("heterogeneity.weibull_shape", 3.0),
+        ("heterogeneity.weibull_support", Value::Text("bond".into())),
         f("scene.resolution", 1.0),
         f("scene.horizon_factor", 6.0),
         f("solver.dt_factor", 0.7),

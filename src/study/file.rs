@@ -59,8 +59,16 @@ pub struct OutputOptions {
     pub target_ci: Vec<(String, f64)>,
 }
 
-const SECTIONS: [&str; 8] = [
-    "study", "scene", "material", "loading", "solver", "grid", "metrics", "output",
+const SECTIONS: [&str; 9] = [
+    "study",
+    "scene",
+    "material",
+    "heterogeneity",
+    "loading",
+    "solver",
+    "grid",
+    "metrics",
+    "output",
 ];
 const STUDY_KEYS: [&str; 7] = [
     "name",
@@ -212,7 +220,7 @@ impl StudyFile {
             },
         };
         let mut params = scene.defaults();
-        for sec in ["scene", "material", "loading", "solver"] {
+        for sec in ["scene", "material", "heterogeneity", "loading", "solver"] {
             if let Some(t) = table(sec) {
                 for (k, v) in t {
                     let path = format!("{sec}.{k}");

@@ -158,11 +158,20 @@ fn set_table(
                 "not a parameter key: a full key such as scene.spacing, or one of the short names load, M, heterogeneity",
             ));
         }
-        if k.contains('.') && !["scene", "material", "loading", "solver", "metrics"].contains(&sec)
+        if k.contains('.')
+            && ![
+                "scene",
+                "material",
+                "heterogeneity",
+                "loading",
+                "solver",
+                "metrics",
+            ]
+            .contains(&sec)
         {
             return Err(ctx.err(
                 &format!("{at}.set.{k}"),
-                "not a parameter key: they start with scene., material., loading., solver. or metrics.",
+                "not a parameter key: they start with scene., material., heterogeneity., loading., solver. or metrics.",
             ));
         }
     }
