@@ -11,7 +11,6 @@
 pub mod chart;
 mod colormap;
 mod font;
-mod legacy;
 mod nephogram;
 mod render;
 mod text;
@@ -21,24 +20,11 @@ pub use crate::common::Field2D;
 use std::path::{Path, PathBuf};
 
 pub use colormap::{BACKGROUND_COLOR, ColorMap, NAN_COLOR};
-pub use legacy::{
-    CiPoint, CiSeries, Curve, Group, McSeries, curves, loglog_error, loglog_slope, mc_error,
-    metric_vs_m, probability_vs_load, strip_plot,
-};
 pub use nephogram::{
     Downsample, LengthUnit, NephogramOptions, OUTLINE_COLOR, Outline, Panel, PanelGrid, PanelRow,
     ValueRange, Window, nephogram, panel_grid, sequence,
 };
 pub use vtk::{VtkFields, VtkLayout, write_vtk};
-
-/// TO BE REMOVED with [`legacy`]: the old path of the study-figure functions, still used by
-/// `src/report/suite.rs`.
-pub mod study {
-    pub use super::legacy::{
-        CiPoint, CiSeries, Curve, Group, McSeries, curves, loglog_error, loglog_slope, mc_error,
-        metric_vs_m, probability_vs_load, strip_plot,
-    };
-}
 
 /// Errors of the figure module (no function of this module panics on bad input).
 #[derive(Debug, thiserror::Error)]

@@ -72,15 +72,6 @@ fn trim_zeros(s: &str) -> &str {
     }
 }
 
-/// A value for a legend or an annotation, with about three significant digits.
-pub(crate) fn fmt_value(v: f64) -> String {
-    if v == 0.0 || !v.is_finite() {
-        return format!("{v}");
-    }
-    let step = 10f64.powf(v.abs().log10().floor() - 2.0);
-    fmt_tick(v, step)
-}
-
 /// Seconds with an SI prefix and 3 significant digits: "41.3 µs".
 pub(crate) fn fmt_seconds(s: f64) -> String {
     let a = s.abs();
@@ -149,7 +140,5 @@ mod tests {
         assert_eq!(fmt_seconds(41.3e-6), "41.3 µs");
         assert_eq!(fmt_seconds(2.5e-3), "2.50 ms");
         assert_eq!(pow10_label(-3), "10⁻³");
-        assert_eq!(fmt_value(0.0031416), "0.003142");
-        assert_eq!(fmt_value(2.5e6), "2.5e6");
     }
 }

@@ -1,11 +1,21 @@
-//! The study figures (SPEC §6): each metric against M with CI error bars (one line per value of
-//! the other axes), branching probability against load per M, per-group distributions, the
-//! Monte-Carlo error against run time, and the beam's force–displacement curves. Written to
-//! `<output>/figures/`; the report links them.
+//! The study figures (SPEC §6), drawn by [`crate::figures::chart`]: each physical metric
+//! against M with CI error bars (one series per value of the other axes), P(branched) against
+//! load per M with Wilson intervals, strip plots of the runs per grid point, and the beam's
+//! force–displacement curves — in `<output>/figures/`, the ones the report leads with; the
+//! numerical-health metrics, the resolutions and the Monte-Carlo error against run time go to
+//! `<output>/figures/more/`. A metric that is constant over the whole study gets no figure.
+//!
+//! Axes carry quantity and unit (`present.rs`), legends M in % and loads in MPa, every
+//! interval its n; a deterministic grid point (one run, exact value) is one hollow marker
+//! without an error bar; copies of a run are never drawn as runs.
 
-use crate::figures::{self, CiPoint, CiSeries, Curve, Group as FigGroup, McSeries};
+use crate::figures::FigureError;
+use crate::figures::chart::{
+    Axis, Chart, CurveGroup, Layer, Point, RefLine, Series, StripChart, StripGroup,
+};
 use crate::report::ReportError;
-use crate::report::groups::{Group, label, summarised};
+use crate::report::groups::{Group, summarised};
+use crate::report::present::{self, grid_label};
 use crate::report::summary::Row;
 use crate::stats::half_width_series;
 use crate::study::StudyFile;
@@ -14,11 +24,21 @@ use std::path::Path;
 const M: &str = "heterogeneity";
 const LOAD: &str = "loading.load";
 
-fn axis(study: &StudyFile, key: &str) -> Option<usize> {
+/// A written figure: (title for the report, path relative to the study folder, main or more).
+pub struct Written {
+    /// What it shows.
+    pub title: String,
+    /// Relative to the study folder.
+    pub path: String,
+    /// One of the figures the report leads with.
+    pub main: bool,
+}
+
+fn axis_index(study: &StudyFile, key: &str) -> Option<usize> {
     study.grid.iter().position(|(k, _)| k == key)
 }
 
-/// The grid without one axis, as a label.
+/// The grid values of a group without axis `skip`, as a legend writes them.
 fn context(g: &Group, skip: usize) -> String {
     let rest: Vec<_> = g
         .grid
@@ -27,14 +47,50 @@ fn context(g: &Group, skip: usize) -> String {
         .filter(|(i, _)| *i != skip)
         .map(|(_, x)| x.clone())
         .collect();
-    label(&rest)
+    if rest.is_empty() {
+        String::new()
+    } else {
+        grid_label(&rest)
+    }
 }
 
-/// Series of one metric against the axis `x`: one series per value of the other axes.
-fn series(groups: &[Group], rows: &[Row], metric: &str, x: usize) -> Vec<CiSeries> {
-    let mut out: Vec<CiSeries> = Vec::new();
+/// Stored value → shown value for `metric` at grid point `g` (peak loads per mm of thickness).
+fn scale(metric: &str, g: &Group) -> f64 {
+    let s = present::metric(metric).scale;
+    if metric == "peak_load" {
+        s * 1e-3 / g.thickness
+    } else {
+        s
+    }
+}
+
+/// The summary row of a metric at a group as a chart point at abscissa `x`.
+fn point(g: &Group, r: &Row, x: f64) -> Option<Point> {
+    let k = scale(&r.metric, g);
+    let y = r.mean? * k;
+    Some(if r.deterministic {
+        Point::exact(x, y)
+    } else {
+        match (r.ci_low, r.ci_high) {
+            (Some(lo), Some(hi)) => Point::mean(x, y, lo * k, hi * k, r.n_valid),
+            _ => Point {
+                n: r.n_valid,
+                ..Point::plain(x, y)
+            },
+        }
+    })
+}
+
+/// One series of a metric against grid axis `xi` per value of the other axes.
+fn series_against(groups: &[Group], rows: &[Row], metric: &str, xi: usize) -> Vec<Series> {
+    let (_, xs, _, _) = present::axis(
+        &groups
+            .first()
+            .map_or(String::new(), |g| g.grid[xi].0.clone()),
+    );
+    let mut out: Vec<Series> = Vec::new();
     for g in groups {
-        let Some(xv) = g.grid[x].1.as_f64() else {
+        let Some(xv) = g.grid[xi].1.as_f64() else {
             continue;
         };
         let Some(r) = rows
@@ -43,153 +99,198 @@ fn series(groups: &[Group], rows: &[Row], metric: &str, x: usize) -> Vec<CiSerie
         else {
             continue;
         };
-        let lbl = context(g, x);
-        let p = CiPoint {
-            x: xv,
-            mean: r.mean,
-            low: r.ci_low,
-            high: r.ci_high,
-            n: r.n_valid,
+        let Some(p) = point(g, r, xv * xs) else {
+            continue;
         };
-        match out.iter_mut().find(|s| s.label == lbl) {
+        let label = context(g, xi);
+        match out.iter_mut().find(|s| s.label == label) {
             Some(s) => s.points.push(p),
-            None => out.push(CiSeries {
-                label: lbl,
-                points: vec![p],
-            }),
+            None => out.push(Series::line(label, vec![p])),
         }
     }
     out
 }
 
-/// Writes every figure the study's axes allow; returns (title, path relative to `folder`).
+/// Whether a metric takes more than one value over the study (a constant gets no figure).
+fn varies(groups: &[Group], metric: &str) -> bool {
+    let mut first: Option<f64> = None;
+    for v in groups.iter().flat_map(|g| g.values(metric)) {
+        match first {
+            None => first = Some(v),
+            Some(f) if (v - f).abs() > 1e-12 * f.abs().max(1e-300) => return true,
+            _ => {}
+        }
+    }
+    false
+}
+
+/// Writes every figure the study's axes allow.
 pub fn write(
     folder: &Path,
     study: &StudyFile,
     groups: &[Group],
     rows: &[Row],
-) -> Result<Vec<(String, String)>, ReportError> {
+) -> Result<Vec<Written>, ReportError> {
     let dir = folder.join("figures");
+    let more = dir.join("more");
     crate::report::create_dir(&dir)?;
     let mut made = Vec::new();
+    let ext = study.output_options.figure_format.as_str();
+    let pct = 100.0 * study.output_options.confidence_level;
+    let subtitle = format!("study {}, scene {}", study.name, study.scene.name());
     let mut put = |title: String,
                    name: String,
-                   r: Result<(), figures::FigureError>|
+                   main: bool,
+                   draw: &dyn Fn(&Path) -> Result<(), FigureError>|
      -> Result<(), ReportError> {
-        r?;
-        made.push((title, format!("figures/{name}")));
+        let (d, rel) = if main {
+            (&dir, format!("figures/{name}"))
+        } else {
+            crate::report::create_dir(&more)?;
+            (&more, format!("figures/more/{name}"))
+        };
+        draw(&d.join(&name))?;
+        made.push(Written {
+            title,
+            path: rel,
+            main,
+        });
         Ok(())
     };
-    let ext = study.output_options.figure_format.as_str();
-    let level = study.output_options.confidence_level;
-    let pct = 100.0 * level;
     for (metric, is_flag) in summarised(study) {
-        // A metric the scene never defines (e.g. the beam's peak load in a plate study) gets
-        // no empty figures.
-        if !groups
-            .iter()
-            .any(|g| g.runs.iter().any(|r| r.metric(metric).is_some()))
-        {
+        let shown = present::metric(metric);
+        // A metric the scene never defines (e.g. the beam's peak load in a plate study), or
+        // one that never changes, gets no figure.
+        if !varies(groups, metric) {
             continue;
         }
-        if let Some(mi) = axis(study, M) {
-            let s = series(groups, rows, metric, mi);
-            let title = format!("{metric} against M ({pct:.0} % CI)");
-            let name = format!("{metric}_vs_M.{ext}");
+        if let Some(mi) = axis_index(study, M) {
+            let s = series_against(groups, rows, metric, mi);
+            let (xl, _, _, _) = present::axis(M);
+            let title = format!("{} against M ({pct:.0} % CI)", shown.label);
+            let chart = s.into_iter().fold(
+                Chart::new(title.clone(), Axis::linear(xl), Axis::linear(shown.label))
+                    .subtitled(subtitle.clone()),
+                |c, s| c.with(Layer::Series(s)),
+            );
             put(
-                title.clone(),
-                name.clone(),
-                figures::metric_vs_m(&s, &title, "heterogeneity M", metric, &dir.join(&name)),
+                title,
+                format!("{metric}_vs_M.{ext}"),
+                shown.physical,
+                &|p| chart.write(p),
             )?;
         }
         if is_flag {
-            if let Some(li) = axis(study, LOAD) {
-                let s = series(groups, rows, metric, li);
-                let title = format!("{metric}: probability against load (Wilson {pct:.0} % CI)");
-                let name = format!("{metric}_vs_load.{ext}");
+            if let Some(li) = axis_index(study, LOAD) {
+                let s = series_against(groups, rows, metric, li);
+                let (xl, _, _, _) = present::axis(LOAD);
+                let title = format!("{} against load (Wilson {pct:.0} % CI)", shown.label);
+                let chart = s.into_iter().fold(
+                    Chart::new(
+                        title.clone(),
+                        Axis::linear(xl),
+                        Axis::linear(shown.label).including(&[0.0, 1.0]),
+                    )
+                    .subtitled(subtitle.clone()),
+                    |c, s| c.with(Layer::Series(s)),
+                );
                 put(
-                    title.clone(),
-                    name.clone(),
-                    figures::probability_vs_load(
-                        &s,
-                        &title,
-                        "load σ (Pa)",
-                        "probability",
-                        &dir.join(&name),
-                    ),
+                    title,
+                    format!("{metric}_vs_load.{ext}"),
+                    shown.physical,
+                    &|p| chart.write(p),
                 )?;
             }
             continue;
         }
-        let strips: Vec<FigGroup> = groups
+        let strips: Vec<StripGroup> = groups
             .iter()
-            .map(|g| FigGroup {
-                label: label(&g.grid),
-                values: g.values(metric),
-            })
-            .collect();
-        let title = format!("{metric}: distribution per grid point");
-        let name = format!("{metric}_strip.{ext}");
-        put(
-            title.clone(),
-            name.clone(),
-            figures::strip_plot(&strips, &title, metric, &dir.join(&name)),
-        )?;
-        // A deterministic point has no Monte-Carlo error: more seeds are the same run.
-        let mc: Vec<McSeries> = groups
-            .iter()
-            .filter(|g| !g.deterministic)
             .map(|g| {
-                let runs: Vec<(f64, f64)> = g
-                    .distinct()
-                    .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
-                    .collect();
-                McSeries {
-                    label: label(&g.grid),
-                    points: half_width_series(&runs, level)
-                        .iter()
-                        .filter_map(|p| p.half_width.map(|h| (p.cum_wall_s, h)))
-                        .collect(),
+                let k = scale(metric, g);
+                StripGroup {
+                    label: grid_label(&g.grid),
+                    values: g.values(metric).iter().map(|v| v * k).collect(),
                 }
             })
             .collect();
+        let title = format!("{}: the runs of each grid point", shown.label);
+        let strip = StripChart::new(title.clone(), Axis::linear(shown.label), strips);
+        put(
+            title,
+            format!("{metric}_strip.{ext}"),
+            shown.physical,
+            &|p| strip.write(p),
+        )?;
+        // The Monte-Carlo error against run time: how the CI narrows as seeds accumulate.
         let target = study
             .output_options
             .target_ci
             .iter()
             .find(|(m, _)| m == metric)
-            .map(|(_, h)| *h);
-        let title = format!("{metric}: Monte-Carlo error against run time");
-        let name = format!("{metric}_mc_error.{ext}");
-        put(
-            title.clone(),
-            name.clone(),
-            figures::mc_error(&mc, target, &title, &dir.join(&name)),
-        )?;
+            .map(|(_, h)| *h * shown.scale);
+        let mut chart = Chart::new(
+            format!("{}: CI half-width against run time", shown.label),
+            Axis::log("cumulative run time (s)"),
+            Axis::log(format!("CI half-width of the mean, {}", shown.label)),
+        )
+        .subtitled(subtitle.clone());
+        for g in groups.iter().filter(|g| !g.deterministic) {
+            let k = scale(metric, g);
+            let runs: Vec<(f64, f64)> = g
+                .distinct()
+                .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
+                .collect();
+            let pts: Vec<Point> = half_width_series(&runs, study.output_options.confidence_level)
+                .iter()
+                .filter_map(|p| p.half_width.map(|h| Point::plain(p.cum_wall_s, h * k)))
+                .collect();
+            if !pts.is_empty() {
+                chart = chart.with(Layer::Series(Series::line(grid_label(&g.grid), pts)));
+            }
+        }
+        if let Some(t) = target {
+            chart = chart.with(Layer::RefLine(RefLine {
+                label: "target half-width".into(),
+                y: t,
+                ..RefLine::default()
+            }));
+        }
+        let title = chart.title.clone();
+        put(title, format!("{metric}_mc_error.{ext}"), false, &|p| {
+            chart.write(p)
+        })?;
     }
-    let curves: Vec<Curve> = groups
+    // The beam's force–displacement curves, one colour per grid point.
+    let curves: Vec<CurveGroup> = groups
         .iter()
-        .flat_map(|g| {
-            g.distinct().filter(|r| !r.curve.is_empty()).map(|r| Curve {
-                label: label(&g.grid),
-                points: r.curve.iter().map(|(d, f)| (d * 1e3, *f)).collect(),
+        .filter_map(|g| {
+            let k = 1e-3 / g.thickness;
+            let c: Vec<Vec<(f64, f64)>> = g
+                .distinct()
+                .filter(|r| !r.curve.is_empty())
+                .map(|r| r.curve.iter().map(|(d, f)| (d * 1e3, f * k)).collect())
+                .collect();
+            (!c.is_empty()).then(|| CurveGroup {
+                label: grid_label(&g.grid),
+                curves: c,
+                ..CurveGroup::default()
             })
         })
         .collect();
     if !curves.is_empty() {
         let title = "force against load-point displacement".to_string();
-        let name = format!("force_displacement.{ext}");
-        put(
-            title.clone(),
-            name.clone(),
-            figures::curves(
-                &curves,
-                &title,
-                "displacement (mm)",
-                "force (N)",
-                &dir.join(&name),
-            ),
-        )?;
+        let chart = curves.into_iter().fold(
+            Chart::new(
+                title.clone(),
+                Axis::linear("load-point displacement (mm)"),
+                Axis::linear("force (N per mm of thickness)"),
+            )
+            .subtitled(subtitle.clone()),
+            |c, g| c.with(Layer::Curves(g)),
+        );
+        put(title, format!("force_displacement.{ext}"), true, &|p| {
+            chart.write(p)
+        })?;
     }
     Ok(made)
 }

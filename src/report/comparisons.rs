@@ -393,6 +393,7 @@ mod tests {
             deterministic,
             spacing: 1e-3,
             sample_interval: None,
+            thickness: 1e-3,
         }
     }
 

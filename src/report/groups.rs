@@ -22,6 +22,8 @@ pub struct Group<'a> {
     /// The crack sampling interval of its runs, s, if the scene has one: the resolution of
     /// branching times.
     pub sample_interval: Option<f64>,
+    /// The out-of-plane thickness that turned its forces into N, m (default Δx).
+    pub thickness: f64,
 }
 
 impl<'a> Group<'a> {
@@ -75,6 +77,10 @@ pub fn groups<'a>(plan: &Plan, recs: &'a [Option<RunRecord>]) -> Vec<Group<'a>> 
             deterministic: p.deterministic,
             spacing: crate::scene::spacing(&p.params),
             sample_interval: p.params.opt_f64("metrics.sample_interval"),
+            thickness: p
+                .params
+                .opt_f64("scene.thickness")
+                .unwrap_or_else(|| crate::scene::spacing(&p.params)),
         })
         .collect();
     for (run, rec) in plan.runs.iter().zip(recs) {

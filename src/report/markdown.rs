@@ -34,7 +34,7 @@ pub struct ReportInput<'a> {
     pub comparisons: &'a [comparisons::Row],
     pub statuses: Vec<(String, usize)>,
     pub wall_total: f64,
-    pub figures: Vec<(String, String)>,
+    pub figures: Vec<crate::report::charts::Written>,
     pub command: &'a str,
 }
 
@@ -193,10 +193,15 @@ pub fn render(r: &ReportInput) -> String {
         }
         let _ = writeln!(o);
     }
-    if !r.figures.is_empty() {
-        let _ = writeln!(o, "## Figures\n");
-        for (title, path) in &r.figures {
-            let _ = writeln!(o, "- [{title}]({path})");
+    let more: Vec<&crate::report::charts::Written> = r.figures.iter().filter(|f| !f.main).collect();
+    if !more.is_empty() {
+        let _ = writeln!(o, "## More figures\n");
+        let _ = writeln!(
+            o,
+            "Numerical health, resolutions and the Monte-Carlo error against run time, in `figures/more/`:\n"
+        );
+        for f in more {
+            let _ = writeln!(o, "- [{}]({})", f.title, f.path);
         }
         let _ = writeln!(o);
     }

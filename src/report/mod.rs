@@ -10,6 +10,7 @@ pub mod comparisons;
 pub mod groups;
 mod markdown;
 mod metadata;
+mod present;
 mod resolution;
 mod runs_table;
 pub mod snapshots;

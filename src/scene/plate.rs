@@ -1,6 +1,7 @@
 //! `notched-plate` (paper §4.2, Fig 12, Table 2): a plate L × 2H with a notch by bond cutting
-//! from the left edge to the centre along mid-height, pulled by a step traction σ applied as the
-//! body force σ/(rows·Δx) on the top and bottom `rows` rows (paper: three), outward. Dynamic,
+//! from the left edge to the centre along mid-height, pulled by a step traction σ applied as a
+//! body force on the top and bottom `rows` rows (paper: three), outward: σ/(rows·Δx) per row
+//! (`loading.body_force = "traction"`, the default) or σ/Δx per row (`"per-row"`). Dynamic,
 //! undamped; runs to `end_time` or until the crack reaches a boundary (sampled every
 //! `metrics.sample_interval`, whatever metrics the caller wants).
 
@@ -40,8 +41,14 @@ const OWN: &[ParamSpec] = &[
     spec(
         "loading.load_rows",
         "",
-        "rows carrying the body force σ/(rows·Δx)",
+        "rows carrying the body force at each end",
         Kind::Int { min: 1, max: 1000 },
+    ),
+    spec(
+        "loading.body_force",
+        "",
+        "traction: σ/(rows·Δx) on each loaded row, σ per unit length of edge in all (SPEC §2); per-row: σ/Δx on each row, rows·σ in all (the other reading of the paper, under which its homogeneous statements hold at its loads)",
+        Kind::Choice(&["traction", "per-row"]),
     ),
     spec("loading.end_time", "s", "simulated time", POSITIVE),
     spec(
@@ -75,6 +82,7 @@ impl Scene for NotchedPlate {
             f("scene.notch_length", 0.05),
             f("loading.load", 1.0e6),
             ("loading.load_rows", Value::Int(3)),
+            ("loading.body_force", Value::Text("traction".into())),
             f("loading.end_time", 300e-6),
             ("scene.no_fail", Value::Bool(false)),
             f("metrics.crack_threshold", 0.4),
@@ -198,7 +206,13 @@ pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
         .into());
     }
     let lattice = setup::lattice(p, nx, ny, dx)?;
-    let loads = setup::edge_traction(nx, ny, rows, p.f64("loading.load"), dx);
+    // The paper does not state its body force (SPEC §2): σ/(rows·Δx) per row puts σ on each
+    // unit length of edge; σ/Δx per row, the other reading, puts rows·σ there.
+    let sigma = match p.text("loading.body_force") {
+        "per-row" => rows as f64 * p.f64("loading.load"),
+        _ => p.f64("loading.load"),
+    };
+    let loads = setup::edge_traction(nx, ny, rows, sigma, dx);
     let mut no_fail = Vec::new();
     if p.bool("scene.no_fail") {
         no_fail = vec![false; lattice.cells()];

@@ -2,7 +2,7 @@
 //! the observed orders and the recommendation per series and quantity.
 
 use super::{float, fmt, header};
-use crate::figures::{McSeries, loglog_error, loglog_slope};
+use crate::figures::chart::{Axis, Chart, Layer, Point, PowerFit, Series, convergence_layers};
 use crate::report::ReportError;
 use crate::study::suite::{CaseResult, Suite};
 use crate::table::{Column, Table};
@@ -250,13 +250,13 @@ pub fn order_rows(suite: &Suite, rows: &[ConvergenceRow]) -> Vec<OrderRow> {
                 )
             } else {
                 (
-                    loglog_slope(
+                    slope(
                         &along
                             .iter()
                             .map(|r| (x(r), r.error.unwrap_or(0.0)))
                             .collect::<Vec<_>>(),
                     ),
-                    loglog_slope(
+                    slope(
                         &along
                             .iter()
                             .map(|r| (r.wall_s, r.error.unwrap_or(0.0)))
@@ -384,13 +384,33 @@ pub(super) fn orders_table(rows: &[OrderRow]) -> Result<Table, ReportError> {
     Ok(t)
 }
 
+/// Least-squares slope of log error against log x (None with fewer than two usable points).
+fn slope(points: &[(f64, f64)]) -> Option<f64> {
+    PowerFit::of(points).map(|f| f.slope)
+}
+
+/// One line of a convergence figure: its label, its (x, error) points, and whether an order is
+/// defined for it (then the fitted power law is drawn and its slope given in the legend).
+struct McSeries {
+    label: String,
+    points: Vec<(f64, f64)>,
+    ordered: bool,
+}
+
 /// Figures: for the validation series together and for each crack series alone, error against
-/// wall time and against the refined parameter (log–log, fitted slopes in the legend).
+/// wall time and against the refined parameter (log–log; the fitted slope in the legend only
+/// where an order is defined).
 pub(super) fn figures(
     folder: &Path,
     suite: &Suite,
     rows: &[ConvergenceRow],
+    orders: &[OrderRow],
 ) -> Result<Vec<PathBuf>, ReportError> {
+    let ordered = |series: &str, q: &str| {
+        orders
+            .iter()
+            .any(|o| o.series == series && o.quantity == q && o.note.is_empty())
+    };
     let dir = folder.join("figures");
     crate::report::create_dir(&dir)?;
     let mut written = Vec::new();
@@ -410,7 +430,7 @@ pub(super) fn figures(
     };
     let x_name = |refine: &str| {
         if refine == "scene.spacing" {
-            ("dx", "Δx (m), m fixed")
+            ("dx", "Δx (m), m = δ/Δx fixed")
         } else {
             ("m", "m = δ/Δx, δ fixed")
         }
@@ -430,6 +450,7 @@ pub(super) fn figures(
                 .map(|s| McSeries {
                     label: s.name.clone(),
                     points: points(&s.name, "validation", x),
+                    ordered: ordered(&s.name, "validation"),
                 })
                 .filter(|m| !m.points.is_empty())
                 .collect()
@@ -459,8 +480,9 @@ pub(super) fn figures(
             metrics
                 .iter()
                 .map(|q| McSeries {
-                    label: q.to_string(),
+                    label: crate::report::present::metric(q).label.to_string(),
                     points: points(&s.name, q, x),
+                    ordered: ordered(&s.name, q),
                 })
                 .filter(|m| !m.points.is_empty())
                 .collect()
@@ -484,7 +506,26 @@ pub(super) fn figures(
             continue;
         }
         let path = dir.join(format!("{name}.png"));
-        loglog_error(&series, &title, &xl, "error", &path)?;
+        let mut chart = Chart::new(
+            title,
+            Axis::log(xl),
+            Axis::log("error against the reference (relative)"),
+        )
+        .subtitled(format!("suite {}", suite.name));
+        for m in &series {
+            if m.ordered {
+                chart.layers.extend(convergence_layers(&m.label, &m.points));
+            } else {
+                chart = chart.with(Layer::Series(Series::line(
+                    format!("{} (no order: not monotone)", m.label),
+                    m.points.iter().map(|&(x, y)| Point::plain(x, y)).collect(),
+                )));
+            }
+        }
+        if series.iter().any(|m| m.ordered) {
+            chart.note = "dashed: least-squares power law".into();
+        }
+        chart.write(&path)?;
         written.push(path);
     }
     Ok(written)

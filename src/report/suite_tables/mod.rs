@@ -113,7 +113,7 @@ pub fn write(suite: &Suite, results: &[CaseResult], command: &str) -> Result<Wri
             let orders = convergence::order_rows(suite, &rows);
             let a = put(&convergence::table(&rows)?, "convergence.parquet")?;
             let b = put(&convergence::orders_table(&orders)?, "orders.parquet")?;
-            let figs = convergence::figures(folder, suite, &rows)?;
+            let figs = convergence::figures(folder, suite, &rows, &orders)?;
             let text = convergence::report(suite, &rows, &orders, &figs, folder, command);
             (vec![a, b], text, 0, rows.len())
         }
