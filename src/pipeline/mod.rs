@@ -6,6 +6,7 @@
 mod error;
 mod keep;
 mod scene;
+mod snapshot_runs;
 mod study;
 mod suite;
 

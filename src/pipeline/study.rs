@@ -4,9 +4,9 @@
 use crate::pipeline::keep::{keep_file, kept_study};
 use crate::pipeline::{Error, Notice};
 use crate::record::Store;
-use crate::report::{Collected, snapshots};
-use crate::scene::{Estimate, RunOutcome};
-use crate::study::{Executed, Plan, PlannedRun, Shard, StudyError, StudyFile, records, run_plan};
+use crate::report::Collected;
+use crate::scene::Estimate;
+use crate::study::{Executed, Plan, Shard, StudyError, StudyFile, records, run_plan};
 use std::path::{Path, PathBuf};
 
 /// More bond updates than this (≈ 14 h on 2 threads) earn a warning.
@@ -131,24 +131,15 @@ pub fn run_study(
     if let Some(n) = keep_file(path, &kept_study(&study.output), "study")? {
         notify(Notice::Note(n));
     }
-    let o = &study.output_options;
-    let draw = |run: &PlannedRun, out: &RunOutcome| {
-        // Field figures of the first seed of every grid point (the paper's nephogram sequences).
-        if out.snapshots.is_empty() || run.seed_index != 0 || !(o.figures || o.vtk) {
-            return;
-        }
-        let dir = snapshots::grid_point_dir(&study.output, &plan.point_of(run).values);
-        if let Err(e) = snapshots::write(&dir, study.scene.name(), out, o.vtk) {
-            notify(Notice::Warning(format!(
-                "snapshot figures of run {}: {e}",
-                run.key
-            )));
-        }
-    };
-    let executed = run_plan(study, plan, &store, shard, Some(&draw))?;
-    // Unsharded: the tables exactly as `pdstudy collect` builds them, from the kept file.
+    let executed = run_plan(study, plan, &store, shard, None)?;
+    // Unsharded: the field figures of chosen seeds, then the tables exactly as
+    // `pdstudy collect` builds them, from the kept file.
     let collected = match shard {
-        None => Some(collect(&study.output, command)?),
+        None => {
+            let (recs, _) = records(plan, &store);
+            crate::pipeline::snapshot_runs::draw_snapshots(study, plan, &recs, notify);
+            Some(collect(&study.output, command)?)
+        }
         Some(_) => None,
     };
     Ok(StudyDone {

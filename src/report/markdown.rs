@@ -35,6 +35,8 @@ pub struct ReportInput<'a> {
     pub statuses: Vec<(String, usize)>,
     pub wall_total: f64,
     pub figures: Vec<crate::report::charts::Written>,
+    /// Field figures under `figures/snapshots/`, relative paths.
+    pub snapshots: Vec<String>,
     pub command: &'a str,
 }
 
@@ -190,6 +192,20 @@ pub fn render(r: &ReportInput) -> String {
                 row.wall_s,
                 row.seeds_to_halve.map_or("–".into(), |x| x.to_string())
             );
+        }
+        let _ = writeln!(o);
+    }
+    if !r.snapshots.is_empty() {
+        let _ = writeln!(o, "## Field snapshots\n");
+        let _ = writeln!(
+            o,
+            "Damage (a) and horizontal displacement (b) at the study's snapshot times, for the seed \
+             with the median and the seed with the largest |deflection| of each grid point (one run \
+             where the point is deterministic), cropped to where the crack runs, the notch outlined \
+             in magenta:\n"
+        );
+        for p in &r.snapshots {
+            let _ = writeln!(o, "- [{p}]({p})");
         }
         let _ = writeln!(o);
     }

@@ -62,6 +62,24 @@ pub struct Collected {
     pub path: PathBuf,
 }
 
+/// The field figures under `figures/snapshots/`, relative to the study folder, sorted.
+fn snapshot_figures(folder: &Path) -> Vec<String> {
+    let root = folder.join("figures").join("snapshots");
+    let mut out = Vec::new();
+    for d in std::fs::read_dir(&root).into_iter().flatten().flatten() {
+        for f in std::fs::read_dir(d.path()).into_iter().flatten().flatten() {
+            let p = f.path();
+            if p.extension().is_some_and(|e| e == "png" || e == "svg")
+                && let Ok(rel) = p.strip_prefix(folder)
+            {
+                out.push(rel.display().to_string());
+            }
+        }
+    }
+    out.sort();
+    out
+}
+
 /// Writes every table, the figures and `report.md` of a study into `folder` from its records
 /// (in plan order, None where missing).
 pub fn write_study(
@@ -105,6 +123,7 @@ pub fn write_study(
     } else {
         Vec::new()
     };
+    let snapshots = snapshot_figures(folder);
     let text = markdown::render(&markdown::ReportInput {
         study,
         collected: &c,
@@ -114,6 +133,7 @@ pub fn write_study(
         statuses,
         wall_total,
         figures,
+        snapshots,
         command,
     });
     write_atomic(&folder.join("report.md"), text.as_bytes())?;

@@ -13,7 +13,7 @@
 //! (sampled at every increment, whatever metrics the caller wants).
 
 use crate::model::{BondRules, HeterogeneitySeed};
-use crate::scene::crack::{CrackFrame, CrackWatch, Mirror};
+use crate::scene::crack::{CrackFrame, CrackWatch, Mirror, NotchShape};
 use crate::scene::outcome::outcome;
 use crate::scene::params::{Kind, NON_NEGATIVE, POSITIVE, ParamSpec, Params, Value};
 use crate::scene::snapshot::Pending;
@@ -322,6 +322,9 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
             f64::NEG_INFINITY,
             h - rows as f64 * dx - delta - dx,
         ),
+        // The ligament and its neighbourhood: a square of the beam's height about mid-span.
+        view: (0.5 * l - 0.6 * h, 0.5 * l + 0.6 * h, 0.0, h),
+        notch: NotchShape::Slot(0.5 * l - 0.5 * width, 0.5 * l + 0.5 * width, 0.0, notch),
     };
     Ok(Beam {
         system,

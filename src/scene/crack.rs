@@ -26,6 +26,20 @@ pub struct CrackFrame {
     /// The crack has crossed the specimen when a crack tip leaves this box (x_max, y_min,
     /// y_max), m: the plate's free edges less δ, the beam's top less its no-fail zone.
     pub arrival: (f64, f64, f64),
+    /// The region where the crack runs, for figures: (x_min, x_max, y_min, y_max), m (the
+    /// beam's ligament, the plate's half beyond the notch).
+    pub view: (f64, f64, f64, f64),
+    /// The notch, drawn apart from the crack in figures.
+    pub notch: NotchShape,
+}
+
+/// The shape of a notch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum NotchShape {
+    /// A slot of deleted points: the rectangle (x_min, x_max, y_min, y_max), m.
+    Slot(f64, f64, f64, f64),
+    /// A cut of bonds along the segment from `.0` to `.1`, m.
+    Cut((f64, f64), (f64, f64)),
 }
 
 /// The mirror axis of a crack frame.

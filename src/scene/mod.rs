@@ -24,7 +24,7 @@ mod snapshot;
 mod spec;
 mod warnings;
 
-pub use crack::{CrackFrame, Mirror, crack_threshold};
+pub use crack::{CrackFrame, Mirror, NotchShape, crack_threshold};
 pub use outcome::{Estimate, Profile, RunOutcome, SetupError, Status, Validation};
 pub use params::{ParamError, ParamSpec, Params, Value};
 pub use request::{CrackSample, Observer, RunRequest};

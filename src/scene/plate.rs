@@ -6,7 +6,7 @@
 //! `metrics.sample_interval`, whatever metrics the caller wants).
 
 use crate::model::{BondRules, Segment};
-use crate::scene::crack::{CrackFrame, CrackWatch, Mirror};
+use crate::scene::crack::{CrackFrame, CrackWatch, Mirror, NotchShape};
 use crate::scene::dynamic::{self, Sampling};
 use crate::scene::outcome::outcome;
 use crate::scene::params::{Kind, NON_NEGATIVE, POSITIVE, ParamSpec, Params, Value};
@@ -256,6 +256,10 @@ pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
             sys.horizon.delta,
             h - sys.horizon.delta,
         ),
+        // Where the crack runs: from a little before the notch tip to the far edge, within
+        // ±0.3 of the height of the axis (branches of the paper's plate stay inside).
+        view: ((notch - 0.05 * l).max(0.0), l, 0.2 * h, 0.8 * h),
+        notch: NotchShape::Cut((0.0, 0.5 * h), (notch, 0.5 * h)),
     };
     Ok((sys, frame))
 }

@@ -104,7 +104,9 @@ fn execute_inner(
     let req = RunRequest {
         params: &point.params,
         seed: run.seed,
-        snapshots: study.output_options.snapshots.clone(),
+        // Field snapshots are taken by the pipeline's figure runs of chosen seeds, not by every
+        // run (a run's record does not depend on them).
+        snapshots: Vec::new(),
         deadline: study
             .run_timeout
             .map(|t| start + Duration::from_secs_f64(t)),

@@ -2,7 +2,7 @@
 //!
 //! A run's key is the SHA-256 of a canonical text of everything that determines its result:
 //! the pdstudy version, the scene, every resolved parameter (sorted), the seed, the requested
-//! metrics and snapshots. Changing any of them gives new keys, so results of a changed study
+//! metrics and the time limit. Changing any of them gives new keys, so results of a changed study
 //! are never mixed with old ones; an unchanged run keeps its key and is not run again.
 //!
 //! Common random numbers: every grid point uses the same seed indices 0..seeds, so runs that
@@ -141,7 +141,6 @@ fn run_key(study: &StudyFile, params: &Params, seed: HeterogeneitySeed) -> Strin
         text += &format!("{k}={v}\n");
     }
     text += &format!("metrics={:?}\n", study.metrics.names());
-    text += &format!("snapshots={:?}\n", study.output_options.snapshots);
     text += &format!("timeout={:?}\n", study.run_timeout);
     sha256_hex(text.as_bytes())
 }
