@@ -413,30 +413,58 @@ fn runs_past_their_time_limit_are_marked_timeout() {
 // Snapshots requested by a study become nephograms of the first seed of every grid point.
 #[test]
 fn study_snapshots_become_field_figures() {
+    // 2 seeds at M = 0 and 5 %, 2 loads: the study has no |deflection| or crack length metric
+    // requested here, so a random point shows seed 0 and a deterministic one its one run.
     let d = tmp("snaps");
     let s = study(&d, 2, "0.25");
-    let text =
-        std::fs::read_to_string(&s).unwrap() + "[output]\nsnapshots = [\"30us\", \"final\"]\n";
+    let text = std::fs::read_to_string(&s).unwrap()
+        + "[metrics]\nnames = [\"abs_deflection\"]\n[output]\nsnapshots = [\"30us\", \"final\"]\n";
     std::fs::write(&s, text).unwrap();
     run_ok(&["run", s.to_str().unwrap()]);
     let dir = d.join("out/figures/snapshots");
-    let points: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
+    let mut points: Vec<_> = std::fs::read_dir(&dir).unwrap().flatten().collect();
+    points.sort_by_key(|e| e.file_name());
     assert_eq!(points.len(), 4, "one folder per grid point");
-    for p in points {
-        let files: Vec<String> = std::fs::read_dir(p.path())
+    for p in &points {
+        let mut files: Vec<String> = std::fs::read_dir(p.path())
             .unwrap()
             .flatten()
             .map(|e| e.file_name().to_string_lossy().into_owned())
             .collect();
-        assert_eq!(
-            files.iter().filter(|f| f.starts_with("damage_")).count(),
-            2,
-            "{files:?}"
-        );
-        assert_eq!(
-            files.iter().filter(|f| f.starts_with("ux_")).count(),
-            2,
-            "{files:?}"
-        );
+        files.sort();
+        let name = p.file_name().to_string_lossy().into_owned();
+        if name.starts_with("heterogeneity-0_") {
+            // Deterministic: its one run.
+            assert_eq!(files, vec!["the-seed0.png"], "{name}");
+        } else {
+            // The median and the largest |deflection| of two seeds: seed (n − 1)/2 = the
+            // smaller and the larger one, so both seeds, unless they are equal.
+            // (or the first run where no run has a crack longer than δ, hence no deflection).
+            assert!(
+                files
+                    .iter()
+                    .any(|f| f.starts_with("median-seed") || f.starts_with("seed-seed"))
+                    && files.len() <= 2
+                    && files.iter().all(|f| f.ends_with(".png")),
+                "{name}: {files:?}"
+            );
+        }
     }
+    // Resume: a rerun finds the figures and redoes none (their times are unchanged).
+    let det = points
+        .iter()
+        .find(|p| {
+            p.file_name()
+                .to_string_lossy()
+                .starts_with("heterogeneity-0_")
+        })
+        .expect("the M = 0 folder")
+        .path()
+        .join("the-seed0.png");
+    let first = std::fs::metadata(&det).unwrap().modified().unwrap();
+    run_ok(&["run", s.to_str().unwrap()]);
+    let again = std::fs::metadata(&det).unwrap().modified().unwrap();
+    assert_eq!(first, again);
+    let report = std::fs::read_to_string(d.join("out/report.md")).unwrap();
+    assert!(report.contains("## Field snapshots"), "{report}");
 }

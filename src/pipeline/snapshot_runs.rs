@@ -48,7 +48,10 @@ fn chosen(recs: &[&RunRecord], deterministic: bool, metric: Option<&str>) -> Vec
         .filter_map(|r| r.value(metric).map(|x| (x, r.seed_index)))
         .collect();
     if v.is_empty() {
-        return Vec::new();
+        // No run defines the metric (e.g. no crack longer than δ yet): show the first run.
+        return ok.first().map_or(Vec::new(), |r| {
+            vec![(r.seed_index, format!("seed {}", r.seed_index))]
+        });
     }
     v.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
     let n = v.len();
