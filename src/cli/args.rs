@@ -34,6 +34,8 @@ pub enum Command {
     },
     /// Run one scene directly and print a one-line summary.
     Scene(SceneArgs),
+    /// Regenerate the figures of the paper's §4 (Figs 6, 9–11, 13–17) with a README.
+    PaperFigures(pdstudy::pipeline::PaperFigureArgs),
 }
 
 /// `pdstudy bench`.

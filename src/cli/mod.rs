@@ -76,6 +76,13 @@ pub fn main() -> ExitCode {
         Command::Collect { folder } => run::collect(&folder, &command_line),
         Command::Scene(a) => scene::scene(&a),
         Command::Bench(a) => bench::bench(&a),
+        Command::PaperFigures(a) => pdstudy::pipeline::paper_figures(&a)
+            .map(|w| {
+                for p in w {
+                    println!("wrote {}", p.display());
+                }
+            })
+            .map_err(Failure::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

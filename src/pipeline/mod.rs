@@ -5,6 +5,7 @@
 
 mod error;
 mod keep;
+mod paper_figures;
 mod scene;
 mod snapshot_runs;
 mod study;
@@ -13,6 +14,7 @@ mod suite;
 pub use crate::report::suite_tables::Written;
 pub use crate::report::{Collected, ReportError};
 pub use error::Error;
+pub use paper_figures::{PaperFigureArgs, paper_figures, readme};
 pub use scene::{
     PreparedScene, SceneOutputs, SceneRequest, SceneResult, prepare_scene, run_scene, scene_outputs,
 };

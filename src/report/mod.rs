@@ -10,6 +10,7 @@ pub mod comparisons;
 pub mod groups;
 mod markdown;
 mod metadata;
+pub mod paper_figures;
 mod present;
 mod resolution;
 mod runs_table;
