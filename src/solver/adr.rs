@@ -1,18 +1,32 @@
-//! Adaptive dynamic relaxation (Kilic & Madenci 2010) for quasi-static runs, SPEC §1.7.
+//! Adaptive dynamic relaxation (Kilic & Madenci 2010) for quasi-static runs, SPEC §1.7: today's
+//! method, kept as the reference the quasi-static driver (`solver::quasi_static`, its
+//! `Method::Adr`) is compared against. What it does, as it is:
 //!
 //! The static equilibrium F(u) = 0 is reached as the steady state of a damped fictitious
 //! dynamics with Δt = 1:
-//! - fictitious diagonal density λ_i = ¼ Δt² Σ_j |K_ij| = ½ Σ_j V_j c/|ξ| (the row sum of the
-//!   bond stiffness matrix, diagonal plus off-diagonal), which keeps the explicit scheme stable;
+//! - fictitious diagonal density λ_i = ½ Σ_j V_j c/|ξ| (the same for x and y). This is NOT
+//!   Kilic–Madenci's bound ¼ Δt² Σ_j |K_ij|: for a row of the bond stiffness matrix
+//!   K = Σ c V/|ξ| ξ̂ξ̂ᵀ that bound is ¼ Σ_j c V/|ξ| (2ξ̂ₓ² + |ξ̂ₓξ̂ᵧ|), and ½ Σ c V/|ξ| is 1.62×
+//!   it for an interior point (quadratic kernel, m = 6, with volume correction): safe for
+//!   stability, slower by about √1.62 ≈ 1.27 in iterations;
 //! - damping c_n = 2 √(uᵀ ¹K u / uᵀu) with the local diagonal stiffness
 //!   ¹K_ii = −(F_iⁿ − F_iⁿ⁻¹)/(λ_i Δt v_iⁿ⁻½), computed as ONE global value per iteration from
 //!   sums taken band by band in a fixed order (never per thread or chunk, so results do not
-//!   change with the thread count); c_n = 0 when the ratio is ≤ 0, capped below 2;
+//!   change with the thread count); c_n = 0 when the ratio is ≤ 0, capped below 2. The
+//!   denominator uᵀu runs over every point, the prescribed ones included (whose velocity is 0
+//!   and which add nothing to the numerator), which lowers c_n when the prescribed
+//!   displacements are large against the free ones;
 //! - vⁿ⁺½ = ((2 − c_n Δt) vⁿ⁻½ + 2Δt Fⁿ/λ)/(2 + c_n Δt), uⁿ⁺¹ = uⁿ + Δt vⁿ⁺½.
 //!
+//! Each iteration is a force pass of the dynamic loop, so a bond breaks in the fictitious
+//! iterations (and on an extrapolated starting state) as soon as its stretch reaches s0: the
+//! crack depends on the relaxation path. The fictitious damping removes energy; a quasi-static
+//! run reports it apart ("damped energy"), not as balance error.
+//!
 //! Prescribed displacements (load patch, supports) are held fixed; their forces are the
-//! reactions. An increment is converged when the residual force on the free degrees of freedom
-//! is small against the reactions and loads: ‖F_free‖₂ ≤ tol · ‖F_fixed, b‖₂.
+//! reactions. An increment is converged when ‖F_free‖₂ ≤ tol · ‖F_fixed, b‖₂: a 2-norm over all
+//! free points against one over the few prescribed ones, so a residual spread coherently over N
+//! points passes with √N·tol of the reactions (issue 15).
 //!
 //! All of this state lives here and is allocated only by quasi-static scenes: a dynamic run
 //! carries none of it.
@@ -147,6 +161,16 @@ impl Relaxation {
             .enumerate()
             .filter(|(n, _)| which(*n))
             .map(|(_, f)| sys.fy[f.0])
+            .sum()
+    }
+
+    /// The same in x.
+    pub fn force_x(&self, sys: &PdSystem, which: impl Fn(usize) -> bool) -> f64 {
+        self.fixed
+            .iter()
+            .enumerate()
+            .filter(|(n, _)| which(*n))
+            .map(|(_, f)| sys.fx[f.0])
             .sum()
     }
 

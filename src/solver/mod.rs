@@ -7,7 +7,9 @@
 pub mod adr;
 pub mod damage;
 pub mod energy;
+pub mod explicit;
 pub mod force;
+pub mod quasi_static;
 pub mod system;
 pub mod timestep;
 

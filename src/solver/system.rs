@@ -519,6 +519,11 @@ impl PdSystem {
         }
     }
 
+    /// Counts one step taken by a driver outside [`PdSystem::step`] (the explicit ramp).
+    pub(crate) fn advance_clock(&mut self) {
+        self.steps += 1;
+    }
+
     /// `n` steps, stopping at the first instability.
     pub fn run(&mut self, n: u64) -> Result<(), Instability> {
         for _ in 0..n {

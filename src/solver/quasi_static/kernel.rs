@@ -1,0 +1,356 @@
+//! Bond sweeps of the quasi-static solver, on the same stencil and band layout as the force
+//! loop (`solver::force`): the internal force with a frozen bond set (no bond breaks while
+//! the solver iterates), the product with the small-strain stiffness, and its 2×2 diagonal
+//! blocks.
+//!
+//! Why not the force loop: it drops a bond the moment its stretch reaches s0 (eq 6), which is
+//! right for dynamics but makes a quasi-static crack depend on the iteration path. Here bonds
+//! only break in [`super::breaking`], between converged states.
+//!
+//! The small-strain stiffness of a pair is K_b = c V/|ξ| ξ̂ξ̂ᵀ (the tangent of eq 9 at η = 0);
+//! the exact tangent differs from it by terms of the order of the stretch and rotation
+//! (≈ 10⁻³ in a beam at the peak), so a Newton step on K_b reduces the residual by about that
+//! factor. K_b is constant for a bond set, symmetric and positive semi-definite: CG on it never
+//! breaks down, and previous search directions stay valid until a bond breaks.
+//!
+//! Each pair is evaluated once and applied to both ends; a band writes its own rows and a halo
+//! for the `radius` rows above, added afterwards in band order: results are bit-identical on
+//! any number of threads (as in the force loop).
+
+use crate::solver::PdSystem;
+use crate::solver::force::{Band, Grid, Isa, PairCoef};
+use rayon::prelude::*;
+
+/// Row buffers and halos of one band.
+pub(crate) struct BandScratch {
+    halo: [Vec<f64>; 3],
+    t: [Vec<f64>; 3],
+    acc: Vec<f64>,
+    /// Rows (k, l) where a breakable bond reached its critical stretch.
+    pub flagged: Vec<(u32, u32)>,
+}
+
+/// Scratch space of the sweeps, allocated once per driver.
+pub(crate) struct Sweeps {
+    grid: Grid,
+    isa: Isa,
+    /// Per half-stencil offset: c V/|ξ|³, so that K_b = kl ξξᵀ.
+    kl: Vec<f64>,
+    pub bands: Vec<BandScratch>,
+}
+
+/// What one sweep computes for a row of pairs: `t[n][i]` is added to end p and
+/// `Q_SIGN · t[n][i]` to end q; `acc[i]` is summed over the band.
+trait RowOp<const N: usize>: Sync {
+    const Q_SIGN: f64;
+    /// Returns whether a breakable bond of the row reached its critical stretch.
+    #[allow(clippy::too_many_arguments)]
+    fn row(
+        &self,
+        c: &PairCoef,
+        kl: f64,
+        st: &[u8],
+        xp: [&[f64]; 2],
+        xq: [&[f64]; 2],
+        t: &mut [Vec<f64>; 3],
+        acc: &mut [f64],
+    ) -> bool;
+}
+
+/// Internal force density F(u) of the intact bonds (frozen: an over-stretched bond still
+/// carries its force and is only flagged), and the elastic energy (½ c s² |ξ| V V, eq 3) in acc.
+struct Residual;
+
+impl RowOp<2> for Residual {
+    const Q_SIGN: f64 = -1.0;
+    #[inline(always)]
+    fn row(
+        &self,
+        c: &PairCoef,
+        _kl: f64,
+        st: &[u8],
+        xp: [&[f64]; 2],
+        xq: [&[f64]; 2],
+        t: &mut [Vec<f64>; 3],
+        acc: &mut [f64],
+    ) -> bool {
+        let n = st.len();
+        let (uxp, uyp, uxq, uyq) = (&xp[0][..n], &xp[1][..n], &xq[0][..n], &xq[1][..n]);
+        let [t0, t1, _] = t;
+        let (t0, t1, acc) = (&mut t0[..n], &mut t1[..n], &mut acc[..n]);
+        let mut over = false;
+        for i in 0..n {
+            let ex = c.ax + (uxq[i] - uxp[i]);
+            let ey = c.ay + (uyq[i] - uyp[i]);
+            let r = (ex * ex + ey * ey).sqrt();
+            let s = st[i];
+            let live = s != 0;
+            over |= (s == 1) & (r >= c.rcrit);
+            let g = c.cfl * (r - c.len) / r;
+            let g = if live { g } else { 0.0 };
+            t0[i] = g * ex;
+            t1[i] = g * ey;
+            let sr = (r - c.len) / c.len;
+            acc[i] += if live { c.energy * sr * sr } else { 0.0 };
+        }
+        over
+    }
+}
+
+/// y = K x with the small-strain stiffness: the pair term kl (ξ·(x_p − x_q)) ξ.
+struct Product;
+
+impl RowOp<2> for Product {
+    const Q_SIGN: f64 = -1.0;
+    #[inline(always)]
+    fn row(
+        &self,
+        c: &PairCoef,
+        kl: f64,
+        st: &[u8],
+        xp: [&[f64]; 2],
+        xq: [&[f64]; 2],
+        t: &mut [Vec<f64>; 3],
+        _acc: &mut [f64],
+    ) -> bool {
+        let n = st.len();
+        let (xxp, xyp, xxq, xyq) = (&xp[0][..n], &xp[1][..n], &xq[0][..n], &xq[1][..n]);
+        let [t0, t1, _] = t;
+        let (t0, t1) = (&mut t0[..n], &mut t1[..n]);
+        for i in 0..n {
+            let proj = kl * (c.ax * (xxp[i] - xxq[i]) + c.ay * (xyp[i] - xyq[i]));
+            let proj = if st[i] != 0 { proj } else { 0.0 };
+            t0[i] = proj * c.ax;
+            t1[i] = proj * c.ay;
+        }
+        false
+    }
+}
+
+/// The 2×2 diagonal blocks of K: (Kxx, Kxy, Kyy) per point.
+struct Diagonal;
+
+impl RowOp<3> for Diagonal {
+    const Q_SIGN: f64 = 1.0;
+    #[inline(always)]
+    fn row(
+        &self,
+        c: &PairCoef,
+        kl: f64,
+        st: &[u8],
+        _xp: [&[f64]; 2],
+        _xq: [&[f64]; 2],
+        t: &mut [Vec<f64>; 3],
+        _acc: &mut [f64],
+    ) -> bool {
+        let n = st.len();
+        let [t0, t1, t2] = t;
+        let (t0, t1, t2) = (&mut t0[..n], &mut t1[..n], &mut t2[..n]);
+        let (xx, xy, yy) = (kl * c.ax * c.ax, kl * c.ax * c.ay, kl * c.ay * c.ay);
+        for i in 0..n {
+            let live = st[i] != 0;
+            t0[i] = if live { xx } else { 0.0 };
+            t1[i] = if live { xy } else { 0.0 };
+            t2[i] = if live { yy } else { 0.0 };
+        }
+        false
+    }
+}
+
+impl Sweeps {
+    pub fn new(sys: &PdSystem) -> Sweeps {
+        let g = sys.grid;
+        let bands = sys
+            .bands
+            .iter()
+            .map(|_| BandScratch {
+                halo: std::array::from_fn(|_| vec![0.0; g.radius * g.width]),
+                t: std::array::from_fn(|_| vec![0.0; g.nx]),
+                acc: vec![0.0; g.nx],
+                flagged: Vec::new(),
+            })
+            .collect();
+        Sweeps {
+            grid: g,
+            isa: sys.isa(),
+            kl: sys.pairs.iter().map(|c| c.cfl / (c.len * c.len)).collect(),
+            bands,
+        }
+    }
+
+    /// F(u) + b into `f` (padded arrays) with the bond set frozen; returns the elastic energy
+    /// per unit thickness (J/m) and leaves in `bands[..].flagged` the rows with a breakable bond
+    /// at or beyond its critical stretch.
+    pub fn residual(&mut self, sys: &PdSystem, mut f: [&mut [f64]; 2]) -> f64 {
+        let e = self.sweep(sys, &Residual, [&sys.ux, &sys.uy], &mut f);
+        for &(p, bx, by) in sys.loads.iter().flatten() {
+            f[0][p] += bx;
+            f[1][p] += by;
+        }
+        e
+    }
+
+    /// y = K x (small-strain stiffness of the intact bonds).
+    pub fn product(&mut self, sys: &PdSystem, x: [&[f64]; 2], mut y: [&mut [f64]; 2]) {
+        self.sweep(sys, &Product, x, &mut y);
+    }
+
+    /// The 2×2 diagonal blocks of K into (xx, xy, yy).
+    pub fn diagonal(&mut self, sys: &PdSystem, mut d: [&mut [f64]; 3]) {
+        let z: &[f64] = &sys.ux;
+        self.sweep(sys, &Diagonal, [z, z], &mut d);
+    }
+
+    /// Whether the last residual sweep flagged any bond at its critical stretch.
+    pub fn any_flagged(&self) -> bool {
+        self.bands.iter().any(|b| !b.flagged.is_empty())
+    }
+
+    fn sweep<const N: usize, O: RowOp<N>>(
+        &mut self,
+        sys: &PdSystem,
+        op: &O,
+        x: [&[f64]; 2],
+        out: &mut [&mut [f64]; N],
+    ) -> f64 {
+        let g = self.grid;
+        let chunk = g.band_rows * g.width;
+        let (lo, hi) = (g.pad * g.width, (g.pad + g.ny) * g.width);
+        // Rows outside the interior (ghost frame) are never written: keep them zero.
+        let mut iters = out.each_mut().map(|o| o[lo..hi].chunks_mut(chunk));
+        let mut work = Vec::with_capacity(sys.bands.len());
+        for (b, s) in sys.bands.iter().zip(self.bands.iter_mut()) {
+            let o: [&mut [f64]; N] =
+                std::array::from_fn(|n| iters[n].next().expect("one chunk per band"));
+            work.push((b, s, o));
+        }
+        let (isa, pairs, kl) = (self.isa, &sys.pairs, &self.kl);
+        let sums: Vec<f64> = work
+            .par_iter_mut()
+            .map(|(band, s, o)| band_sweep(isa, &g, pairs, kl, op, x, band, s, o))
+            .collect();
+        // Halos in band order: band b's halo lands on the first rows of band b + 1 (a band is
+        // at least `radius` rows high).
+        for b in 1..work.len() {
+            let (below, here) = work.split_at_mut(b);
+            let (halo, o) = (&below[b - 1].1.halo, &mut here[0].2);
+            for n in 0..N {
+                let len = halo[n].len().min(o[n].len());
+                for (y, h) in o[n][..len].iter_mut().zip(&halo[n][..len]) {
+                    *y += h;
+                }
+            }
+        }
+        sums.iter().sum()
+    }
+}
+
+/// One band of a sweep: zero its rows, visit every pair row, scatter to both ends.
+#[allow(clippy::too_many_arguments)]
+fn band_sweep<const N: usize, O: RowOp<N>>(
+    isa: Isa,
+    g: &Grid,
+    pairs: &[PairCoef],
+    kl: &[f64],
+    op: &O,
+    x: [&[f64]; 2],
+    band: &Band,
+    s: &mut BandScratch,
+    out: &mut [&mut [f64]; N],
+) -> f64 {
+    match isa {
+        // SAFETY: `Isa::detect` saw these features on this CPU.
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx512 => unsafe { band_sweep_avx512(g, pairs, kl, op, x, band, s, out) },
+        #[cfg(target_arch = "x86_64")]
+        Isa::Avx2 => unsafe { band_sweep_avx2(g, pairs, kl, op, x, band, s, out) },
+        _ => band_sweep_impl(g, pairs, kl, op, x, band, s, out),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi2")]
+#[allow(clippy::too_many_arguments)]
+fn band_sweep_avx512<const N: usize, O: RowOp<N>>(
+    g: &Grid,
+    pairs: &[PairCoef],
+    kl: &[f64],
+    op: &O,
+    x: [&[f64]; 2],
+    band: &Band,
+    s: &mut BandScratch,
+    out: &mut [&mut [f64]; N],
+) -> f64 {
+    band_sweep_impl(g, pairs, kl, op, x, band, s, out)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,bmi2")]
+#[allow(clippy::too_many_arguments)]
+fn band_sweep_avx2<const N: usize, O: RowOp<N>>(
+    g: &Grid,
+    pairs: &[PairCoef],
+    kl: &[f64],
+    op: &O,
+    x: [&[f64]; 2],
+    band: &Band,
+    s: &mut BandScratch,
+    out: &mut [&mut [f64]; N],
+) -> f64 {
+    band_sweep_impl(g, pairs, kl, op, x, band, s, out)
+}
+
+#[inline(always)]
+#[allow(clippy::too_many_arguments)]
+fn band_sweep_impl<const N: usize, O: RowOp<N>>(
+    g: &Grid,
+    pairs: &[PairCoef],
+    kl: &[f64],
+    op: &O,
+    x: [&[f64]; 2],
+    band: &Band,
+    s: &mut BandScratch,
+    out: &mut [&mut [f64]; N],
+) -> f64 {
+    let (nx, w, rows, j0) = (g.nx, g.width, band.rows, band.j0);
+    for o in out.iter_mut() {
+        o.fill(0.0);
+    }
+    for h in s.halo.iter_mut().take(N) {
+        h.fill(0.0);
+    }
+    s.acc.fill(0.0);
+    s.flagged.clear();
+    for (k, c) in pairs.iter().enumerate() {
+        for l in 0..rows {
+            let gp = g.row_start(j0 + l);
+            let gq = (gp as isize + (c.b * w) as isize + c.a) as usize;
+            let st = band.state_row(k, l, nx);
+            let xp = [&x[0][gp..gp + nx], &x[1][gp..gp + nx]];
+            let xq = [&x[0][gq..gq + nx], &x[1][gq..gq + nx]];
+            if op.row(c, kl[k], st, xp, xq, &mut s.t, &mut s.acc) {
+                s.flagged.push((k as u32, l as u32));
+            }
+            let lp = l * w + g.pad;
+            let lq = l + c.b;
+            let cq = (g.pad as isize + c.a) as usize;
+            for (n, o) in out.iter_mut().enumerate() {
+                let t = &s.t[n][..nx];
+                let yp = &mut o[lp..lp + nx];
+                for (y, t) in yp.iter_mut().zip(t) {
+                    *y += t;
+                }
+                let yq = if lq < rows {
+                    &mut o[lq * w + cq..lq * w + cq + nx]
+                } else {
+                    let h = (lq - rows) * w + cq;
+                    &mut s.halo[n][h..h + nx]
+                };
+                for (y, t) in yq.iter_mut().zip(t) {
+                    *y += O::Q_SIGN * t;
+                }
+            }
+        }
+    }
+    s.acc.iter().sum()
+}

@@ -1,0 +1,131 @@
+//! Preconditioned conjugate gradients on the small-strain stiffness K of the free degrees of
+//! freedom. Preconditioner: the 2×2 diagonal blocks of K (block Jacobi) plus, when present, the
+//! coarse correction of [`super::coarse`] (additive two-level: M⁻¹ = D⁻¹ + Z A_c⁻¹ Zᵀ, SPD).
+
+use crate::solver::PdSystem;
+use crate::solver::quasi_static::coarse::Coarse;
+use crate::solver::quasi_static::constraints::Constraints;
+use crate::solver::quasi_static::kernel::Sweeps;
+use crate::solver::quasi_static::vector::{Field, axpy, dot, xpby};
+
+/// Work arrays and the inverse diagonal blocks of one bond set.
+pub(crate) struct Pcg {
+    /// Inverse 2×2 blocks (xx, xy, yy) restricted to the free components.
+    inv: [Vec<f64>; 3],
+    pub r: Field,
+    z: Field,
+    p: Field,
+    q: Field,
+    /// K products done (each costs about one force pass).
+    pub products: u64,
+    pub coarse: Option<Coarse>,
+}
+
+/// Why a solve stopped.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Stop {
+    Converged,
+    MaxIterations,
+    /// pᵀKp ≤ 0: K is singular on the search direction (a free fragment).
+    Breakdown,
+}
+
+impl Pcg {
+    pub fn new(cells: usize) -> Pcg {
+        Pcg {
+            inv: std::array::from_fn(|_| vec![0.0; cells]),
+            r: Field::zeros(cells),
+            z: Field::zeros(cells),
+            p: Field::zeros(cells),
+            q: Field::zeros(cells),
+            products: 0,
+            coarse: None,
+        }
+    }
+
+    /// Recomputes the inverse diagonal blocks for the current bond set.
+    pub fn update_diagonal(&mut self, sys: &PdSystem, sw: &mut Sweeps, c: &Constraints) {
+        let [a, b, d] = &mut self.inv;
+        sw.diagonal(sys, [a, b, d]);
+        for p in 0..a.len() {
+            let (fx, fy) = (c.free.x[p], c.free.y[p]);
+            let (xx, xy, yy) = (a[p] * fx, b[p] * fx * fy, d[p] * fy);
+            let det = xx * yy - xy * xy;
+            let (ixx, ixy, iyy) = if fx > 0.0 && fy > 0.0 && det > 0.0 {
+                (yy / det, -xy / det, xx / det)
+            } else {
+                (
+                    if xx > 0.0 { 1.0 / xx } else { 0.0 },
+                    0.0,
+                    if yy > 0.0 { 1.0 / yy } else { 0.0 },
+                )
+            };
+            a[p] = ixx;
+            b[p] = ixy;
+            d[p] = iyy;
+        }
+    }
+
+    fn precondition(&mut self, sys: &PdSystem, c: &Constraints) {
+        let [a, b, d] = &self.inv;
+        for p in 0..a.len() {
+            let (rx, ry) = (self.r.x[p], self.r.y[p]);
+            self.z.x[p] = a[p] * rx + b[p] * ry;
+            self.z.y[p] = b[p] * rx + d[p] * ry;
+        }
+        if let Some(co) = self.coarse.as_mut() {
+            co.correct(sys, c, self.r.r(), self.z.w());
+        }
+    }
+
+    /// Solves K du = r by PCG, continuing from `du` with `self.r` its residual (masked to the
+    /// free set) and `df0` the sum of K du over the load points; `done(n, r, df)` decides
+    /// convergence on the current residual, with df that sum now (how far the load-patch force
+    /// has moved).
+    #[allow(clippy::too_many_arguments)]
+    pub fn solve(
+        &mut self,
+        sys: &PdSystem,
+        sw: &mut Sweeps,
+        c: &Constraints,
+        du: &mut Field,
+        max_iterations: u64,
+        df0: (f64, f64),
+        mut done: impl FnMut(u64, &Field, (f64, f64)) -> bool,
+    ) -> (u64, Stop) {
+        let mut df = df0;
+        if done(0, &self.r, df) {
+            return (0, Stop::Converged);
+        }
+        self.precondition(sys, c);
+        self.p.x.copy_from_slice(&self.z.x);
+        self.p.y.copy_from_slice(&self.z.y);
+        let mut rz = dot(self.r.r(), self.z.r());
+        for n in 1..=max_iterations {
+            sw.product(sys, self.p.r(), self.q.w());
+            self.products += 1;
+            let kp = c.fixed[..c.load_points]
+                .iter()
+                .fold((0.0, 0.0), |(x, y), &(p, _, _)| {
+                    (x + self.q.x[p], y + self.q.y[p])
+                });
+            c.mask(self.q.w());
+            let pq = dot(self.p.r(), self.q.r());
+            if pq.is_nan() || pq <= 0.0 {
+                return (n, Stop::Breakdown);
+            }
+            let alpha = rz / pq;
+            axpy(alpha, self.p.r(), du.w());
+            axpy(-alpha, self.q.r(), self.r.w());
+            df = (df.0 + alpha * kp.0, df.1 + alpha * kp.1);
+            if done(n, &self.r, df) {
+                return (n, Stop::Converged);
+            }
+            self.precondition(sys, c);
+            let rz_new = dot(self.r.r(), self.z.r());
+            xpby(self.z.r(), rz_new / rz, self.p.w());
+            rz = rz_new;
+        }
+        (max_iterations, Stop::MaxIterations)
+    }
+}

@@ -1,0 +1,106 @@
+//! What the quasi-static driver records per load increment.
+
+/// Something the driver did besides a plain converged increment.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Event {
+    /// The increment did not converge from the last equilibrium at the full step, and the
+    /// step was cut: `from` → `to` (m of prescribed displacement).
+    StepCut { from: f64, to: f64 },
+    /// Unstable crack growth at fixed displacement: after the first equilibrium of the
+    /// increment, `rounds` rounds of breaking and re-equilibrating broke `bonds` bonds and the
+    /// force fell from `force_before` to `force_after` (N). No equilibrium with the shorter
+    /// crack exists at this displacement (a snap-back of the force–displacement curve); the
+    /// driver follows the crack at fixed displacement to the next equilibrium, and the elastic
+    /// energy released beyond the bonds' own goes to the damped energy.
+    UnstableGrowth {
+        rounds: u32,
+        bonds: u64,
+        force_before: f64,
+        force_after: f64,
+    },
+    /// An equilibrium solve stopped at its iteration limit with this relative residual.
+    Unconverged { residual: f64 },
+    /// The stiffness was singular on a search direction (a fragment held by nothing).
+    Singular,
+}
+
+/// One load increment, at its final equilibrium.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Increment {
+    /// 1, 2, ...
+    pub index: u64,
+    /// Prescribed load-point displacement (m).
+    pub displacement: f64,
+    /// Load-patch force at the final equilibrium (N).
+    pub force: f64,
+    /// Load-patch force at the first equilibrium of the increment, before its bonds broke (N):
+    /// the end of the elastic segment, which the external work integrates.
+    pub force_elastic: f64,
+    /// Force evaluations of this increment: residual passes plus stiffness products (a K
+    /// product is the same stencil as a force pass and costs about as much; ADR: its
+    /// iterations).
+    pub force_evaluations: u64,
+    /// Linear-solver iterations (Newton) or relaxation iterations (ADR).
+    pub iterations: u64,
+    /// Break rounds (equilibria after the first).
+    pub rounds: u32,
+    /// Bonds broken by this increment.
+    pub bonds_broken: u64,
+    /// Relative residual of the final equilibrium (‖r_free‖₁/|F_load|; ADR: its own norm).
+    pub residual: f64,
+    /// Energies at the final equilibrium, J: elastic U, dissipated D (bond energies at
+    /// breaking), external work W = ∫F dd, and the damped energy: what left the system between
+    /// equilibria at fixed displacement (U + D before a break round minus after it; for ADR
+    /// also what its fictitious damping took), i.e. what a dynamic run would carry off as
+    /// kinetic energy.
+    pub elastic_energy: f64,
+    pub dissipated_energy: f64,
+    pub external_work: f64,
+    pub damped_energy: f64,
+    pub events: Vec<Event>,
+}
+
+impl Increment {
+    /// |W − (U + D + damped)| / W: the energy balance error, the damped energy kept apart.
+    pub fn balance_error(&self) -> f64 {
+        let held = self.elastic_energy + self.dissipated_energy + self.damped_energy;
+        if self.external_work > 0.0 {
+            (self.external_work - held).abs() / self.external_work
+        } else {
+            held.abs()
+        }
+    }
+}
+
+/// What the callback returns after each increment.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Control {
+    Continue,
+    /// Stop the run, with the reason (e.g. the crack reached the load patch region).
+    Stop(String),
+}
+
+/// Why a run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StopReason {
+    /// The callback stopped it.
+    Callback(String),
+    /// The force fell below this fraction of the peak after the peak.
+    ForceDrop(f64),
+    /// The schedule's maximum displacement was reached.
+    MaxDisplacement,
+    /// A residual became non-finite.
+    NonFinite,
+}
+
+/// A whole run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    pub increments: Vec<Increment>,
+    pub stop: StopReason,
+    /// Over all increments (and the first solve).
+    pub force_evaluations: u64,
+    pub iterations: u64,
+    /// Peak force (N) and its displacement (m).
+    pub peak: Option<(f64, f64)>,
+}

@@ -1,0 +1,411 @@
+//! The quasi-static driver (issue 15, SPEC §1.7 revision 2) on a half-size beam: the paper's
+//! beam scaled by ½ (0.3 m × 0.05 m, span 0.25 m, notch 20 mm × 4 mm) at Δx = 2 mm, m = 6
+//! (150 × 25 points): the same lattice spacing and horizon as the judged Δx = 2 mm run, a
+//! quarter of its points. Loaded by 2 µm increments of the load patch.
+
+use pdstudy::measure::CrackObserver;
+use pdstudy::model::HeterogeneitySeed;
+use pdstudy::scene::beam::{Beam, build};
+use pdstudy::scene::{Observer, RunRequest, Sample, SceneKind};
+use pdstudy::solver::PdSystem;
+use pdstudy::solver::adr::Relaxation;
+use pdstudy::solver::explicit::{Ramp, RampStop};
+use pdstudy::solver::quasi_static::{
+    Control, Event, Method, QsError, QuasiStatic, Run, Schedule, Settings, StopReason,
+};
+
+const DX: f64 = 2e-3;
+
+fn small_beam(heterogeneity: f64) -> Beam {
+    let mut p = SceneKind::ThreePointBending.defaults();
+    for (k, v) in [
+        ("scene.spacing", "2e-3"),
+        ("scene.length", "0.3"),
+        ("scene.height", "0.05"),
+        ("scene.span", "0.25"),
+        ("scene.notch_length", "0.02"),
+    ] {
+        p.set_text(k, v).unwrap();
+    }
+    p.set_text("heterogeneity", &heterogeneity.to_string())
+        .unwrap();
+    build(&RunRequest {
+        scene: SceneKind::ThreePointBending,
+        params: &p,
+        seed: HeterogeneitySeed {
+            base_seed: 7,
+            seed_index: 0,
+        },
+        snapshots: vec![],
+        deadline: None,
+        observer: None,
+    })
+    .unwrap()
+}
+
+fn schedule(max: f64) -> Schedule {
+    Schedule {
+        step: 2e-6,
+        max_displacement: max,
+        stop_force_fraction: 0.0,
+        direction: (0.0, -1.0),
+    }
+}
+
+/// Runs `settings` on a fresh beam until `after` increments past the first force drop of more
+/// than 10 % (the unstable growth after the peak), or `max` metres.
+fn run_past_peak(beam: &mut Beam, settings: Settings, after: u64, max: f64) -> Run {
+    let qs = QuasiStatic::new(&beam.system, &beam.fixed, beam.load_points, settings).unwrap();
+    let (mut peak, mut dropped) = (0.0f64, None);
+    qs.run(&mut beam.system, &schedule(max), |_, inc| {
+        peak = peak.max(inc.force);
+        if dropped.is_none() && inc.force < 0.9 * peak {
+            dropped = Some(inc.index);
+        }
+        match dropped {
+            Some(n) if inc.index >= n + after => Control::Stop("past the peak".into()),
+            _ => Control::Continue,
+        }
+    })
+    .unwrap()
+}
+
+fn bond_states(sys: &PdSystem) -> Vec<u8> {
+    let l = &sys.lattice;
+    let mut v = Vec::new();
+    for k in 0..sys.horizon.half.len() {
+        for j in 0..l.ny {
+            for i in 0..l.nx {
+                v.push(sys.bond_state(k, i, j) as u8);
+            }
+        }
+    }
+    v
+}
+
+// Equilibrium of one linear elastic increment (d = 2 µm, no bond near s0) against an
+// independent, accurately relaxed reference: today's ADR at ‖F_free‖₂ ≤ 1e-10 ‖R‖₂ from zero.
+// The driver's criterion ‖r_free‖₁ ≤ tol |F_load| bounds the relative force error by tol
+// (solver::quasi_static::newton), so at tol = 1e-3 the force must agree to 1e-3.
+#[test]
+fn a_linear_increment_matches_an_accurately_relaxed_reference() {
+    let mut a = small_beam(0.0);
+    let mut b = small_beam(0.0);
+    let run = {
+        let qs = QuasiStatic::new(&a.system, &a.fixed, a.load_points, Settings::new(DX)).unwrap();
+        qs.run(&mut a.system, &schedule(2e-6), |_, _| Control::Continue)
+            .unwrap()
+    };
+    let f = run.increments[0].force;
+    let lp = b.load_points;
+    let mut relax = Relaxation::new(&b.system, &b.fixed);
+    relax.prescribe(
+        &mut b.system,
+        |k| (k < lp).then_some(0.0),
+        |k| Some(if k < lp { -2e-6 } else { 0.0 }),
+    );
+    let r = relax.relax(&mut b.system, 1e-10, 2_000_000);
+    assert!(r.converged, "{r:?}");
+    let f_ref = relax.force_y(&b.system, |k| k < lp) * DX * DX * DX;
+    println!(
+        "force {f} N, reference {f_ref} N ({} ADR iterations), {} force evaluations",
+        r.iterations, run.force_evaluations
+    );
+    assert!((f / f_ref - 1.0).abs() < 1e-3, "{f} vs {f_ref}");
+    // No bond broke: the increment is linear elastic.
+    assert_eq!(a.system.broken_by_load(), 0);
+}
+
+// SPEC §1.7 revision 2: the peak load changes by less than 0.5 % when the tolerance is
+// tightened tenfold (1e-3 → 1e-4); so does the force right after the unstable growth that
+// follows the peak (which tests where the crack arrests, not only the elastic branch).
+#[test]
+fn the_peak_changes_less_than_half_a_percent_when_the_tolerance_is_tightened_tenfold() {
+    let run = |tol: f64| {
+        let mut s = Settings::new(DX);
+        s.tolerance = tol;
+        run_past_peak(&mut small_beam(0.0), s, 2, 1e-3)
+    };
+    let (loose, tight) = (run(1e-3), run(1e-4));
+    let (p1, p2) = (loose.peak.unwrap().0, tight.peak.unwrap().0);
+    println!("peak {p1} N at 1e-3, {p2} N at 1e-4");
+    assert!((p1 / p2 - 1.0).abs() < 5e-3, "{p1} vs {p2}");
+    let n = loose.increments.len().min(tight.increments.len());
+    assert!(n > 3);
+    for (a, b) in loose.increments[..n].iter().zip(&tight.increments[..n]) {
+        assert!((a.force / b.force - 1.0).abs() < 5e-3, "{a:?}\n{b:?}");
+    }
+}
+
+// Bonds break only at converged states: every equilibrium met the tolerance (no Unconverged
+// event), and the broken-bond set after the peak is the same whether each increment starts
+// from the extrapolated equilibria or from the last equilibrium unchanged (a starting guess
+// 2 µm off at the load patch): the crack path does not depend on the starting guess.
+#[test]
+fn bonds_break_at_equilibrium_and_the_crack_does_not_depend_on_the_start() {
+    let run = |extrapolate: bool| {
+        let mut beam = small_beam(0.0);
+        let mut s = Settings::new(DX);
+        s.extrapolate = extrapolate;
+        let r = run_past_peak(&mut beam, s, 6, 1e-3);
+        (r, bond_states(&beam.system), beam.system.broken_by_load())
+    };
+    let ((ra, sa, na), (rb, sb, nb)) = (run(true), run(false));
+    println!(
+        "broken {na} and {nb}; {} and {} force evaluations",
+        ra.force_evaluations, rb.force_evaluations
+    );
+    assert!(na > 100, "the crack grew: {na} bonds");
+    assert_eq!(na, nb);
+    assert!(sa == sb, "the broken-bond sets differ");
+    for inc in ra.increments.iter().chain(&rb.increments) {
+        assert!(inc.residual <= 1e-3, "{inc:?}");
+        assert!(
+            !inc.events
+                .iter()
+                .any(|e| matches!(e, Event::Unconverged { .. })),
+            "{inc:?}"
+        );
+    }
+    // The extrapolated start saves work.
+    assert!(ra.force_evaluations < rb.force_evaluations);
+}
+
+// Fewer force evaluations than today's ADR (tolerance 1e-3, extrapolating while the force
+// rises), both from the first increment through the peak to complete fracture (the scene's
+// stop: the crack reaches the region under the load patch), on the same bond set; and the same
+// first peak to 2 % (ADR at 1e-3 is itself 1.5 % low on the Δx = 2 mm beam). ADR's iterations
+// per increment grow with L/δ (a disturbance must diffuse across the beam), the driver's barely
+// (the coarse space carries the long waves): on this half beam (L/δ = 25) the ratio is ≥ 5
+// (measured 5.6), on the paper beam at Δx = 2 mm (L/δ = 50) it is 11.2 (109 676 / 9 774, see
+// the report of issue 15), so the half beam must show at least 5.
+#[test]
+fn fewer_force_evaluations_than_adr_to_complete_fracture() {
+    let go = |method: Method| {
+        let mut beam = small_beam(0.0);
+        let mut s = Settings::new(DX);
+        s.method = method;
+        let qs = QuasiStatic::new(&beam.system, &beam.fixed, beam.load_points, s).unwrap();
+        let mut crack = CrackObserver::new(0.4, 0.0);
+        let frame = beam.frame;
+        qs.run(&mut beam.system, &schedule(2e-3), |sys, inc| {
+            let sample = Sample {
+                step: inc.index,
+                time: 0.0,
+                system: sys,
+                load_point: Some((inc.displacement, inc.force)),
+                frame: Some(frame),
+            };
+            match crack.observe(&sample) {
+                Some(reason) => Control::Stop(reason),
+                None => Control::Continue,
+            }
+        })
+        .unwrap()
+    };
+    let newton = go(Method::Newton);
+    let adr = go(Method::Adr {
+        tolerance: 1e-3,
+        max_iterations: 20_000,
+        extrapolate: true,
+    });
+    // The first peak: the largest force before the first drop by 10 % (after it the cracked beam
+    // re-stiffens as an arch under the load patch's no-fail zone).
+    let first_peak = |r: &Run| {
+        let mut peak = 0.0f64;
+        for inc in &r.increments {
+            if inc.force < 0.9 * peak {
+                break;
+            }
+            peak = peak.max(inc.force);
+        }
+        peak
+    };
+    let (pn, pa) = (first_peak(&newton), first_peak(&adr));
+    println!(
+        "Newton: {} increments, {} force evaluations, peak {pn} N ({:?}); ADR: {} increments, {} \
+         iterations, peak {pa} N ({:?})",
+        newton.increments.len(),
+        newton.force_evaluations,
+        newton.stop,
+        adr.increments.len(),
+        adr.force_evaluations,
+        adr.stop
+    );
+    assert!(
+        matches!(newton.stop, StopReason::Callback(_)),
+        "{:?}",
+        newton.stop
+    );
+    assert!(
+        matches!(adr.stop, StopReason::Callback(_)),
+        "{:?}",
+        adr.stop
+    );
+    assert!(5 * newton.force_evaluations <= adr.force_evaluations);
+    assert!((pn / pa - 1.0).abs() < 0.02, "{pn} vs {pa}");
+}
+
+// The force–displacement curve rises monotonically to the peak, with pre-broken bonds too
+// (M = 5 %, seed 7), where today's ADR jitters.
+#[test]
+fn the_curve_rises_monotonically_to_the_peak() {
+    for m in [0.0, 0.05] {
+        let r = run_past_peak(&mut small_beam(m), Settings::new(DX), 1, 1e-3);
+        let (peak, d_peak) = r.peak.unwrap();
+        let rising: Vec<f64> = r
+            .increments
+            .iter()
+            .take_while(|i| i.displacement <= d_peak)
+            .map(|i| i.force)
+            .collect();
+        assert!(rising.len() > 10, "M = {m}: {}", rising.len());
+        for w in rising.windows(2) {
+            assert!(w[1] > w[0], "M = {m}: {} then {}", w[0], w[1]);
+        }
+        println!("M = {m}: peak {peak} N at {d_peak} m");
+    }
+}
+
+// Determinism: the same numbers, bit for bit, on 1 and 2 threads.
+#[test]
+fn the_same_numbers_on_one_and_two_threads() {
+    let on = |threads: usize| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| run_past_peak(&mut small_beam(0.05), Settings::new(DX), 1, 1e-3))
+    };
+    let (a, b) = (on(1), on(2));
+    assert_eq!(a, b);
+}
+
+// Energy: the work ∫F dd of the elastic segments equals U + D + the damped energy (what left
+// at fixed displacement when the crack ran), to the force accuracy (tol = 1e-3 bounds the
+// force, hence the work, relatively); the damped energy is zero before any bond broke and
+// positive after the unstable growth, and is not part of the balance error.
+#[test]
+fn the_energy_balance_closes_with_the_damped_energy_apart() {
+    let r = run_past_peak(&mut small_beam(0.0), Settings::new(DX), 2, 1e-3);
+    let last = r.increments.last().unwrap();
+    for inc in &r.increments {
+        assert!(inc.balance_error() < 1e-3, "{inc:?}");
+        if inc.dissipated_energy == 0.0 {
+            assert_eq!(inc.damped_energy, 0.0);
+        }
+    }
+    assert!(last.damped_energy > 0.0 && last.dissipated_energy > 0.0);
+    assert!(r.increments.iter().any(|i| {
+        i.events
+            .iter()
+            .any(|e| matches!(e, Event::UnstableGrowth { .. }))
+    }));
+    println!(
+        "W {:.4e} J, U {:.4e}, D {:.4e}, damped {:.4e}, balance error {:.2e}",
+        last.external_work,
+        last.elastic_energy,
+        last.dissipated_energy,
+        last.damped_energy,
+        last.balance_error()
+    );
+}
+
+// Bad input is an error, never a panic.
+#[test]
+fn bad_input_is_refused() {
+    let b = small_beam(0.0);
+    let mut s = Settings::new(DX);
+    s.tolerance = 0.0;
+    assert!(matches!(
+        QuasiStatic::new(&b.system, &b.fixed, b.load_points, s),
+        Err(QsError::Invalid { .. })
+    ));
+    let s = Settings::new(f64::NAN);
+    assert!(QuasiStatic::new(&b.system, &b.fixed, b.load_points, s).is_err());
+    assert_eq!(
+        QuasiStatic::new(&b.system, &b.fixed, 0, Settings::new(DX)).err(),
+        Some(QsError::NoLoadPoints)
+    );
+    let mut far = b.fixed.clone();
+    far[0].i = 10_000;
+    assert!(matches!(
+        QuasiStatic::new(&b.system, &far, b.load_points, Settings::new(DX)),
+        Err(QsError::BadPoint { .. })
+    ));
+    let mut b = small_beam(0.0);
+    let qs = QuasiStatic::new(&b.system, &b.fixed, b.load_points, Settings::new(DX)).unwrap();
+    let mut bad = schedule(1e-3);
+    bad.direction = (0.0, -2.0);
+    assert!(
+        qs.run(&mut b.system, &bad, |_, _| Control::Continue)
+            .is_err()
+    );
+    bad = schedule(f64::INFINITY);
+    assert!(
+        qs.run(&mut b.system, &bad, |_, _| Control::Continue)
+            .is_err()
+    );
+}
+
+// The explicit driver: a ramp slow against the beam's first bending period T₁ follows the
+// static response. The half beam (span 0.25 m, H = 0.05 m) has T₁ ≈ 2π/((π/l)² √(EH²/(12ρ)))
+// ≈ 1.6 ms (Euler–Bernoulli, simply supported). A ramp of duration t_r = 10 T₁ leaves an
+// oscillation about the static response of relative amplitude ≤ T₁/(π t_r) ≈ 3 % for a single
+// mode (measured here: 6 %, the deep beam's shear and the patch indentation add modes); averaged
+// over the last T₁ of the ramp the secant stiffness F/d must equal the static one within 2 %
+// (what is left of a 6 % oscillation averaged over a window ≈ 1 period, plus its decay).
+#[test]
+fn a_slow_explicit_ramp_follows_the_static_force() {
+    let d = 10e-6;
+    let qs_force = {
+        let mut b = small_beam(0.0);
+        let qs = QuasiStatic::new(&b.system, &b.fixed, b.load_points, Settings::new(DX)).unwrap();
+        let mut s = schedule(d);
+        s.step = d;
+        qs.run(&mut b.system, &s, |_, _| Control::Continue)
+            .unwrap()
+            .increments[0]
+            .force
+    };
+    let (e, rho, l, h) = (7.2e9f64, 2483.0f64, 0.25f64, 0.05f64);
+    let t1 = 2.0 * std::f64::consts::PI
+        / ((std::f64::consts::PI / l).powi(2) * (e * h * h / (12.0 * rho)).sqrt());
+    let mut b = small_beam(0.0);
+    let ramp = Ramp {
+        velocity: d / (10.0 * t1),
+        direction: (0.0, -1.0),
+        max_displacement: d,
+        stop_force_fraction: 0.0,
+        sample_every: 1,
+        thickness: DX,
+    };
+    let (fixed, lp) = (b.fixed.clone(), b.load_points);
+    let run = b
+        .system
+        .run_ramp(&fixed, lp, &ramp, |_, _| Control::Continue)
+        .unwrap();
+    assert_eq!(run.stop, RampStop::MaxDisplacement);
+    let t_end = run.samples.last().unwrap().time;
+    let window: Vec<f64> = run
+        .samples
+        .iter()
+        .filter(|s| s.time >= t_end - t1)
+        .map(|s| s.force / s.displacement)
+        .collect();
+    let k_static = qs_force / d;
+    let k_mean = window.iter().sum::<f64>() / window.len() as f64;
+    let k_spread = window
+        .iter()
+        .fold(0.0f64, |m, k| m.max((k / k_static - 1.0).abs()));
+    println!(
+        "T1 {t1:.3e} s, {} steps: secant over the last T1 {k_mean:.4e} N/m (largest deviation \
+         {k_spread:.3}), quasi-static {k_static:.4e} N/m",
+        run.steps
+    );
+    assert!(
+        (k_mean / k_static - 1.0).abs() < 0.02,
+        "{k_mean} vs {k_static}"
+    );
+    assert_eq!(b.system.broken_by_load(), 0);
+}
