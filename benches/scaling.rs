@@ -138,7 +138,7 @@ fn beam_run(args: &[String], dx: f64) {
         run.force_evaluations,
         last.map_or(0.0, |i| i.displacement),
         last.map_or(0.0, |i| i.damped_energy),
-        last.map_or(0.0, |i| i.balance_error()),
+        last.and_then(|i| i.balance_error()).unwrap_or(f64::NAN),
         run.stop
     );
     if let Some(path) = arg::<String>(args, "--curve") {

@@ -290,7 +290,7 @@ fn the_energy_balance_closes_with_the_damped_energy_apart() {
     let r = run_past_peak(&mut small_beam(0.0), Settings::new(DX), 2, 1e-3);
     let last = r.increments.last().unwrap();
     for inc in &r.increments {
-        assert!(inc.balance_error() < 1e-3, "{inc:?}");
+        assert!(inc.balance_error().unwrap() < 1e-3, "{inc:?}");
         if inc.dissipated_energy == 0.0 {
             assert_eq!(inc.damped_energy, 0.0);
         }
@@ -307,7 +307,7 @@ fn the_energy_balance_closes_with_the_damped_energy_apart() {
         last.elastic_energy,
         last.dissipated_energy,
         last.damped_energy,
-        last.balance_error()
+        last.balance_error().unwrap()
     );
 }
 
@@ -408,4 +408,37 @@ fn a_slow_explicit_ramp_follows_the_static_force() {
         "{k_mean} vs {k_static}"
     );
     assert_eq!(b.system.broken_by_load(), 0);
+}
+
+// An equilibrium that cannot converge within its limits (here 3 PCG iterations from rest) is
+// retried with the step halved down to the smallest step, then kept and marked unconverged;
+// no bond breaks from an unconverged state, and nothing panics.
+#[test]
+fn an_unconverged_increment_is_cut_then_marked() {
+    let mut b = small_beam(0.0);
+    let mut s = Settings::new(DX);
+    s.max_iterations = 3;
+    s.min_step_fraction = 0.25;
+    let qs = QuasiStatic::new(&b.system, &b.fixed, b.load_points, s).unwrap();
+    let run = qs
+        .run(&mut b.system, &schedule(2e-6), |_, _| Control::Continue)
+        .unwrap();
+    let inc = &run.increments[0];
+    let cuts: Vec<_> = inc
+        .events
+        .iter()
+        .filter_map(|e| match e {
+            Event::StepCut { from, to } => Some((*from, *to)),
+            _ => None,
+        })
+        .collect();
+    assert_eq!(cuts, vec![(2e-6, 1e-6), (1e-6, 0.5e-6)], "{inc:?}");
+    assert!((inc.displacement - 0.5e-6).abs() < 1e-18);
+    assert!(
+        inc.events
+            .iter()
+            .any(|e| matches!(e, Event::Unconverged { .. })),
+        "{inc:?}"
+    );
+    assert_eq!(inc.bonds_broken, 0);
 }

@@ -323,7 +323,7 @@ impl QuasiStatic {
             let mut cuts = Vec::new();
             let mut spent = (0, 0);
             let mut inc = loop {
-                let last = h * (1.0 - 1e-12) < s.min_step_fraction * schedule.step * 2.0;
+                let last = h < 2.0 * s.min_step_fraction * schedule.step * (1.0 - 1e-9);
                 match self.increment(sys, &mut st, &run, index, h, dir, last) {
                     Ok(inc) => break inc,
                     Err(failed) => {
@@ -405,6 +405,7 @@ impl QuasiStatic {
             dissipated_energy: 0.0,
             external_work: 0.0,
             damped_energy: 0.0,
+            balance_measured: true,
             events: Vec::new(),
         };
         let newton = st
@@ -554,6 +555,7 @@ impl QuasiStatic {
                 // ADR cannot tell its damping from its error: the remainder is the damped
                 // energy, and its balance error is not measured.
                 damped_energy: work - elastic - dissipated,
+                balance_measured: false,
                 events: Vec::new(),
             };
             if !r.converged {

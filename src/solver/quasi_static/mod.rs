@@ -1,4 +1,22 @@
-//! Quasi-static drivers (SPEC §1.7, revision 2; issue 15).
+//! Quasi-static drivers (SPEC §1.7, revision 2; issue 15): a displacement-controlled load
+//! schedule, each increment brought to equilibrium, bonds broken only between equilibria.
+//!
+//! API: [`QuasiStatic::new`]`(&sys, &fixed, load_points, `[`Settings`]`)` then
+//! [`QuasiStatic::run`]`(&mut sys, &`[`Schedule`]`, callback)` → [`Run`]. The callback sees each
+//! converged increment ([`Increment`]: displacement, force, force evaluations, iterations,
+//! break rounds, energies, [`Event`]s) with the system, and returns [`Control`] (the scene
+//! takes its snapshots and samples the crack there, and stops the run when the crack reaches
+//! the load patch region). [`Method::Newton`] is the default; [`Method::Adr`] is today's ADR
+//! through the same loop, for comparison.
+//!
+//! Files: [`driver`] (increments, step cutting, stop rules), [`record`] (what is recorded),
+//! `newton` (one equilibrium, its convergence test), `pcg` (the linear solver), `coarse` and
+//! `recycle` (its preconditioner and starting space), `predictor` (the starting guess),
+//! `breaking` (bonds broken at equilibrium), `kernel` (the bond sweeps: frozen residual,
+//! stiffness product, diagonal), `constraints` (prescribed points), `vector` (reductions).
+//!
+//! Cost unit: a force evaluation is one residual sweep or one stiffness product; both are one
+//! pass of the stencil over all bonds (the product has no square root and costs a little less).
 
 pub(crate) mod breaking;
 pub(crate) mod coarse;

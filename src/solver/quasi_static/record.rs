@@ -57,18 +57,26 @@ pub struct Increment {
     pub dissipated_energy: f64,
     pub external_work: f64,
     pub damped_energy: f64,
+    /// Whether the damped energy was measured on its own (Newton: from the energy drops at
+    /// fixed displacement), so that the balance is a check.
+    pub balance_measured: bool,
     pub events: Vec<Event>,
 }
 
 impl Increment {
     /// |W − (U + D + damped)| / W: the energy balance error, the damped energy kept apart.
-    pub fn balance_error(&self) -> f64 {
+    /// `None` for ADR, whose damped energy is the remainder W − U − D (its fictitious damping
+    /// and its error cannot be told apart).
+    pub fn balance_error(&self) -> Option<f64> {
+        if !self.balance_measured {
+            return None;
+        }
         let held = self.elastic_energy + self.dissipated_energy + self.damped_energy;
-        if self.external_work > 0.0 {
+        Some(if self.external_work > 0.0 {
             (self.external_work - held).abs() / self.external_work
         } else {
             held.abs()
-        }
+        })
     }
 }
 
