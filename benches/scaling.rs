@@ -6,19 +6,22 @@
 //! (`-- --max 1e6` to stop earlier). Timings are wall clock on a shared machine: best of a few
 //! repetitions.
 //!
-//! `cargo bench --bench scaling -- --beam 2e-3 [--tol 1e-3] [--adr] [--curve FILE]` instead runs
-//! the paper beam at that spacing to complete fracture (the scene's stop: the crack reaches the
+//! `cargo bench --bench scaling -- --beam 2e-3 [--tol 1e-3] [--adr] [--cut-slot] [--curve FILE]`
+//! instead runs the paper beam at that spacing to complete fracture (the scene's stop: the crack reaches the
 //! region under the load patch) with the quasi-static driver (or today's ADR at that
 //! tolerance) and prints its cost row (increments, force evaluations, peak, wall time), and the
-//! force–displacement curve to FILE.
+//! force–displacement curve to FILE. `-- --beam 2e-3 --explicit 3e-3 [--to 2e-4]` runs the
+//! explicit ramp at that load-point speed (m/s) instead.
 
 use pdstudy::measure::CrackObserver;
-use pdstudy::model::HeterogeneitySeed;
+use pdstudy::model::{BondRules, HeterogeneitySeed, Segment};
 use pdstudy::scene::beam::build;
 use pdstudy::scene::{Observer, RunRequest, Sample, SceneKind};
+use pdstudy::solver::explicit::Ramp;
 use pdstudy::solver::quasi_static::{
     Control, Event, Method, QuasiStatic, Schedule, Settings, Stiffness,
 };
+use pdstudy::solver::{PdSystem, SystemSpec};
 use std::time::Instant;
 
 fn beam(points: f64) -> pdstudy::scene::beam::Beam {
@@ -61,10 +64,59 @@ fn arg<T: std::str::FromStr>(args: &[String], name: &str) -> Option<T> {
         .and_then(|s| s.parse().ok())
 }
 
+/// The beam rebuilt with the bonds across the notch slot cut (a segment on the slot's axis from
+/// the bottom edge to the notch tip, `BondRules::cuts`), the no-fail zones as the scene makes
+/// them (every point within δ of a prescribed point).
+fn cut_slot(b: &mut pdstudy::scene::beam::Beam, notch: f64) {
+    let sys = &b.system;
+    let l = sys.lattice.clone();
+    let (dx, m) = (l.dx, sys.horizon.factor);
+    let delta = m * dx;
+    let mut no_fail = vec![false; l.cells()];
+    let r = m.floor() as isize;
+    for f in &b.fixed {
+        for dj in -r..=r {
+            for di in -r..=r {
+                let (i, j) = (f.i as isize + di, f.j as isize + dj);
+                if i < 0 || j < 0 || i >= l.nx as isize || j >= l.ny as isize {
+                    continue;
+                }
+                if ((di * di + dj * dj) as f64).sqrt() * dx <= delta * (1.0 + 1e-12) {
+                    no_fail[l.index(i as usize, j as usize)] = true;
+                }
+            }
+        }
+    }
+    let x = 0.5 * l.nx as f64 * dx;
+    b.system = PdSystem::new(SystemSpec {
+        lattice: l,
+        horizon_factor: m,
+        material: sys.material.clone(),
+        bonds: BondRules {
+            heterogeneity: 0.0,
+            seed: HeterogeneitySeed {
+                base_seed: 1,
+                seed_index: 0,
+            },
+            no_fail,
+            cuts: vec![Segment {
+                a: (x, 0.0),
+                b: (x, notch),
+            }],
+        },
+        loads: Vec::new(),
+        damping: 0.0,
+    })
+    .unwrap();
+}
+
 /// The paper beam to complete fracture: one cost row.
 fn beam_run(args: &[String], dx: f64) {
     let tol: f64 = arg(args, "--tol").unwrap_or(1e-3);
     let mut b = beam_at(dx);
+    if args.iter().any(|a| a == "--cut-slot") {
+        cut_slot(&mut b, 0.04);
+    }
     let mut settings = Settings::new(dx);
     settings.tolerance = tol;
     let name = if args.iter().any(|a| a == "--adr") {
@@ -154,8 +206,67 @@ fn beam_run(args: &[String], dx: f64) {
     }
 }
 
+/// The paper beam under the explicit ramp at `velocity` (m/s), to `--to` metres of load-point
+/// displacement or until the crack reaches the load patch region: one cost row.
+fn ramp_run(args: &[String], dx: f64, velocity: f64) {
+    let mut b = beam_at(dx);
+    let to: f64 = arg(args, "--to").unwrap_or(2e-3);
+    let ramp = Ramp {
+        velocity,
+        direction: (0.0, -1.0),
+        max_displacement: to,
+        stop_force_fraction: 0.0,
+        sample_every: 200,
+        thickness: dx,
+    };
+    let mut crack = CrackObserver::new(0.4, 0.0);
+    let frame = b.frame;
+    let (fixed, lp) = (b.fixed.clone(), b.load_points);
+    let t = Instant::now();
+    let run = b
+        .system
+        .run_ramp(&fixed, lp, &ramp, |sys, s| {
+            let sample = Sample {
+                step: s.step,
+                time: s.time,
+                system: sys,
+                load_point: Some((s.displacement, s.force)),
+                frame: Some(frame),
+            };
+            match crack.observe(&sample) {
+                Some(r) => Control::Stop(r),
+                None => Control::Continue,
+            }
+        })
+        .unwrap();
+    let wall = t.elapsed().as_secs_f64();
+    let (peak, d_peak) = run.peak.unwrap_or((0.0, 0.0));
+    let dt = b.system.time_step();
+    println!("| driver | Δx m | velocity m/s | Δt s | steps | peak N | at m | wall s | stop |");
+    println!("|---|---|---|---|---|---|---|---|---|");
+    println!(
+        "| explicit | {dx:e} | {velocity:e} | {dt:.4e} | {} | {peak:.4} | {d_peak:.4e} | {wall:.1} | {:?} |",
+        run.steps, run.stop
+    );
+    if let Some(path) = arg::<String>(args, "--curve") {
+        let mut text =
+            String::from("time_s,displacement_m,force_N,kinetic_J,work_J,dissipated_J\n");
+        for s in &run.samples {
+            text += &format!(
+                "{:e},{:e},{:e},{:e},{:e},{:e}\n",
+                s.time, s.displacement, s.force, s.kinetic, s.external_work, s.dissipated
+            );
+        }
+        std::fs::write(&path, text).unwrap();
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
+    if let (Some(dx), Some(v)) = (arg::<f64>(&args, "--beam"), arg::<f64>(&args, "--explicit")) {
+        ramp_run(&args, dx, v);
+        return;
+    }
     if let Some(dx) = arg::<f64>(&args, "--beam") {
         beam_run(&args, dx);
         return;
