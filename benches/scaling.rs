@@ -6,7 +6,8 @@
 //! (`-- --max 1e6` to stop earlier). Timings are wall clock on a shared machine: best of a few
 //! repetitions.
 //!
-//! `cargo bench --bench scaling -- --beam 2e-3 [--tol 1e-3] [--adr] [--cut-slot] [--curve FILE]`
+//! `cargo bench --bench scaling -- --beam 2e-3 [--tol 1e-3] [--adr] [--cut-slot] [--step 2e-6]
+//! [--to 2e-3] [--curve FILE]`
 //! instead runs the paper beam at that spacing to complete fracture (the scene's stop: the crack reaches the
 //! region under the load patch) with the quasi-static driver (or today's ADR at that
 //! tolerance) and prints its cost row (increments, force evaluations, peak, wall time), and the
@@ -131,8 +132,8 @@ fn beam_run(args: &[String], dx: f64) {
     };
     let qs = QuasiStatic::new(&b.system, &b.fixed, b.load_points, settings).unwrap();
     let sched = Schedule {
-        step: 2e-6,
-        max_displacement: 2e-3,
+        step: arg(args, "--step").unwrap_or(2e-6),
+        max_displacement: arg(args, "--to").unwrap_or(2e-3),
         stop_force_fraction: 0.0,
         direction: (0.0, -1.0),
     };

@@ -32,7 +32,9 @@ pub struct Ramp {
 /// One sample of an explicit run.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RampSample {
+    /// Steps since the ramp started.
     pub step: u64,
+    /// Simulated time (s).
     pub time: f64,
     /// Load-point displacement (m).
     pub displacement: f64,
@@ -40,6 +42,7 @@ pub struct RampSample {
     pub force: f64,
     /// Kinetic energy (J) and the work the load points did (J).
     pub kinetic: f64,
+    /// Work of the load points so far (J), trapezoidal in time.
     pub external_work: f64,
     /// Energy of the bonds broken so far (J).
     pub dissipated: f64,
@@ -48,8 +51,11 @@ pub struct RampSample {
 /// Why an explicit run ended.
 #[derive(Debug, Clone, PartialEq)]
 pub enum RampStop {
+    /// The callback stopped it, with its reason.
     Callback(String),
+    /// The force fell below this fraction of the peak after the peak.
     ForceDrop(f64),
+    /// The load points reached `max_displacement`.
     MaxDisplacement,
     /// Non-finite displacements or velocities.
     Unstable {
@@ -60,7 +66,9 @@ pub enum RampStop {
 /// A whole explicit run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RampRun {
+    /// One per `sample_every` steps.
     pub samples: Vec<RampSample>,
+    /// Why the ramp ended.
     pub stop: RampStop,
     /// Time steps (= force evaluations).
     pub steps: u64,

@@ -49,6 +49,7 @@ pub enum Method {
 /// Solver settings (the scene's `solver.*` parameters).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Settings {
+    /// How equilibria are found (default [`Method::Newton`]).
     pub method: Method,
     /// Newton: ‖r_free‖₁ ≤ tolerance · |F_load| (bounds the relative force error).
     pub tolerance: f64,

@@ -42,6 +42,7 @@ pub struct Stiffness {
 }
 
 impl Stiffness {
+    /// Scratch for `sys`'s lattice and bond layout.
     pub fn new(sys: &crate::solver::PdSystem) -> Stiffness {
         Stiffness {
             sw: kernel::Sweeps::new(sys),

@@ -54,12 +54,16 @@ pub struct Increment {
     /// also what its fictitious damping took), i.e. what a dynamic run would carry off as
     /// kinetic energy.
     pub elastic_energy: f64,
+    /// D, J.
     pub dissipated_energy: f64,
+    /// W, J.
     pub external_work: f64,
+    /// Damped energy, J (cumulative).
     pub damped_energy: f64,
     /// Whether the damped energy was measured on its own (Newton: from the energy drops at
     /// fixed displacement), so that the balance is a check.
     pub balance_measured: bool,
+    /// Step cuts, unstable growth, unconverged equilibria of this increment, in order.
     pub events: Vec<Event>,
 }
 
@@ -104,10 +108,13 @@ pub enum StopReason {
 /// A whole run.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Run {
+    /// Every increment, in order.
     pub increments: Vec<Increment>,
+    /// Why the run ended.
     pub stop: StopReason,
     /// Over all increments (and the first solve).
     pub force_evaluations: u64,
+    /// Linear-solver (or ADR) iterations over all increments.
     pub iterations: u64,
     /// Peak force (N) and its displacement (m).
     pub peak: Option<(f64, f64)>,
