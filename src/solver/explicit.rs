@@ -58,9 +58,7 @@ pub enum RampStop {
     /// The load points reached `max_displacement`.
     MaxDisplacement,
     /// Non-finite displacements or velocities.
-    Unstable {
-        step: u64,
-    },
+    Unstable { step: u64 },
 }
 
 /// A whole explicit run.
