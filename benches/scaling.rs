@@ -3,7 +3,7 @@
 //! points. Per size: force pass and stiffness product (ns per point, 1 and all threads), bytes
 //! per directed bond (bond state and all solver arrays), and the driver's first increment from
 //! rest (force evaluations, ns per point and evaluation). `cargo bench --bench scaling`
-//! (`-- --max 1e6` to stop earlier). Timings are wall clock on a shared machine: best of a few
+//! (`-- --min 1e5 --max 1e6` for part of the range). Timings are wall clock on a shared machine: best of a few
 //! repetitions.
 //!
 //! `cargo bench --bench scaling -- --beam 2e-3 [--tol 1e-3] [--adr] [--cut-slot] [--step 2e-6]
@@ -280,7 +280,7 @@ fn main() {
          force evaluations | ns/pt/evaluation | s |"
     );
     println!("|---|---|---|---|---|---|---|---|---|---|");
-    let mut n = 1e4;
+    let mut n: f64 = arg(&args, "--min").unwrap_or(1e4);
     while n <= max * 1.0001 {
         let mut b = beam(n);
         let sys = &mut b.system;

@@ -78,7 +78,7 @@ impl Settings {
     pub fn new(thickness: f64) -> Settings {
         Settings {
             method: Method::Newton,
-            tolerance: 1e-4,
+            tolerance: 1e-3,
             max_iterations: 20_000,
             max_newton_steps: 20,
             max_rounds: 100_000,
