@@ -352,9 +352,10 @@ fn bad_input_is_refused() {
 // static response. The half beam (span 0.25 m, H = 0.05 m) has T₁ ≈ 2π/((π/l)² √(EH²/(12ρ)))
 // ≈ 1.6 ms (Euler–Bernoulli, simply supported). A ramp of duration t_r = 10 T₁ leaves an
 // oscillation about the static response of relative amplitude ≤ T₁/(π t_r) ≈ 3 % for a single
-// mode (measured here: 6 %, the deep beam's shear and the patch indentation add modes); averaged
-// over the last T₁ of the ramp the secant stiffness F/d must equal the static one within 2 %
-// (what is left of a 6 % oscillation averaged over a window ≈ 1 period, plus its decay).
+// mode (measured here: up to 7.8 %: the deep beam's shear and the patch indentation lengthen
+// T₁ and add modes); averaged over the last T₁ of the ramp the secant stiffness F/d must equal
+// the static one within 2 % (what is left of an 8 % oscillation averaged over a window of about
+// one period; measured 0.2 %).
 #[test]
 fn a_slow_explicit_ramp_follows_the_static_force() {
     let d = 10e-6;
