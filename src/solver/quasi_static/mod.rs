@@ -1,0 +1,58 @@
+//! Quasi-static drivers (SPEC §1.7, revision 2; issue 15): a displacement-controlled load
+//! schedule, each increment brought to equilibrium, bonds broken only between equilibria.
+//!
+//! API: [`QuasiStatic::new`]`(&sys, &fixed, load_points, `[`Settings`]`)` then
+//! [`QuasiStatic::run`]`(&mut sys, &`[`Schedule`]`, callback)` → [`Run`]. The callback sees each
+//! converged increment ([`Increment`]: displacement, force, force evaluations, iterations,
+//! break rounds, energies, [`Event`]s) with the system, and returns [`Control`] (the scene
+//! takes its snapshots and samples the crack there, and stops the run when the crack reaches
+//! the load patch region). [`Method::Newton`] is the default; [`Method::Adr`] is today's ADR
+//! through the same loop, for comparison.
+//!
+//! Files: [`driver`] (increments, step cutting, stop rules), [`record`] (what is recorded),
+//! `newton` (one equilibrium, its convergence test), `pcg` (the linear solver), `coarse` and
+//! `recycle` (its preconditioner and starting space), `predictor` (the starting guess),
+//! `breaking` (bonds broken at equilibrium), `kernel` (the bond sweeps: frozen residual,
+//! stiffness product, diagonal), `constraints` (prescribed points), `vector` (reductions).
+//!
+//! Cost unit: a force evaluation is one residual sweep or one stiffness product; both are one
+//! pass of the stencil over all bonds (the product has no square root and costs a little less).
+
+pub(crate) mod breaking;
+pub(crate) mod coarse;
+pub(crate) mod constraints;
+pub mod driver;
+pub(crate) mod kernel;
+pub(crate) mod newton;
+pub(crate) mod pcg;
+pub(crate) mod predictor;
+pub mod record;
+pub(crate) mod recycle;
+pub(crate) mod vector;
+
+pub use driver::{Method, QsError, QuasiStatic, Schedule, Settings};
+pub use record::{Control, Event, Increment, Run, StopReason};
+
+/// The small-strain stiffness product of a system's intact bonds on the current displacement
+/// field, y = K u, with its own scratch: for benchmarks and checks (one product is the same
+/// stencil as a force pass).
+pub struct Stiffness {
+    sw: kernel::Sweeps,
+    y: vector::Field,
+}
+
+impl Stiffness {
+    /// Scratch for `sys`'s lattice and bond layout.
+    pub fn new(sys: &crate::solver::PdSystem) -> Stiffness {
+        Stiffness {
+            sw: kernel::Sweeps::new(sys),
+            y: vector::Field::zeros(sys.lattice.cells()),
+        }
+    }
+
+    /// uᵀ K u (twice the small-strain elastic energy per unit thickness, J/m).
+    pub fn energy_norm(&mut self, sys: &crate::solver::PdSystem) -> f64 {
+        self.sw.product(sys, [&sys.ux, &sys.uy], self.y.w());
+        vector::dot([&sys.ux, &sys.uy], self.y.r())
+    }
+}
