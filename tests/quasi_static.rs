@@ -1,36 +1,42 @@
 //! The quasi-static driver (issue 15, SPEC §1.7 revision 2) on a half-size beam: the paper's
 //! beam scaled by ½ (0.3 m × 0.05 m, span 0.25 m, notch 20 mm × 4 mm) at Δx = 2 mm, m = 6
 //! (150 × 25 points): the same lattice spacing and horizon as the judged Δx = 2 mm run, a
-//! quarter of its points. Loaded by 2 µm increments of the load patch.
+//! quarter of its points. Loaded by 2 µm increments of the load patch. The bonds across the
+//! notch slot are kept (`scene.cut_slot_bonds = false`): the bond set of the measurements of
+//! issue 15 that the numbers below quote.
 
-use pdstudy::measure::CrackObserver;
 use pdstudy::model::HeterogeneitySeed;
-use pdstudy::scene::beam::{Beam, build};
-use pdstudy::scene::{Observer, RunRequest, Sample, SceneKind};
+use pdstudy::scene::beam::{Beam, ThreePointBending, build};
+use pdstudy::scene::{Params, RunOutcome, RunRequest, Scene};
 use pdstudy::solver::PdSystem;
 use pdstudy::solver::adr::Relaxation;
 use pdstudy::solver::explicit::{Ramp, RampStop};
 use pdstudy::solver::quasi_static::{
-    Control, Event, Method, QsError, QuasiStatic, Run, Schedule, Settings, StopReason,
+    Control, Event, QsError, QuasiStatic, Run, Schedule, Settings,
 };
 
 const DX: f64 = 2e-3;
 
-fn small_beam(heterogeneity: f64) -> Beam {
-    let mut p = SceneKind::ThreePointBending.defaults();
+fn small_params(heterogeneity: f64) -> Params {
+    let mut p = ThreePointBending.defaults();
     for (k, v) in [
         ("scene.spacing", "2e-3"),
         ("scene.length", "0.3"),
         ("scene.height", "0.05"),
         ("scene.span", "0.25"),
         ("scene.notch_length", "0.02"),
+        ("scene.cut_slot_bonds", "false"),
     ] {
         p.set_text(k, v).unwrap();
     }
     p.set_text("heterogeneity", &heterogeneity.to_string())
         .unwrap();
+    p
+}
+
+fn small_beam(heterogeneity: f64) -> Beam {
+    let p = small_params(heterogeneity);
     build(&RunRequest {
-        scene: SceneKind::ThreePointBending,
         params: &p,
         seed: HeterogeneitySeed {
             base_seed: 7,
@@ -181,69 +187,61 @@ fn bonds_break_at_equilibrium_and_the_crack_does_not_depend_on_the_start() {
 // the report of issue 15), so the half beam must show at least 5.
 #[test]
 fn fewer_force_evaluations_than_adr_to_complete_fracture() {
-    let go = |method: Method| {
-        let mut beam = small_beam(0.0);
-        let mut s = Settings::new(DX);
-        s.method = method;
-        let qs = QuasiStatic::new(&beam.system, &beam.fixed, beam.load_points, s).unwrap();
-        let mut crack = CrackObserver::new(0.4, 0.0);
-        let frame = beam.frame;
-        qs.run(&mut beam.system, &schedule(2e-3), |sys, inc| {
-            let sample = Sample {
-                step: inc.index,
-                time: 0.0,
-                system: sys,
-                load_point: Some((inc.displacement, inc.force)),
-                frame: Some(frame),
-            };
-            match crack.observe(&sample) {
-                Some(reason) => Control::Stop(reason),
-                None => Control::Continue,
-            }
-        })
-        .unwrap()
+    // The scene run: its driver, its stop rule, its cost (`steps` = force evaluations).
+    let go = |method: &str| -> RunOutcome {
+        let mut p = small_params(0.0);
+        p.set_text("solver.method", method).unwrap();
+        ThreePointBending
+            .run(RunRequest {
+                params: &p,
+                seed: HeterogeneitySeed {
+                    base_seed: 7,
+                    seed_index: 0,
+                },
+                snapshots: vec![],
+                deadline: None,
+                observer: None,
+            })
+            .unwrap()
     };
-    let newton = go(Method::Newton);
-    let adr = go(Method::Adr {
-        tolerance: 1e-3,
-        max_iterations: 20_000,
-        extrapolate: true,
-    });
+    let (newton, adr) = (go("newton"), go("adr"));
     // The first peak: the largest force before the first drop by 10 % (after it the cracked beam
     // re-stiffens as an arch under the load patch's no-fail zone).
-    let first_peak = |r: &Run| {
+    let first_peak = |o: &RunOutcome| {
         let mut peak = 0.0f64;
-        for inc in &r.increments {
-            if inc.force < 0.9 * peak {
+        for (_, f) in &o.curve {
+            if *f < 0.9 * peak {
                 break;
             }
-            peak = peak.max(inc.force);
+            peak = peak.max(*f);
         }
         peak
     };
     let (pn, pa) = (first_peak(&newton), first_peak(&adr));
     println!(
-        "Newton: {} increments, {} force evaluations, peak {pn} N ({:?}); ADR: {} increments, {} \
-         iterations, peak {pa} N ({:?})",
-        newton.increments.len(),
-        newton.force_evaluations,
-        newton.stop,
-        adr.increments.len(),
-        adr.force_evaluations,
-        adr.stop
+        "Newton: {} increments, {} force evaluations, peak {pn} N ({}); ADR: {} increments, {} \
+         iterations, peak {pa} N ({})",
+        newton.increments,
+        newton.steps,
+        newton.stop_reason,
+        adr.increments,
+        adr.steps,
+        adr.stop_reason
     );
+    assert_eq!(newton.stop_reason, "crack reached the boundary");
+    assert_eq!(adr.stop_reason, "crack reached the boundary");
     assert!(
-        matches!(newton.stop, StopReason::Callback(_)),
-        "{:?}",
-        newton.stop
+        5 * newton.steps <= adr.steps,
+        "{} vs {}",
+        newton.steps,
+        adr.steps
     );
-    assert!(
-        matches!(adr.stop, StopReason::Callback(_)),
-        "{:?}",
-        adr.stop
-    );
-    assert!(5 * newton.force_evaluations <= adr.force_evaluations);
     assert!((pn / pa - 1.0).abs() < 0.02, "{pn} vs {pa}");
+    // The balance error is the balance only: ADR cannot tell its damping from its error (NaN,
+    // null in the tables); Newton measures the energy released between equilibria apart.
+    assert!(adr.energy_error.is_nan());
+    assert!(newton.energy_error < 1e-3, "{}", newton.energy_error);
+    assert!(newton.damped_energy.is_some_and(|d| d > 0.0));
 }
 
 // The force–displacement curve rises monotonically to the peak, with pre-broken bonds too

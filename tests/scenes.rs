@@ -206,8 +206,9 @@ fn a_crack_is_found_at_small_m_too() {
     }
 }
 
-// The quasi-static beam starts each increment up to the peak from the linear extrapolation of
-// the last two equilibria (solver::adr). In the elastic range (10 increments of 2 µm, a fifth of
+// The quasi-static beam's ADR method (`solver.method = "adr"`, kept for comparison) starts each
+// increment up to the peak from the linear extrapolation of the last two equilibria
+// (solver::adr). In the elastic range (10 increments of 2 µm, a fifth of
 // the peak displacement, no bond breaks) the response is linear, so the secant stiffness F/d
 // must be the same at every increment, and the same with and without extrapolation. With an
 // ADR tolerance of 1e-5 both hold to 2e-3 (measured: below 4e-4 each); at the default 1e-3
@@ -221,6 +222,7 @@ fn beam_extrapolation_reaches_the_same_elastic_equilibria_in_fewer_iterations() 
             &[
                 ("scene.resolution", "0.25"),
                 ("loading.max_displacement", "20e-6"),
+                ("solver.method", "adr"),
                 ("solver.adr_tolerance", "1e-5"),
                 ("solver.adr_max_iterations", "200000"),
                 ("solver.adr_extrapolate", extrapolate),

@@ -3,7 +3,7 @@
 use crate::scene::params::nearest;
 
 /// Every metric a study can ask for (SPEC §3), by its column name.
-pub const METRICS: [&str; 34] = [
+pub const METRICS: [&str; 35] = [
     "crack_length",
     "crack_tip_x",
     "crack_tip_y",
@@ -31,6 +31,7 @@ pub const METRICS: [&str; 34] = [
     "displacement_at_peak",
     "dissipated_energy",
     "energy_error",
+    "damped_energy",
     "initial_damage",
     "final_damage",
     "rayleigh_speed",

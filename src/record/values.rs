@@ -57,6 +57,8 @@ pub struct RunMetrics {
     pub dissipated_energy: f64,
     /// The energy balance error (SPEC §1.8).
     pub energy_error: Option<f64>,
+    /// Quasi-static: the energy that left between equilibria (crack jumps, ADR damping), J.
+    pub damped_energy: Option<f64>,
     /// Mean `damage` at t = 0.
     pub initial_damage: f64,
     /// Mean `damage` at the end.
@@ -145,6 +147,7 @@ impl RunMetrics {
             displacement_at_peak: out.displacement_at_peak,
             dissipated_energy: out.energies.dissipated,
             energy_error: out.energy_error.is_finite().then_some(out.energy_error),
+            damped_energy: out.damped_energy,
             initial_damage: out.initial_damage,
             final_damage: out.final_damage.as_ref().map(|d| d.mean_damage()),
             max_displacement: out.max_displacement,
@@ -189,6 +192,7 @@ pub fn metric_value(m: &RunMetrics, name: &str) -> Option<MetricValue> {
         "displacement_at_peak" => f(m.displacement_at_peak),
         "dissipated_energy" => f(Some(m.dissipated_energy)),
         "energy_error" => f(m.energy_error),
+        "damped_energy" => f(m.damped_energy),
         "initial_damage" => f(Some(m.initial_damage)),
         "final_damage" => f(m.final_damage),
         "rayleigh_speed" => f(m.rayleigh_speed),

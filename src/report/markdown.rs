@@ -225,8 +225,9 @@ pub fn render(r: &ReportInput) -> String {
 }
 
 /// Numerical health and controls: reported, never findings.
-const HEALTH: [&str; 8] = [
+const HEALTH: [&str; 9] = [
     "energy_error",
+    "damped_energy",
     "max_displacement",
     "non_finite",
     "validation_value",

@@ -54,6 +54,7 @@ pub fn metric(name: &str) -> Shown {
         "displacement_at_peak" => shown("load-point displacement at the peak (mm)", 1e3, true),
         "dissipated_energy" => shown("dissipated energy (mJ)", 1e3, true),
         "energy_error" => shown("energy balance error (relative)", 1.0, false),
+        "damped_energy" => shown("energy released between equilibria (mJ)", 1e3, false),
         "initial_damage" => shown("initial damage (mean)", 1.0, false),
         "final_damage" => shown("final damage (mean)", 1.0, false),
         "rayleigh_speed" => shown("Rayleigh speed (m/s)", 1.0, false),

@@ -1,18 +1,25 @@
 //! `three-point-bending` (paper §4.1, Fig 8, Table 1): a beam L × H on two supports `span`
 //! apart, a notch slot of `notch_width` × `notch_length` at mid-span bottom made by deleting
-//! points, loaded quasi-static by a prescribed downward displacement of a patch at top centre.
+//! points (the bonds that still cross it cut, `scene.cut_slot_bonds`), loaded by a prescribed
+//! downward displacement of a patch at top centre.
 //!
 //! Boundary conditions: the load patch (top `patch_rows` rows, `patch_width` wide) gets
 //! u_y = −d and u_x = 0 (a loading head that does not slide, which also removes the horizontal
 //! rigid-body mode symmetrically); the support patches (bottom rows at x = L/2 ± span/2) get
 //! u_y = 0 only (rollers). No-fail zones cover every point within δ of a patch (the paper's
-//! remedy against failure at the loading points). Each increment of d is relaxed to
-//! equilibrium by ADR (solver::adr); the force is the sum of the reactions on the load patch,
-//! in N through `thickness`. The run stops when the force has fallen below
-//! `stop_force_fraction` of the peak, at `max_displacement`, or when the crack has crossed the beam
-//! (sampled at every increment, whatever metrics the caller wants).
+//! remedy against failure at the loading points). The force is the reaction on the load patch,
+//! in N through `thickness`.
+//!
+//! Drivers (`solver.method`): `newton` (the default) brings each increment of d to equilibrium
+//! and breaks bonds only between equilibria (solver::quasi_static), following an unstable crack
+//! jump at fixed displacement and recording it; `adr` does the same with adaptive dynamic
+//! relaxation, for comparison; `explicit` moves the patch at `loading.velocity` in velocity
+//! Verlet (solver::explicit), the paper's Δt-labelled figures' way. The crack is sampled at
+//! every increment (or every `solver.sample_every` steps), whatever metrics the caller wants,
+//! and the run ends when it reaches the region under the load patch (the stop rule), at
+//! `max_displacement`, or when the force falls below `stop_force_fraction` of the peak.
 
-use crate::model::{BondRules, HeterogeneitySeed};
+use crate::model::{BondRules, HeterogeneitySeed, Segment};
 use crate::scene::crack::{CrackFrame, CrackWatch, Mirror, NotchShape};
 use crate::scene::outcome::outcome;
 use crate::scene::params::{Kind, NON_NEGATIVE, POSITIVE, ParamSpec, Params, Value};
@@ -22,7 +29,11 @@ use crate::scene::{
     Estimate, ParamError, Profile, RunOutcome, RunRequest, Scene, SetupError, Snapshot, SnapshotAt,
     Status, crack_threshold, setup,
 };
-use crate::solver::adr::{Prescribed, Relaxation};
+use crate::solver::adr::Prescribed;
+use crate::solver::explicit::{Ramp, RampStop};
+use crate::solver::quasi_static::{
+    Control, Event, Method, QuasiStatic, Schedule, Settings, StopReason,
+};
 use crate::solver::{PdSystem, SystemSpec};
 use std::sync::OnceLock;
 use std::time::Instant;
@@ -79,6 +90,66 @@ const OWN: &[ParamSpec] = &[
         FRACTION,
     ),
     spec(
+        "scene.cut_slot_bonds",
+        "",
+        "cut the bonds that cross the notch slot (δ spans the 4 mm slot; Peridigm and PeriLab filter them out too)",
+        Kind::Bool,
+    ),
+    spec(
+        "solver.method",
+        "",
+        "newton: each increment to equilibrium by Newton with CG on the bond stiffness, bonds broken between equilibria (the default); adr: adaptive dynamic relaxation, for comparison; explicit: the load patch moved at loading.velocity in velocity Verlet",
+        Kind::Choice(&["newton", "adr", "explicit"]),
+    ),
+    spec(
+        "solver.tolerance",
+        "",
+        "newton: ‖r_free‖₁ of an equilibrium ≤ tolerance × |load-patch force| (so the force carries at most this relative error)",
+        POSITIVE,
+    ),
+    spec(
+        "solver.max_iterations",
+        "",
+        "newton: CG iterations allowed per equilibrium",
+        Kind::Int {
+            min: 1,
+            max: 100_000_000,
+        },
+    ),
+    spec(
+        "solver.coarse_spacing",
+        "",
+        "newton: cells between the coarse-correction nodes of the preconditioner",
+        Kind::Int { min: 2, max: 64 },
+    ),
+    spec(
+        "solver.recycled",
+        "",
+        "newton: earlier corrections reused to start each solve",
+        Kind::Int { min: 0, max: 64 },
+    ),
+    spec(
+        "loading.velocity",
+        "m/s",
+        "explicit: the load patch's speed",
+        POSITIVE,
+    ),
+    spec(
+        "solver.damping",
+        "kg/(m³·s)",
+        "explicit: damping C of eq 19 (0: undamped)",
+        NON_NEGATIVE,
+    ),
+    spec(
+        "solver.sample_every",
+        "",
+        "explicit: steps between crack samples and force records",
+        Kind::Int {
+            min: 1,
+            max: 1_000_000,
+        },
+    ),
+    spec(
         "solver.adr_tolerance",
         "",
         "ADR residual ‖F_free‖ / ‖reactions‖ per increment",
@@ -129,8 +200,20 @@ impl Scene for ThreePointBending {
             ("scene.no_fail", Value::Bool(true)),
             f("metrics.crack_threshold", 0.4),
             f("loading.displacement_increment", 2e-6),
-            f("loading.max_displacement", 1e-3),
-            f("loading.stop_force_fraction", 0.25),
+            // To complete fracture: the crack reaches the load region at about 1.03 mm of
+            // load-point displacement (Δx = 2 mm, newton); after the peak the force falls to
+            // ~16 % and rises again as the halves arch, so no force-drop stop by default.
+            f("loading.max_displacement", 2e-3),
+            f("loading.stop_force_fraction", 0.0),
+            ("scene.cut_slot_bonds", Value::Bool(true)),
+            ("solver.method", Value::Text("newton".into())),
+            f("solver.tolerance", 1e-3),
+            ("solver.max_iterations", Value::Int(20_000)),
+            ("solver.coarse_spacing", Value::Int(3)),
+            ("solver.recycled", Value::Int(8)),
+            f("loading.velocity", 3e-3),
+            f("solver.damping", 0.0),
+            ("solver.sample_every", Value::Int(200)),
             f("solver.adr_tolerance", 1e-3),
             ("solver.adr_max_iterations", Value::Int(20_000)),
             ("solver.adr_extrapolate", Value::Bool(true)),
@@ -158,21 +241,29 @@ impl Scene for ThreePointBending {
             observer: None,
         };
         let b = build(&req)?;
-        // Measured at the paper's resolution (results/paper-beam): the force falls below a
-        // quarter of its peak after 98–112 increments of 2 µm, at 400–480 ADR iterations per
-        // increment with the elastic extrapolation (solver::adr). Increments scale with
-        // 2 µm / displacement_increment; the stop comes at about 0.22 mm.
-        let inc_all = (params.f64("loading.max_displacement")
-            / params.f64("loading.displacement_increment"))
-        .ceil() as u64;
-        let inc =
-            inc_all.min((0.22e-3 / params.f64("loading.displacement_increment")).ceil() as u64);
+        // Measured (issue 15): the crack reaches the load region after about 1.03 mm of
+        // load-point displacement; newton needs about 34 force evaluations per increment at
+        // the paper's resolution (17 387 for 513 increments), ADR 450 per increment up to the
+        // peak and more after it, the explicit ramp its time steps.
+        let step = params.f64("loading.displacement_increment");
+        let inc = (params.f64("loading.max_displacement").min(1.1e-3) / step).ceil() as u64;
+        let (steps, unit) = match params.text("solver.method") {
+            "adr" => (inc.max(1) * 450, "ADR iterations (rough: measured on the paper's beam)"),
+            "explicit" => (
+                (params.f64("loading.max_displacement").min(1.1e-3)
+                    / params.f64("loading.velocity")
+                    / b.system.time_step())
+                .ceil() as u64,
+                "time steps",
+            ),
+            _ => (inc.max(1) * 34, "force evaluations (measured: about 34 per increment)"),
+        };
         Ok(Estimate {
             points: b.system.point_count(),
             bonds: b.system.directed_bonds(),
             dt: b.system.time_step(),
-            steps: inc.max(1) * 450,
-            unit: "ADR iterations (rough: measured on the paper's beam; the run stops when the force drops)",
+            steps,
+            unit,
         })
     }
 
@@ -180,10 +271,10 @@ impl Scene for ThreePointBending {
         let mut w = Vec::new();
         let (m, dx) = (p.f64("scene.horizon_factor"), setup::spacing(p));
         let width = p.f64("scene.notch_width");
-        if width > 0.0 && m * dx > width {
+        if width > 0.0 && m * dx > width && !p.bool("scene.cut_slot_bonds") {
             w.push(format!(
                 "the horizon δ = {:.3e} m is wider than the notch slot ({width:.3e} m): bonds \
-                 span the slot and tie its faces together (weakly, through the kernel's tail)",
+                 span the slot and tie its faces together (scene.cut_slot_bonds = true cuts them)",
                 m * dx
             ));
         }
@@ -294,6 +385,21 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
             }
         }
     }
+    // δ spans the slot: its bonds would tie the faces together; cut every bond crossing the
+    // slot's axis from the bottom edge to the notch tip (the slot's points are deleted anyway).
+    let cuts = if p.bool("scene.cut_slot_bonds") && notch > 0.0 {
+        vec![Segment {
+            a: (0.5 * l, -dx),
+            b: (0.5 * l, notch),
+        }]
+    } else {
+        Vec::new()
+    };
+    let damping = if p.text("solver.method") == "explicit" {
+        p.f64("solver.damping")
+    } else {
+        0.0
+    };
     let mut system = PdSystem::new(SystemSpec {
         lattice,
         horizon_factor: m,
@@ -302,11 +408,11 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
             heterogeneity: p.f64("heterogeneity"),
             seed: req.seed,
             no_fail,
-            cuts: Vec::new(),
+            cuts,
             model: setup::heterogeneity_model(p),
         },
         loads: Vec::new(),
-        damping: 0.0,
+        damping,
     })?;
     setup::time_step(&mut system, p)?;
     let frame = CrackFrame {
@@ -334,6 +440,25 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
     })
 }
 
+/// What either driver leaves for the outcome.
+struct Driven {
+    status: Status,
+    message: Option<String>,
+    stop_reason: String,
+    curve: Vec<(f64, f64)>,
+    steps: u64,
+    increments: u64,
+    time: f64,
+    /// (W, U, D, damped) in J, when the driver measured them.
+    energies: Option<(f64, f64, f64, f64)>,
+    energy_error: Option<f64>,
+    snapshots: Vec<Snapshot>,
+    damage_evaluations: u64,
+    sampling_s: f64,
+    snapshot_s: f64,
+    used_relaxation: bool,
+}
+
 fn load_to_fracture(req: RunRequest) -> Result<RunOutcome, SetupError> {
     let p = req.params;
     let t_setup = Instant::now();
@@ -343,8 +468,9 @@ fn load_to_fracture(req: RunRequest) -> Result<RunOutcome, SetupError> {
         fixed,
         load_points,
     } = build(&req)?;
+    let explicit = p.text("solver.method") == "explicit";
     for s in &req.snapshots {
-        if let SnapshotAt::Time(_) = s {
+        if let (SnapshotAt::Time(_), false) = (s, explicit) {
             return Err(ParamError::new(
                 "output.snapshots",
                 "the quasi-static beam takes snapshots at load increments (numbers) or `final`, not at times",
@@ -352,136 +478,290 @@ fn load_to_fracture(req: RunRequest) -> Result<RunOutcome, SetupError> {
             .into());
         }
     }
-    let mut profile = Profile {
-        setup_s: t_setup.elapsed().as_secs_f64(),
-        ..Default::default()
-    };
+    let setup_s = t_setup.elapsed().as_secs_f64();
     let start = Instant::now();
     let thickness = setup::thickness(p, sys.lattice.dx);
-    let area = sys.lattice.dx * sys.lattice.dx;
     let initial_damage = sys.damage().mean_damage();
-    let mut relax = Relaxation::new(&sys, &fixed);
-    let step = p.f64("loading.displacement_increment");
-    let max_d = p.f64("loading.max_displacement");
-    let tol = p.f64("solver.adr_tolerance");
-    let max_it = p.int("solver.adr_max_iterations") as u64;
-    let extrapolate = p.bool("solver.adr_extrapolate");
-    let stop_fraction = p.f64("loading.stop_force_fraction");
     let mut watch = CrackWatch::new(frame, crack_threshold(p), req.observer);
-    let mut pending = Pending::new(&req.snapshots);
-    let mut snapshots = Vec::new();
-    let mut damage_evaluations = 0;
-    let mut curve = Vec::new();
-    let (mut peak, mut d_peak) = (0.0f64, 0.0);
-    let mut status = Status::Ok;
-    let mut message = None;
-    let mut stop_reason = "maximum displacement".to_string();
-    let mut unconverged = 0u64;
-    let mut work = 0.0;
-    let mut n = 0u64;
-    while (n as f64 + 1.0) * step <= max_d * (1.0 + 1e-12) {
-        n += 1;
-        let d = n as f64 * step;
-        if extrapolate {
-            // While the force rises (SPEC §1.7 path before the peak); never after it.
-            let rising = match curve.as_slice() {
-                [.., (_, a), (_, b)] => b > a && d_peak == curve[curve.len() - 1].0,
-                _ => true,
-            };
-            relax.predict(&mut sys, rising);
-        }
-        relax.prescribe(
-            &mut sys,
-            |k| (k < load_points).then_some(0.0),
-            |k| Some(if k < load_points { -d } else { 0.0 }),
-        );
-        let t0 = Instant::now();
-        let r = relax.relax(&mut sys, tol, max_it);
-        profile.solver_s += t0.elapsed().as_secs_f64();
-        if !r.residual.is_finite() {
-            status = Status::Unstable;
-            message = Some(format!("ADR residual not finite at increment {n}"));
-            stop_reason = "unstable".into();
-            break;
-        }
-        if !r.converged {
-            unconverged += 1;
-        }
-        // Internal force on the load patch, upward: the machine's force, in N.
-        let force = relax.force_y(&sys, |k| k < load_points) * area * thickness;
-        let prev = curve.last().copied().unwrap_or((0.0, 0.0));
-        work += 0.5 * (force + prev.1) * (d - prev.0);
-        curve.push((d, force));
-        if force > peak {
-            peak = force;
-            d_peak = d;
-        }
-        if pending.due(n, 0.0) {
-            let t0 = Instant::now();
-            snapshots.push(Snapshot::take(&sys, n, 0.0));
-            profile.snapshot_s += t0.elapsed().as_secs_f64();
-            damage_evaluations += 1;
-        }
-        damage_evaluations += 1;
-        let t0 = Instant::now();
-        let arrived = watch.sample(&sys, n, 0.0, Some((d, force)));
-        profile.sampling_s += t0.elapsed().as_secs_f64();
-        if arrived {
-            stop_reason = "crack reached the boundary".to_string();
-            break;
-        }
-        if peak > 0.0 && force < stop_fraction * peak && d > d_peak {
-            stop_reason = format!("force below {stop_fraction} × peak");
-            break;
-        }
-        if req.deadline.is_some_and(|t| Instant::now() >= t) {
-            status = Status::Timeout;
-            message = Some(format!("wall-time limit reached at increment {n}"));
-            stop_reason = "timeout".into();
-            break;
-        }
-    }
-    if unconverged > 0 && message.is_none() {
-        message = Some(format!(
-            "{unconverged} of {n} increments did not reach the ADR tolerance {tol:e} in {max_it} iterations"
-        ));
-    }
-    if pending.want_final {
-        let t0 = Instant::now();
-        snapshots.push(Snapshot::take(&sys, n, 0.0));
-        profile.snapshot_s += t0.elapsed().as_secs_f64();
-        damage_evaluations += 1;
-    }
+    let d = if explicit {
+        drive_explicit(&mut sys, &fixed, load_points, p, thickness, &req.snapshots, req.deadline, &mut watch)?
+    } else {
+        drive_quasi_static(&mut sys, &fixed, load_points, p, thickness, &req.snapshots, req.deadline, &mut watch)?
+    };
     let wall_s = start.elapsed().as_secs_f64();
     let mut out = outcome(&sys, Some(frame), thickness, initial_damage, wall_s);
-    // Quasi-static: the work is ∫F dd of the curve; K is fictitious and not part of the balance.
-    out.energies.external_work = work;
-    out.energies.kinetic = 0.0;
-    let held = out.energies.elastic + out.energies.dissipated;
-    out.energy_error = if work > 0.0 {
-        (work - held).abs() / work
-    } else {
-        0.0
-    };
-    out.steps = relax.iterations;
-    out.increments = n;
-    out.time = 0.0;
+    if let Some((w, u, dis, damped)) = d.energies {
+        out.energies.external_work = w;
+        out.energies.elastic = u;
+        out.energies.dissipated = dis;
+        out.energies.kinetic = if explicit { out.energies.kinetic } else { 0.0 };
+        out.damped_energy = Some(damped);
+    }
+    out.energy_error = d.energy_error.unwrap_or(f64::NAN);
+    out.steps = d.steps;
+    out.increments = d.increments;
+    out.time = d.time;
     out.bond_updates_per_s = if wall_s > 0.0 {
-        out.bonds as f64 * relax.iterations as f64 / wall_s
+        out.bonds as f64 * d.steps as f64 / wall_s
     } else {
         0.0
     };
-    out.status = status;
-    out.message = message;
-    out.stop_reason = stop_reason;
-    out.curve = curve;
-    out.peak_load = (peak > 0.0).then_some(peak);
-    out.displacement_at_peak = (peak > 0.0).then_some(d_peak);
-    out.snapshots = snapshots;
-    out.damage_evaluations = damage_evaluations;
-    out.used_relaxation = true;
-    out.profile = profile;
+    out.status = d.status;
+    out.message = d.message;
+    out.stop_reason = d.stop_reason;
+    let peak = d
+        .curve
+        .iter()
+        .copied()
+        .fold(None, |m: Option<(f64, f64)>, (x, f)| match m {
+            Some((_, pf)) if pf >= f => m,
+            _ => Some((x, f)),
+        });
+    out.peak_load = peak.map(|p| p.1).filter(|f| *f > 0.0);
+    out.displacement_at_peak = peak.filter(|p| p.1 > 0.0).map(|p| p.0);
+    out.curve = d.curve;
+    out.snapshots = d.snapshots;
+    out.damage_evaluations = d.damage_evaluations;
+    out.used_relaxation = d.used_relaxation;
+    out.profile = Profile {
+        setup_s,
+        solver_s: (wall_s - d.sampling_s - d.snapshot_s).max(0.0),
+        sampling_s: d.sampling_s,
+        snapshot_s: d.snapshot_s,
+    };
     out.crack = Some(watch.measure(&sys));
     out.final_damage = Some(sys.damage());
     Ok(out)
+}
+
+/// The quasi-static driver (solver::quasi_static): each load increment brought to equilibrium
+/// (Newton with CG, or ADR for comparison), bonds broken only between equilibria, the crack
+/// sampled at every converged increment (the stop rule: the crack reaches the region under the
+/// load patch).
+#[allow(clippy::too_many_arguments)]
+fn drive_quasi_static(
+    sys: &mut PdSystem,
+    fixed: &[Prescribed],
+    load_points: usize,
+    p: &Params,
+    thickness: f64,
+    snapshots: &[SnapshotAt],
+    deadline: Option<Instant>,
+    watch: &mut CrackWatch,
+) -> Result<Driven, SetupError> {
+    let mut settings = Settings::new(thickness);
+    settings.tolerance = p.f64("solver.tolerance");
+    settings.max_iterations = p.int("solver.max_iterations") as u64;
+    settings.coarse_spacing = p.int("solver.coarse_spacing") as usize;
+    settings.recycled = p.int("solver.recycled") as usize;
+    if p.text("solver.method") == "adr" {
+        settings.method = Method::Adr {
+            tolerance: p.f64("solver.adr_tolerance"),
+            max_iterations: p.int("solver.adr_max_iterations") as u64,
+            extrapolate: p.bool("solver.adr_extrapolate"),
+        };
+    }
+    let qs = QuasiStatic::new(sys, fixed, load_points, settings)
+        .map_err(|e| ParamError::new("solver.method", e.to_string()))?;
+    let schedule = Schedule {
+        step: p.f64("loading.displacement_increment"),
+        max_displacement: p.f64("loading.max_displacement"),
+        stop_force_fraction: p.f64("loading.stop_force_fraction"),
+        direction: (0.0, -1.0),
+    };
+    let mut pending = Pending::new(snapshots);
+    let mut taken = Vec::new();
+    let (mut evaluations, mut sampling_s, mut snapshot_s) = (0u64, 0.0, 0.0);
+    let mut timed_out = false;
+    let run = qs.run(sys, &schedule, |sys, inc| {
+        if pending.due(inc.index, 0.0) {
+            let t0 = Instant::now();
+            taken.push(Snapshot::take(sys, inc.index, 0.0));
+            snapshot_s += t0.elapsed().as_secs_f64();
+            evaluations += 1;
+        }
+        evaluations += 1;
+        let t0 = Instant::now();
+        let arrived = watch.sample(sys, inc.index, 0.0, Some((inc.displacement, inc.force)));
+        sampling_s += t0.elapsed().as_secs_f64();
+        if arrived {
+            return Control::Stop("crack reached the boundary".into());
+        }
+        if deadline.is_some_and(|t| Instant::now() >= t) {
+            timed_out = true;
+            return Control::Stop("timeout".into());
+        }
+        Control::Continue
+    });
+    let run = match run {
+        Ok(r) => r,
+        Err(e) => {
+            return Ok(Driven {
+                status: Status::Unstable,
+                message: Some(e.to_string()),
+                stop_reason: "unstable".into(),
+                curve: Vec::new(),
+                steps: 0,
+                increments: 0,
+                time: 0.0,
+                energies: None,
+                energy_error: None,
+                snapshots: taken,
+                damage_evaluations: evaluations,
+                sampling_s,
+                snapshot_s,
+                used_relaxation: true,
+            });
+        }
+    };
+    let last = run.increments.last();
+    if pending.want_final {
+        let t0 = Instant::now();
+        taken.push(Snapshot::take(sys, last.map_or(0, |i| i.index), 0.0));
+        snapshot_s += t0.elapsed().as_secs_f64();
+        evaluations += 1;
+    }
+    // Events a reader must know of: crack jumps followed at fixed displacement, step cuts,
+    // equilibria kept unconverged.
+    let count = |f: &dyn Fn(&Event) -> bool| {
+        run.increments
+            .iter()
+            .flat_map(|i| &i.events)
+            .filter(|e| f(e))
+            .count()
+    };
+    let jumps = count(&|e| matches!(e, Event::UnstableGrowth { .. }));
+    let cuts = count(&|e| matches!(e, Event::StepCut { .. }));
+    let unconverged = count(&|e| matches!(e, Event::Unconverged { .. }));
+    let mut notes = Vec::new();
+    if jumps > 0 {
+        notes.push(format!(
+            "{jumps} unstable crack jumps followed at fixed displacement"
+        ));
+    }
+    if cuts > 0 {
+        notes.push(format!("{cuts} load-step cuts"));
+    }
+    if unconverged > 0 {
+        notes.push(format!(
+            "{unconverged} equilibria kept unconverged at the smallest step"
+        ));
+    }
+    let (status, stop_reason) = match &run.stop {
+        _ if timed_out => (Status::Timeout, "timeout".to_string()),
+        StopReason::Callback(r) => (Status::Ok, r.clone()),
+        StopReason::ForceDrop(f) => (Status::Ok, format!("force below {f} × peak")),
+        StopReason::MaxDisplacement => (Status::Ok, "maximum displacement".to_string()),
+        StopReason::NonFinite => (Status::Unstable, "unstable".to_string()),
+    };
+    Ok(Driven {
+        status,
+        message: (!notes.is_empty()).then(|| notes.join("; ")),
+        stop_reason,
+        curve: run
+            .increments
+            .iter()
+            .map(|i| (i.displacement, i.force))
+            .collect(),
+        steps: run.force_evaluations,
+        increments: run.increments.len() as u64,
+        time: 0.0,
+        energies: last.map(|i| {
+            (
+                i.external_work,
+                i.elastic_energy,
+                i.dissipated_energy,
+                i.damped_energy,
+            )
+        }),
+        energy_error: last.and_then(|i| i.balance_error()),
+        snapshots: taken,
+        damage_evaluations: evaluations,
+        sampling_s,
+        snapshot_s,
+        used_relaxation: true,
+    })
+}
+
+/// The explicit driver (solver::explicit): the load patch moved at `loading.velocity` in
+/// velocity Verlet (damping `solver.damping`, 0 by default), the force the patch's reaction,
+/// the crack sampled every `metrics.sample_every` steps.
+#[allow(clippy::too_many_arguments)]
+fn drive_explicit(
+    sys: &mut PdSystem,
+    fixed: &[Prescribed],
+    load_points: usize,
+    p: &Params,
+    thickness: f64,
+    snapshots: &[SnapshotAt],
+    deadline: Option<Instant>,
+    watch: &mut CrackWatch,
+) -> Result<Driven, SetupError> {
+    let every = p.int("solver.sample_every") as u64;
+    let ramp = Ramp {
+        velocity: p.f64("loading.velocity"),
+        direction: (0.0, -1.0),
+        max_displacement: p.f64("loading.max_displacement"),
+        stop_force_fraction: p.f64("loading.stop_force_fraction"),
+        sample_every: every,
+        thickness,
+    };
+    let mut pending = Pending::new(snapshots);
+    let mut taken = Vec::new();
+    let (mut evaluations, mut sampling_s, mut snapshot_s) = (0u64, 0.0, 0.0);
+    let mut timed_out = false;
+    let run = sys
+        .run_ramp(fixed, load_points, &ramp, |sys, s| {
+            if pending.due(s.step, s.time) {
+                let t0 = Instant::now();
+                taken.push(Snapshot::take(sys, s.step, s.time));
+                snapshot_s += t0.elapsed().as_secs_f64();
+                evaluations += 1;
+            }
+            evaluations += 1;
+            let t0 = Instant::now();
+            let arrived = watch.sample(sys, s.step, s.time, None);
+            sampling_s += t0.elapsed().as_secs_f64();
+            if arrived {
+                return Control::Stop("crack reached the boundary".into());
+            }
+            if deadline.is_some_and(|t| Instant::now() >= t) {
+                timed_out = true;
+                return Control::Stop("timeout".into());
+            }
+            Control::Continue
+        })
+        .map_err(|e| ParamError::new("loading.velocity", e.to_string()))?;
+    if pending.want_final {
+        taken.push(Snapshot::take(sys, sys.steps(), sys.time()));
+        evaluations += 1;
+    }
+    let last = run.samples.last();
+    let (status, stop_reason) = match &run.stop {
+        _ if timed_out => (Status::Timeout, "timeout".to_string()),
+        RampStop::Callback(r) => (Status::Ok, r.clone()),
+        RampStop::ForceDrop(f) => (Status::Ok, format!("force below {f} × peak")),
+        RampStop::MaxDisplacement => (Status::Ok, "maximum displacement".to_string()),
+        RampStop::Unstable { step } => (Status::Unstable, format!("unstable at step {step}")),
+    };
+    Ok(Driven {
+        status,
+        message: None,
+        stop_reason,
+        curve: run
+            .samples
+            .iter()
+            .map(|s| (s.displacement, s.force))
+            .collect(),
+        steps: run.steps,
+        increments: 0,
+        time: last.map_or(0.0, |s| s.time),
+        energies: None,
+        energy_error: None,
+        snapshots: taken,
+        damage_evaluations: evaluations,
+        sampling_s,
+        snapshot_s,
+        used_relaxation: false,
+    })
 }

@@ -102,8 +102,13 @@ pub struct RunOutcome {
     pub bond_updates_per_s: f64,
     /// Energies in J (per-thickness values × thickness).
     pub energies: Energies,
-    /// |W_ext − (K + U + D)| / W_ext (SPEC §1.8).
+    /// |W_ext − (K + U + D + damped)| / W_ext (SPEC §1.8), the balance error only; NaN where
+    /// the driver cannot tell its damping from its error (ADR).
     pub energy_error: f64,
+    /// Quasi-static: the energy that left the system between equilibria (a crack jump at fixed
+    /// displacement; for ADR also its fictitious damping), J — its own quantity, never part of
+    /// the balance error.
+    pub damped_energy: Option<f64>,
     /// Mean `damage` at t = 0 (≈ M).
     pub initial_damage: f64,
     /// The damage fields at the end (scenes with a crack).
@@ -231,6 +236,7 @@ pub(crate) fn outcome(
         initial_damage,
         final_damage: None,
         crack: None,
+        damped_energy: None,
         curve: Vec::new(),
         peak_load: None,
         displacement_at_peak: None,

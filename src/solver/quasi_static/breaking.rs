@@ -42,7 +42,13 @@ pub(crate) fn break_flagged(sys: &mut PdSystem, sw: &Sweeps) -> (Vec<BrokenPair>
                 let ex = c.ax + (sys.ux[gq + i] - sys.ux[gp + i]);
                 let ey = c.ay + (sys.uy[gq + i] - sys.uy[gp + i]);
                 let r = (ex * ex + ey * ey).sqrt();
-                if r >= c.rcrit {
+                // The pair's own critical length where the model has one (Weibull), f32 rounded
+                // up as the force loop reads it.
+                let rcrit = match band.rcrit.is_empty() {
+                    true => c.rcrit,
+                    false => band.rcrit[s0 + i] as f64,
+                };
+                if r >= rcrit {
                     band.state[s0 + i] = 0;
                     let st = (r - c.len) / c.len;
                     let e = c.energy * st * st;

@@ -43,6 +43,8 @@ pub(crate) struct Sweeps {
 /// `Q_SIGN · t[n][i]` to end q; `acc[i]` is summed over the band.
 trait RowOp<const N: usize>: Sync {
     const Q_SIGN: f64;
+    /// Whether the sweep decides which rows the break pass examines (the residual does).
+    const FLAGS: bool = false;
     /// Returns whether a breakable bond of the row reached its critical stretch.
     #[allow(clippy::too_many_arguments)]
     fn row(
@@ -63,6 +65,7 @@ struct Residual;
 
 impl RowOp<2> for Residual {
     const Q_SIGN: f64 = -1.0;
+    const FLAGS: bool = true;
     #[inline(always)]
     fn row(
         &self,
@@ -328,7 +331,11 @@ fn band_sweep_impl<const N: usize, O: RowOp<N>>(
             let st = band.state_row(k, l, nx);
             let xp = [&x[0][gp..gp + nx], &x[1][gp..gp + nx]];
             let xq = [&x[0][gq..gq + nx], &x[1][gq..gq + nx]];
-            if op.row(c, kl[k], st, xp, xq, &mut s.t, &mut s.acc) {
+            // With a critical length per pair (the Weibull model, `Band::rcrit`) the per-offset
+            // test of the row cannot tell: every row of the band is examined by the break pass
+            // (once per equilibrium, not per iteration), which reads each pair's own length.
+            let over = op.row(c, kl[k], st, xp, xq, &mut s.t, &mut s.acc);
+            if over || (!band.rcrit.is_empty() && O::FLAGS) {
                 s.flagged.push((k as u32, l as u32));
             }
             let lp = l * w + g.pad;
