@@ -26,13 +26,11 @@ pub mod bench;
 pub mod common;
 pub mod figures;
 pub mod metrics;
-#[allow(missing_docs)] // documented when the heterogeneity models land (this session)
 pub mod model;
 pub mod pipeline;
 pub mod record;
 mod report;
 pub mod scene;
-#[allow(missing_docs)] // documented when the quasi-static driver lands (this session)
 pub mod solver;
 pub mod stats;
 pub mod study;

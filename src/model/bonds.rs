@@ -54,6 +54,7 @@ impl HeterogeneityModel {
 pub struct BondRules {
     /// M ∈ [0, 1): the fraction of bonds pre-broken (a probability in `Bonds` and `Weibull`).
     pub heterogeneity: f64,
+    /// Which random draws the heterogeneity makes.
     pub seed: HeterogeneitySeed,
     /// Per padded cell: true where bonds may neither be pre-broken nor break. A bond with an end
     /// in the zone is protected. Empty = no zone.

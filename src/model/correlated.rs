@@ -85,8 +85,11 @@ impl Quantile {
 pub struct CorrelatedField {
     /// λ, m (≥ 0; 0 is white noise on the sampling grid).
     pub correlation_length: f64,
+    /// The covariance of the field.
     pub covariance: Covariance,
+    /// Where a bond reads the field.
     pub sampling: BondSampling,
+    /// How the M-quantile is taken.
     pub quantile: Quantile,
 }
 
@@ -171,7 +174,9 @@ impl CorrelatedField {
 /// A sampled field and how bonds read it.
 #[derive(Debug, Clone)]
 pub struct BondField {
+    /// The field on its sampling grid.
     pub field: GaussianField,
+    /// Where a bond reads it.
     pub sampling: BondSampling,
     /// Per half-stencil offset: the factor that makes a bond's value unit-variance.
     norm: Vec<f64>,

@@ -27,7 +27,9 @@ use rand_chacha::rand_core::{Rng, SeedableRng};
 /// Which random field of pre-broken bonds a run uses.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub struct HeterogeneitySeed {
+    /// The study's base seed.
     pub base_seed: u64,
+    /// The seed index within the study (common random numbers across grid points).
     pub seed_index: u64,
 }
 

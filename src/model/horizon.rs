@@ -10,7 +10,9 @@ use crate::model::ModelError;
 /// One half-stencil offset: the pair (i, j) – (i + a, j + b).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Offset {
+    /// Offset in x, cells.
     pub a: i32,
+    /// Offset in y, cells (≥ 0 in the half stencil).
     pub b: i32,
     /// |ξ|, m.
     pub length: f64,
@@ -19,6 +21,7 @@ pub struct Offset {
 }
 
 #[derive(Debug, Clone, PartialEq)]
+/// The family stencil of a horizon δ = mΔx: every offset within δ with its volume factor.
 pub struct Horizon {
     /// m = δ/Δx.
     pub factor: f64,
@@ -34,6 +37,7 @@ pub struct Horizon {
 pub const MAX_FACTOR: f64 = 60.0;
 
 impl Horizon {
+    /// The stencil of m = `factor` at spacing `dx` (m ≥ 1, at most `MAX_FACTOR`).
     pub fn new(factor: f64, dx: f64) -> Result<Horizon, ModelError> {
         if !(factor.is_finite() && (1.0..=MAX_FACTOR).contains(&factor)) {
             return Err(ModelError::invalid(

@@ -9,13 +9,17 @@
 use crate::model::ModelError;
 
 #[derive(Debug, Clone, PartialEq)]
+/// The uniform square lattice of points with a ghost frame of `pad` cells.
 pub struct Lattice {
+    /// Interior columns.
     pub nx: usize,
+    /// Interior rows.
     pub ny: usize,
     /// Δx, m.
     pub dx: f64,
     /// Centre of cell (0, 0), m.
     pub x0: f64,
+    /// y of the centre of cell (0, 0), m.
     pub y0: f64,
     /// Ghost frame width in cells (≥ the horizon radius in cells).
     pub pad: usize,
@@ -88,6 +92,7 @@ impl Lattice {
     }
 
     #[inline]
+    /// Whether padded cell `idx` carries a point (the ghost frame and deleted points do not).
     pub fn is_present(&self, idx: usize) -> bool {
         self.present[idx]
     }

@@ -25,8 +25,10 @@ pub enum Kernel {
 }
 
 impl Kernel {
+    /// The kernels' names (study key `material.kernel`).
     pub const NAMES: [&'static str; 3] = ["quadratic", "constant", "conical"];
 
+    /// The kernel of that name.
     pub fn parse(name: &str) -> Option<Kernel> {
         match name {
             "quadratic" => Some(Kernel::Quadratic),
@@ -67,7 +69,9 @@ impl Kernel {
 /// 2D idealisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlaneMode {
+    /// Plane stress (ν = 1/3).
     Stress,
+    /// Plane strain (ν = 1/4).
     Strain,
 }
 
@@ -101,14 +105,18 @@ pub struct Material {
     pub fracture_energy: f64,
     /// ν as given by the user; must equal the plane mode's fixed value.
     pub poisson_ratio: f64,
+    /// Micromodulus shape.
     pub kernel: Kernel,
+    /// 2D idealisation.
     pub plane: PlaneMode,
+    /// How s0 is derived from G0 (SPEC §1.3).
     pub critical_stretch: CriticalStretch,
 }
 
 /// Bond constants for one horizon δ.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BondLaw {
+    /// Micromodulus shape.
     pub kernel: Kernel,
     /// δ, m.
     pub horizon: f64,

@@ -30,11 +30,14 @@ pub use weibull::{StrengthSupport, WeibullStrength};
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{key}: {reason}")]
 pub struct ModelError {
+    /// The study key of the parameter.
     pub key: String,
+    /// Why it is refused.
     pub reason: String,
 }
 
 impl ModelError {
+    /// An error of `key` for `reason`.
     pub fn invalid(key: &str, reason: String) -> ModelError {
         ModelError {
             key: key.to_string(),

@@ -12,7 +12,9 @@
 /// A straight notch from `a` to `b` (m). The tip is `b`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Segment {
+    /// One end, m.
     pub a: (f64, f64),
+    /// The other end, m.
     pub b: (f64, f64),
 }
 

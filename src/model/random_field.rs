@@ -83,6 +83,7 @@ impl Covariance {
 pub struct Embedding {
     /// Torus size in grid cells (m_x, m_y).
     pub mx: usize,
+    /// Embedding rows.
     pub my: usize,
     /// Smallest eigenvalue before clipping, relative to the largest (≥ 0 ⇔ exact).
     pub min_eigenvalue: f64,
@@ -94,12 +95,15 @@ pub struct Embedding {
 /// One sample of a zero-mean unit-variance field on an nx × ny grid of spacing `spacing`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct GaussianField {
+    /// Columns of the field.
     pub nx: usize,
+    /// Rows of the field.
     pub ny: usize,
     /// Grid spacing h, m.
     pub spacing: f64,
     /// Values, row-major: `values[j·nx + i]` at (i·h, j·h).
     pub values: Vec<f64>,
+    /// The circulant embedding it was sampled on.
     pub embedding: Embedding,
 }
 

@@ -55,6 +55,7 @@ impl StrengthSupport {
 pub struct WeibullStrength {
     /// Weibull shape (modulus) k > 0 of X (per bond, or per point).
     pub shape: f64,
+    /// One factor per bond, or per point averaged onto bonds.
     pub support: StrengthSupport,
 }
 

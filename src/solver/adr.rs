@@ -37,9 +37,13 @@ use rayon::prelude::*;
 /// A prescribed displacement of one point: `None` leaves that component free.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Prescribed {
+    /// Column of the point.
     pub i: usize,
+    /// Row of the point.
     pub j: usize,
+    /// Prescribed u_x, m (None: free).
     pub ux: Option<f64>,
+    /// Prescribed u_y, m (None: free).
     pub uy: Option<f64>,
 }
 
@@ -63,12 +67,16 @@ pub struct Relaxation {
 /// What one relaxed increment reached.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Relaxed {
+    /// Iterations of this increment.
     pub iterations: u64,
+    /// The relative residual reached.
     pub residual: f64,
+    /// Whether it reached the tolerance.
     pub converged: bool,
 }
 
 impl Relaxation {
+    /// The ADR state of `sys` with the prescribed points `fixed`.
     pub fn new(sys: &PdSystem, fixed: &[Prescribed]) -> Relaxation {
         let l = &sys.lattice;
         // Absent cells keep λ = 1: they carry no force and never move.

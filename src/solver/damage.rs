@@ -11,10 +11,15 @@ use crate::solver::PdSystem;
 /// Fields over the interior cells, row-major (index j·nx + i).
 #[derive(Debug, Clone, PartialEq)]
 pub struct DamageField {
+    /// Columns.
     pub nx: usize,
+    /// Rows.
     pub ny: usize,
+    /// `damage` per cell (pre-broken bonds count as broken), row-major.
     pub damage: Vec<f64>,
+    /// `load_damage` per cell (only bonds broken by loading, relative to those intact at t = 0).
     pub load_damage: Vec<f64>,
+    /// Whether each cell carries a point.
     pub present: Vec<bool>,
 }
 
@@ -55,6 +60,7 @@ impl PdSystem {
         w
     }
 
+    /// Both damage fields of the current state (SPEC §1.4), one pass over the points.
     pub fn damage(&self) -> DamageField {
         let w = &self.intact;
         let l = &self.lattice;

@@ -6,10 +6,15 @@ use crate::solver::PdSystem;
 use rayon::prelude::*;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
+/// The energies of a run (SPEC §1.8), per unit thickness (J/m) or in J.
 pub struct Energies {
+    /// Kinetic energy K.
     pub kinetic: f64,
+    /// Elastic energy U (½ Σ bond energies).
     pub elastic: f64,
+    /// Work of the loads W.
     pub external_work: f64,
+    /// Energy of the bonds at the moment they broke, D.
     pub dissipated: f64,
 }
 

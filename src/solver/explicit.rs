@@ -58,7 +58,10 @@ pub enum RampStop {
     /// The load points reached `max_displacement`.
     MaxDisplacement,
     /// Non-finite displacements or velocities.
-    Unstable { step: u64 },
+    Unstable {
+        /// The step.
+        step: u64,
+    },
 }
 
 /// A whole explicit run.
@@ -78,12 +81,16 @@ pub struct RampRun {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RampError {
     #[error("{0} must be a positive finite number")]
+    /// A parameter that must be positive is not.
     NotPositive(&'static str),
     #[error("direction must be a unit vector")]
+    /// The direction is not a unit vector.
     Direction,
     #[error("stop_force_fraction must lie in [0, 1)")]
+    /// The stop fraction is outside [0, 1).
     Fraction,
     #[error("no load points (the first `load_points` prescribed points), or more than given")]
+    /// No prescribed point is a load point.
     NoLoadPoints,
 }
 

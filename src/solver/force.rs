@@ -188,12 +188,16 @@ impl Band {
 /// Instruction set chosen once at start-up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
+    /// AVX-512 (F, BW, DQ, VL).
     Avx512,
+    /// AVX2 with FMA.
     Avx2,
+    /// Whatever the target compiles to.
     Portable,
 }
 
 impl Isa {
+    /// The best instruction set of this CPU.
     pub fn detect() -> Isa {
         #[cfg(target_arch = "x86_64")]
         {
@@ -208,6 +212,7 @@ impl Isa {
         Isa::Portable
     }
 
+    /// Its name in reports.
     pub fn name(self) -> &'static str {
         match self {
             Isa::Avx512 => "avx512",

@@ -8,20 +8,28 @@ use rayon::prelude::*;
 /// (the plate's step traction, SPEC §2).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BodyLoad {
+    /// Column of the cell.
     pub i: usize,
+    /// Row of the cell.
     pub j: usize,
+    /// Body force density in x, N/m³.
     pub bx: f64,
+    /// Body force density in y, N/m³.
     pub by: f64,
 }
 
 /// Everything needed to build a system.
 #[derive(Debug, Clone)]
 pub struct SystemSpec {
+    /// The lattice (with its deleted points).
     pub lattice: Lattice,
     /// m = δ/Δx.
     pub horizon_factor: f64,
+    /// The material.
     pub material: Material,
+    /// How the initial bond states are decided.
     pub bonds: BondRules,
+    /// Constant body loads.
     pub loads: Vec<BodyLoad>,
     /// Damping coefficient C of eq 19 (kg/(m³·s)); 0 in dynamic runs.
     pub damping: f64,
@@ -31,8 +39,11 @@ pub struct SystemSpec {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("unstable at step {step} (t = {time:.4e} s): {reason}")]
 pub struct Instability {
+    /// The step at which it was detected.
     pub step: u64,
+    /// Its simulated time, s.
     pub time: f64,
+    /// What was seen.
     pub reason: String,
 }
 
@@ -75,10 +86,15 @@ pub(crate) fn band_rows(ny: usize, radius: usize) -> usize {
         .unwrap_or(lo)
 }
 
+/// The state of one run: the lattice, its bonds (state bytes per band), displacements, velocities, forces and energies, and how to step it (velocity Verlet, eq 19). Built by [`PdSystem::new`] from a [`SystemSpec`].
 pub struct PdSystem {
+    /// The lattice.
     pub lattice: Lattice,
+    /// The family stencil.
     pub horizon: Horizon,
+    /// The material.
     pub material: Material,
+    /// The bond law derived from the material and δ (c0, s0).
     pub law: BondLaw,
     pub(crate) grid: Grid,
     pub(crate) pairs: Vec<PairCoef>,
@@ -113,6 +129,7 @@ pub struct PdSystem {
 }
 
 impl PdSystem {
+    /// Builds the system: checks the spec, makes the stencil's constants, the bands and their bond states (notches, heterogeneity, no-fail zones), the damage weights and Δt_c; Δt starts at 0.7 Δt_c.
     pub fn new(spec: SystemSpec) -> Result<PdSystem, ModelError> {
         let SystemSpec {
             lattice,
@@ -276,6 +293,7 @@ impl PdSystem {
         self.damping
     }
 
+    /// The instruction set the force loop uses.
     pub fn isa(&self) -> Isa {
         self.isa
     }
@@ -285,6 +303,7 @@ impl PdSystem {
         self.dt_critical
     }
 
+    /// Δt, s.
     pub fn time_step(&self) -> f64 {
         self.dt
     }
@@ -311,10 +330,12 @@ impl PdSystem {
         Ok(())
     }
 
+    /// Steps taken.
     pub fn steps(&self) -> u64 {
         self.steps
     }
 
+    /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.steps as f64 * self.dt
     }
@@ -324,6 +345,7 @@ impl PdSystem {
         2 * self.pair_count
     }
 
+    /// Points of the lattice.
     pub fn point_count(&self) -> usize {
         self.lattice.point_count()
     }
@@ -360,11 +382,13 @@ impl PdSystem {
         self.start_energy = None;
     }
 
+    /// Displacement of cell (i, j), m.
     pub fn displacement(&self, i: usize, j: usize) -> (f64, f64) {
         let p = self.lattice.index(i, j);
         (self.ux[p], self.uy[p])
     }
 
+    /// Velocity of cell (i, j), m/s.
     pub fn velocity(&self, i: usize, j: usize) -> (f64, f64) {
         let p = self.lattice.index(i, j);
         (self.vx[p], self.vy[p])

@@ -40,8 +40,11 @@ pub enum Method {
     /// increment, starting from the extrapolation of the last two equilibria while the force
     /// rises when `extrapolate`.
     Adr {
+        /// ADR residual tolerance (its own norm, `solver::adr`).
         tolerance: f64,
+        /// ADR iterations allowed per increment.
         max_iterations: u64,
+        /// Start from the extrapolated equilibrium while the force rises.
         extrapolate: bool,
     },
 }
@@ -110,15 +113,26 @@ pub struct Schedule {
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum QsError {
     #[error("{name} must be {what}, got {value}")]
+    /// A setting or schedule value outside its range.
     Invalid {
+        /// Which value.
         name: &'static str,
+        /// What it must be.
         what: &'static str,
+        /// What it was.
         value: f64,
     },
     #[error("no load points (the first `load_points` prescribed points), or more than given")]
+    /// No prescribed point is a load point.
     NoLoadPoints,
+    /// A prescribed point outside the lattice, or deleted.
     #[error("prescribed point ({i}, {j}) is outside the lattice or not a present point")]
-    BadPoint { i: usize, j: usize },
+    BadPoint {
+        /// Column.
+        i: usize,
+        /// Row.
+        j: usize,
+    },
 }
 
 fn check(name: &'static str, what: &'static str, value: f64, ok: bool) -> Result<(), QsError> {

@@ -5,7 +5,12 @@
 pub enum Event {
     /// The increment did not converge from the last equilibrium at the full step, and the
     /// step was cut: `from` → `to` (m of prescribed displacement).
-    StepCut { from: f64, to: f64 },
+    StepCut {
+        /// The step tried, m.
+        from: f64,
+        /// The step taken, m.
+        to: f64,
+    },
     /// Unstable crack growth at fixed displacement: after the first equilibrium of the
     /// increment, `rounds` rounds of breaking and re-equilibrating broke `bonds` bonds and the
     /// force fell from `force_before` to `force_after` (N). No equilibrium with the shorter
@@ -13,13 +18,20 @@ pub enum Event {
     /// driver follows the crack at fixed displacement to the next equilibrium, and the elastic
     /// energy released beyond the bonds' own goes to the damped energy.
     UnstableGrowth {
+        /// Break rounds.
         rounds: u32,
+        /// Bonds broken.
         bonds: u64,
+        /// Load-patch force before the jump, N.
         force_before: f64,
+        /// Load-patch force after it, N.
         force_after: f64,
     },
     /// An equilibrium solve stopped at its iteration limit with this relative residual.
-    Unconverged { residual: f64 },
+    Unconverged {
+        /// The residual reached.
+        residual: f64,
+    },
     /// The stiffness was singular on a search direction (a fragment held by nothing).
     Singular,
 }
@@ -87,6 +99,7 @@ impl Increment {
 /// What the callback returns after each increment.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Control {
+    /// Go on with the next increment.
     Continue,
     /// Stop the run, with the reason (e.g. the crack reached the load patch region).
     Stop(String),
