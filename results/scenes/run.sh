@@ -3,9 +3,14 @@
 # (issue 3). Run from the repository root: bash results/scenes/run.sh
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-cargo build --release --quiet
-bin=target/release/pdstudy
+if [ -z "${PDSTUDY:-}" ]; then
+  cargo build --release --quiet
+  PDSTUDY=target/release/pdstudy
+fi
+bin=$PDSTUDY
 out=results/scenes
+# Old outputs go first: every run folder and its summary line (this script and the README stay).
+find "$out" -mindepth 1 -maxdepth 1 ! -name run.sh ! -name README.md -exec rm -rf {} +
 snap_plate=(--snapshot 50us --snapshot 100us --snapshot 150us --snapshot 200us --snapshot final)
 run() { local name=$1; shift; echo "== $name"; "$bin" scene "$@" --overwrite --out "$out/$name" | tee "$out/$name.txt"; }
 for load in 0.5e6 1e6 2e6; do
@@ -19,13 +24,13 @@ done
 # Where this model's homogeneous plate starts to branch, and the paper's s0 at 2 MPa.
 run plate-M0-4e6 notched-plate --set load=4e6 "${snap_plate[@]}"
 run plate-M0-2e6-eq14 notched-plate --set load=2e6 --set material.critical_stretch=paper-eq14 "${snap_plate[@]}"
-run beam-M0 three-point-bending --snapshot 40 --snapshot 60 --snapshot 80 --snapshot final
+run beam-M0 three-point-bending --snapshot 60 --snapshot 150 --snapshot 300 --snapshot final
 # The load-application hypothesis: σ/Δx on each of the three rows (3σ in all) instead of
 # σ/(3Δx): the paper's 1 and 2 MPa would then be this model's 3 and 6 MPa.
 run plate-M0-2e6-dt035 notched-plate --set load=2e6 --set solver.dt_factor=0.35 --snapshot final
 run plate-M0-1.5e6 notched-plate --set load=1.5e6 --snapshot 100us --snapshot final
 run plate-M0-3e6 notched-plate --set load=3e6 "${snap_plate[@]}"
 run plate-M0-6e6 notched-plate --set load=6e6 "${snap_plate[@]}"
-# Does a longer beam crack deflect more? Seed 5 of the paper-beam study's M = 5 % (base seed
-# 2024), run on to a force of 10 % of the peak, until the crack reaches the load region.
-run beam-M0.05-s5-long three-point-bending --set heterogeneity=0.05 --seed 5 --base-seed 2024 --set loading.stop_force_fraction=0.1 --snapshot final
+# The beam runs to complete fracture by default now (issue 15); one heterogeneous seed of the
+# paper-beam study (M = 5 %, base seed 2024, seed 5) with its snapshots.
+run beam-M0.05-s5 three-point-bending --set heterogeneity=0.05 --seed 5 --base-seed 2024 --snapshot 60 --snapshot 150 --snapshot 300 --snapshot final

@@ -6,13 +6,12 @@
 //! notch, so that single pre-broken bonds show); Figs 9–11 and 13–15 a row of damage snapshots
 //! over a row of uₓ snapshots of one run; Figs 16–17 one row of damage snapshots per M.
 
-use crate::common::Field2D;
 use crate::common::write_atomic;
-use crate::figures::{self, Outline, Panel, PanelGrid, PanelRow, Window};
+use crate::figures::{self, Panel, PanelGrid, PanelRow, Window};
 use crate::record::RunMetrics;
 use crate::report::ReportError;
-use crate::report::snapshots::when;
-use crate::scene::{NotchShape, RunOutcome};
+use crate::report::snapshots::{field, notch_outline, view, when};
+use crate::scene::RunOutcome;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -110,32 +109,6 @@ pub struct PanelRun {
     pub metrics: RunMetrics,
 }
 
-fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
-    Field2D {
-        nx: o.nx,
-        ny: o.ny,
-        dx: o.dx,
-        x0: o.x0,
-        y0: o.y0,
-        values: values.to_vec(),
-        present: present.to_vec(),
-    }
-}
-
-fn outline(o: &RunOutcome) -> Option<Outline> {
-    Some(match o.frame?.notch {
-        NotchShape::Slot(x0, x1, y0, y1) => Outline::rect(x0, y0, x1, y1),
-        NotchShape::Cut(a, b) => Outline::polyline(vec![a, b]),
-    })
-}
-
-fn view(o: &RunOutcome) -> Option<Window> {
-    o.frame.map(|f| Window {
-        x: (f.view.0, f.view.1),
-        y: (f.view.2, f.view.3),
-    })
-}
-
 /// A row of one run's snapshots of `values` (damage or uₓ).
 fn snapshot_panels(r: &PanelRun, tag: &str, ux: bool) -> Vec<Panel> {
     let o = &r.outcome;
@@ -148,7 +121,7 @@ fn snapshot_panels(r: &PanelRun, tag: &str, ux: bool) -> Vec<Panel> {
                 format!("({tag}{}) {}", k + 1, when(o, s)),
             );
             p.crop = view(o);
-            p.outlines.extend(outline(o));
+            p.outlines.extend(notch_outline(o));
             p
         })
         .collect()

@@ -14,7 +14,8 @@ use crate::report::present::grid_label;
 use crate::scene::{NotchShape, RunOutcome, Snapshot};
 use std::path::{Path, PathBuf};
 
-fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
+/// One field of a run on its lattice.
+pub(crate) fn field(o: &RunOutcome, values: &[f64], present: &[bool]) -> Field2D {
     Field2D {
         nx: o.nx,
         ny: o.ny,
@@ -36,7 +37,7 @@ pub fn grid_point_dir(output: &Path, grid: &[(String, Value)]) -> PathBuf {
 }
 
 /// The notch of a run as an outline (none for scenes without one).
-fn notch_outline(o: &RunOutcome) -> Option<Outline> {
+pub(crate) fn notch_outline(o: &RunOutcome) -> Option<Outline> {
     Some(match o.frame?.notch {
         NotchShape::Slot(x0, x1, y0, y1) => Outline::rect(x0, y0, x1, y1),
         NotchShape::Cut(a, b) => Outline::polyline(vec![a, b]),
@@ -44,7 +45,7 @@ fn notch_outline(o: &RunOutcome) -> Option<Outline> {
 }
 
 /// The crop window of a run (the region where its crack runs).
-fn view(o: &RunOutcome) -> Option<Window> {
+pub(crate) fn view(o: &RunOutcome) -> Option<Window> {
     o.frame.map(|f| Window {
         x: (f.view.0, f.view.1),
         y: (f.view.2, f.view.3),

@@ -54,8 +54,17 @@ pub trait Scene: Sync {
     /// Runs the scene. Errors are refusals before the run starts (bad parameters).
     fn run(&self, req: RunRequest) -> Result<RunOutcome, SetupError>;
 
-    /// The run's size before running it, for `pdstudy run --dry-run`.
-    fn estimate(&self, params: &Params) -> Result<Estimate, SetupError>;
+    /// The run's size before running it, for `pdstudy run --dry-run` (by default: not
+    /// estimated, e.g. the validation scenes).
+    fn estimate(&self, _params: &Params) -> Result<Estimate, SetupError> {
+        Ok(Estimate {
+            points: 0,
+            bonds: 0,
+            dt: 0.0,
+            steps: 0,
+            unit: "(not estimated)",
+        })
+    }
 
     /// Warnings about legal parameters that are probably not what the user meant, beyond the
     /// ones every scene shares.

@@ -8,7 +8,7 @@ use crate::scene::outcome::outcome;
 use crate::scene::params::{Kind, POSITIVE, ParamSpec, Params, Value};
 use crate::scene::spec::{common_defaults, f, spec, with_common};
 use crate::scene::{
-    Estimate, ParamError, RunOutcome, RunRequest, Scene, SetupError, Status, Validation, setup,
+    ParamError, RunOutcome, RunRequest, Scene, SetupError, Status, Validation, setup,
 };
 use crate::solver::adr::Relaxation;
 use std::sync::OnceLock;
@@ -77,16 +77,6 @@ impl Scene for TensionPlate {
 
     fn run(&self, req: RunRequest) -> Result<RunOutcome, SetupError> {
         relax_to_equilibrium(req)
-    }
-
-    fn estimate(&self, _params: &Params) -> Result<Estimate, SetupError> {
-        Ok(Estimate {
-            points: 0,
-            bonds: 0,
-            dt: 0.0,
-            steps: 0,
-            unit: "(validation scene: not estimated)",
-        })
     }
 }
 

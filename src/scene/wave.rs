@@ -11,7 +11,7 @@ use crate::scene::outcome::outcome;
 use crate::scene::params::{POSITIVE, ParamSpec, Params};
 use crate::scene::spec::{common_defaults, f, spec, with_common};
 use crate::scene::{
-    Estimate, RunOutcome, RunRequest, Scene, SetupError, Status, Validation, setup,
+    RunOutcome, RunRequest, Scene, SetupError, Status, Validation, setup,
 };
 use crate::solver::PdSystem;
 use std::sync::OnceLock;
@@ -64,16 +64,6 @@ impl Scene for Wave {
 
     fn run(&self, req: RunRequest) -> Result<RunOutcome, SetupError> {
         propagate(req)
-    }
-
-    fn estimate(&self, _params: &Params) -> Result<Estimate, SetupError> {
-        Ok(Estimate {
-            points: 0,
-            bonds: 0,
-            dt: 0.0,
-            steps: 0,
-            unit: "(validation scene: not estimated)",
-        })
     }
 }
 
