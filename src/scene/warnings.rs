@@ -46,8 +46,12 @@ mod tests {
 
     #[test]
     fn the_paper_scenes_warn_only_where_they_should() {
-        // The paper's beam: δ = 6 mm is wider than its 4 mm slot.
-        let beam = warnings(&ThreePointBending, &ThreePointBending.defaults());
+        // The paper's beam: δ = 6 mm is wider than its 4 mm slot. The default cuts the bonds
+        // that cross the slot, so only the uncut variant warns.
+        assert!(warnings(&ThreePointBending, &ThreePointBending.defaults()).is_empty());
+        let mut uncut = ThreePointBending.defaults();
+        uncut.set_text("scene.cut_slot_bonds", "false").unwrap();
+        let beam = warnings(&ThreePointBending, &uncut);
         assert_eq!(beam.len(), 1, "{beam:?}");
         assert!(beam[0].contains("wider than the notch slot"));
         // The plate's defaults are fine.
