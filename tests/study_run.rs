@@ -387,7 +387,8 @@ fn summary_and_comparisons_agree_with_the_runs() {
         }
     }
     assert!(d.join("out/report.md").exists());
-    assert!(d.join("out/figures/initial_damage_vs_M.png").exists());
+    // A control metric (initial damage ≈ M by construction): its figure is under figures/more/.
+    assert!(d.join("out/figures/more/initial_damage_vs_M.png").exists());
 }
 
 // A per-run wall-time limit stops runs with status `timeout`; the study still finishes.

@@ -28,6 +28,12 @@ pub struct PaperFigureArgs {
     /// Seed index of the heterogeneous runs (base seed 2024, as the paper studies).
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
+    /// A parameter of the beam's runs only, KEY=VALUE (repeatable), after the defaults and
+    /// `--resolution`: e.g. `--beam-set scene.spacing=2e-3 --beam-set scene.horizon_factor=3`
+    /// for the beam at half the paper's resolution with its horizon (a 1 mm beam run to complete
+    /// fracture costs about 20 min on 2 threads here).
+    #[arg(long = "beam-set", value_name = "KEY=VALUE")]
+    pub beam_set: Vec<String>,
     /// The plate's load convention (SPEC §2): per-row (σ/Δx on each of the three rows, under
     /// which the paper's homogeneous statements hold at its loads) or traction.
     #[arg(long, default_value = "per-row")]
@@ -40,7 +46,7 @@ const BASE_SEED: u64 = 2024;
 /// One run of a figure: the scene, its parameter overrides and its panel label.
 struct Spec {
     scene: &'static dyn Scene,
-    sets: Vec<(&'static str, String)>,
+    sets: Vec<(String, String)>,
     label: String,
 }
 
@@ -48,7 +54,7 @@ fn find(name: &str) -> &'static dyn Scene {
     crate::scene::find(name).expect("a built-in scene")
 }
 
-fn params(scene: &dyn Scene, sets: &[(&str, String)]) -> Result<Params, Error> {
+fn params(scene: &dyn Scene, sets: &[(String, String)]) -> Result<Params, Error> {
     let mut p = scene.defaults();
     for (k, v) in sets {
         p.set_text(k, v)?;
@@ -136,30 +142,39 @@ fn figures(a: &PaperFigureArgs) -> Vec<(Figure, Vec<Spec>, bool)> {
     let beam = find("three-point-bending");
     let r = a.resolution.to_string();
     let bf = a.body_force.clone();
+    let beam_set: Vec<(String, String)> = a
+        .beam_set
+        .iter()
+        .filter_map(|kv| kv.split_once('='))
+        .map(|(k, v)| (k.trim().to_string(), v.trim().to_string()))
+        .collect();
     let plate_run = |m: f64, load_mpa: f64| Spec {
         scene: plate,
         sets: vec![
-            ("scene.resolution", r.clone()),
-            ("heterogeneity", m.to_string()),
-            ("loading.load", (load_mpa * 1e6).to_string()),
-            ("loading.body_force", bf.clone()),
+            ("scene.resolution".into(), r.clone()),
+            ("heterogeneity".into(), m.to_string()),
+            ("loading.load".into(), (load_mpa * 1e6).to_string()),
+            ("loading.body_force".into(), bf.clone()),
         ],
         label: format!("M = {} %, σ = {load_mpa} MPa", m * 100.0),
     };
     let beam_run = |m: f64| Spec {
         scene: beam,
         sets: vec![
-            ("scene.resolution", r.clone()),
-            ("heterogeneity", m.to_string()),
-            ("loading.stop_force_fraction", "0.05".to_string()),
-        ],
+            ("scene.resolution".into(), r.clone()),
+            ("heterogeneity".into(), m.to_string()),
+            ("loading.stop_force_fraction".into(), "0.05".to_string()),
+        ]
+        .into_iter()
+        .chain(beam_set.iter().cloned())
+        .collect(),
         label: format!("M = {} %", m * 100.0),
     };
-    let initial = |m: f64, model: &str, extra: Vec<(&'static str, String)>, label: String| {
+    let initial = |m: f64, model: &str, extra: Vec<(String, String)>, label: String| {
         let mut sets = vec![
-            ("scene.resolution", r.clone()),
-            ("heterogeneity", m.to_string()),
-            ("heterogeneity.model", model.to_string()),
+            ("scene.resolution".into(), r.clone()),
+            ("heterogeneity".into(), m.to_string()),
+            ("heterogeneity.model".into(), model.to_string()),
         ];
         sets.extend(extra);
         Spec {
@@ -183,14 +198,14 @@ fn figures(a: &PaperFigureArgs) -> Vec<(Figure, Vec<Spec>, bool)> {
                 initial(
                     0.05,
                     "correlated",
-                    vec![("heterogeneity.correlation_length", delta.to_string())],
+                    vec![("heterogeneity.correlation_length".into(), delta.to_string())],
                     "correlated, M = 5 %, λ = δ".into(),
                 ),
                 initial(
                     0.05,
                     "correlated",
                     vec![(
-                        "heterogeneity.correlation_length",
+                        "heterogeneity.correlation_length".into(),
                         (4.0 * delta).to_string(),
                     )],
                     "correlated, M = 5 %, λ = 4δ".into(),
@@ -249,6 +264,17 @@ pub fn paper_figures(a: &PaperFigureArgs) -> Result<Vec<PathBuf>, Error> {
             a.body_force
         )));
     }
+    if let Some(bad) = a.beam_set.iter().find(|kv| !kv.contains('=')) {
+        return Err(Error::Usage(format!(
+            "--beam-set: `{bad}` is not KEY=VALUE"
+        )));
+    }
+    // A bad key or value is refused by the first beam run's parameters (naming the key).
+    let beam = find("three-point-bending");
+    let mut p = beam.defaults();
+    for (k, v) in a.beam_set.iter().filter_map(|kv| kv.split_once('=')) {
+        p.set_text(k.trim(), v.trim())?;
+    }
     let figs = figures(a);
     let mut done = Vec::new();
     for (figure, specs, initial) in figs {
@@ -273,6 +299,7 @@ pub fn paper_figures(a: &PaperFigureArgs) -> Result<Vec<PathBuf>, Error> {
         resolution: a.resolution,
         seed: a.seed,
         body_force: a.body_force.clone(),
+        beam_set: a.beam_set.clone(),
     };
     Ok(write_figures(&a.out, &done, &settings)?)
 }
