@@ -24,7 +24,16 @@ done
 # Where this model's homogeneous plate starts to branch, and the paper's s0 at 2 MPa.
 run plate-M0-4e6 notched-plate --set load=4e6 "${snap_plate[@]}"
 run plate-M0-2e6-eq14 notched-plate --set load=2e6 --set material.critical_stretch=paper-eq14 "${snap_plate[@]}"
-run beam-M0 three-point-bending --snapshot 60 --snapshot 150 --snapshot 300 --snapshot final
+# The beam at Δx = 2 mm, m = 3 (δ = 6 mm, the paper's horizon; studies/paper-beam-2mm.toml):
+# a run to complete fracture at the paper's 1 mm costs about 20 min on 2 threads here.
+beam2=(--set scene.spacing=2e-3 --set scene.horizon_factor=3)
+run beam-M0 three-point-bending "${beam2[@]}" --snapshot 60 --snapshot 150 --snapshot 250 --snapshot final
+# The quasi-static drivers on the beam of issue 15's judged case (Δx = 2 mm, m = 6, slot bonds
+# cut): Newton at its default tolerance and tenfold tighter, ADR at its default tolerance.
+beam6=(--set scene.spacing=2e-3)
+run beam-2mm-m6-newton three-point-bending "${beam6[@]}" --snapshot final
+run beam-2mm-m6-newton-tol1e-4 three-point-bending "${beam6[@]}" --set solver.tolerance=1e-4 --snapshot final
+run beam-2mm-m6-adr three-point-bending "${beam6[@]}" --set solver.method=adr --snapshot final
 # The load-application hypothesis: σ/Δx on each of the three rows (3σ in all) instead of
 # σ/(3Δx): the paper's 1 and 2 MPa would then be this model's 3 and 6 MPa.
 run plate-M0-2e6-dt035 notched-plate --set load=2e6 --set solver.dt_factor=0.35 --snapshot final
@@ -32,5 +41,5 @@ run plate-M0-1.5e6 notched-plate --set load=1.5e6 --snapshot 100us --snapshot fi
 run plate-M0-3e6 notched-plate --set load=3e6 "${snap_plate[@]}"
 run plate-M0-6e6 notched-plate --set load=6e6 "${snap_plate[@]}"
 # The beam runs to complete fracture by default now (issue 15); one heterogeneous seed of the
-# paper-beam study (M = 5 %, base seed 2024, seed 5) with its snapshots.
-run beam-M0.05-s5 three-point-bending --set heterogeneity=0.05 --seed 5 --base-seed 2024 --snapshot 60 --snapshot 150 --snapshot 300 --snapshot final
+# paper-beam-2mm study (M = 5 %, base seed 2024, seed 5) with its snapshots.
+run beam-M0.05-s5 three-point-bending "${beam2[@]}" --set heterogeneity=0.05 --seed 5 --base-seed 2024 --snapshot 60 --snapshot 150 --snapshot 250 --snapshot final
