@@ -218,10 +218,13 @@ fn kill_then_rerun_equals_uninterrupted() {
         .spawn()
         .unwrap();
     let runs = d.join("out/runs");
+    // Records live in runs/<first byte of the key>/<key>.json (record::Store).
     let count = || {
         std::fs::read_dir(&runs)
             .map(|r| {
                 r.flatten()
+                    .filter_map(|sub| std::fs::read_dir(sub.path()).ok())
+                    .flat_map(|f| f.flatten())
                     .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
                     .count()
             })

@@ -1,10 +1,16 @@
-//! Finished runs on disk: one JSON file per run, `<output>/runs/<key>.json`, written through
-//! the one atomic writer (crate::common::write_atomic), so a crash, Ctrl-C or `kill -9` loses
-//! at most the runs in flight and never leaves a half-written record. A rerun reads what is
-//! there and skips it.
+//! Finished runs on disk: one JSON file per run, `<output>/runs/<ab>/<key>.json` with `ab`
+//! the key's first byte in hex, written through the one atomic writer
+//! (crate::common::write_atomic), so a crash, Ctrl-C or `kill -9` loses at most the runs in
+//! flight and never leaves a half-written record. A rerun reads what is there and skips it.
+//!
+//! The 256 subfolders keep a study of 10⁶ runs at about 4 000 files per folder (file systems
+//! and `ls` slow down on millions of entries in one). Records of the earlier flat layout,
+//! `<output>/runs/<key>.json`, are read as well, so old results resume without moving.
+//! Reading parses the files in parallel.
 
 use crate::common::{IoError, write_atomic};
 use crate::record::RunRecord;
+use rayon::prelude::*;
 use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
@@ -41,8 +47,17 @@ impl Store {
         Ok(Store { dir })
     }
 
-    fn path(&self, key: &str) -> PathBuf {
-        self.dir.join(format!("{key}.json"))
+    /// The records of `<output>/runs` if that folder exists, without creating or writing
+    /// anything (a dry run, `pdstudy status`).
+    pub fn existing(output: &Path) -> Option<Store> {
+        let dir = output.join("runs");
+        dir.is_dir().then_some(Store { dir })
+    }
+
+    /// Where a record lives: `runs/<first byte of the key>/<key>.json`.
+    pub fn path(&self, key: &str) -> PathBuf {
+        let sub = key.get(..2).filter(|s| is_hex(s)).unwrap_or("xx");
+        self.dir.join(sub).join(format!("{key}.json"))
     }
 
     /// Writes a record atomically.
@@ -51,32 +66,81 @@ impl Store {
             key: r.key.clone(),
             source,
         })?;
-        Ok(write_atomic(&self.path(&r.key), &text)?)
+        let path = self.path(&r.key);
+        if let Some(dir) = path.parent() {
+            fs::create_dir_all(dir).map_err(|e| IoError::new("create the folder", dir, e))?;
+        }
+        Ok(write_atomic(&path, &text)?)
+    }
+
+    /// The record files: the subfolders' and, from the earlier flat layout, the folder's own.
+    pub fn files(&self) -> Vec<PathBuf> {
+        let Ok(entries) = fs::read_dir(&self.dir) else {
+            return Vec::new();
+        };
+        let mut subdirs = Vec::new();
+        let mut files = Vec::new();
+        for e in entries.flatten() {
+            let p = e.path();
+            let name = e.file_name();
+            let name = name.to_string_lossy();
+            if name.len() == 2 && is_hex(&name) && p.is_dir() {
+                subdirs.push(p);
+            } else if is_record(&p) {
+                files.push(p);
+            }
+        }
+        subdirs.sort();
+        let nested: Vec<Vec<PathBuf>> = subdirs
+            .par_iter()
+            .map(|d| {
+                fs::read_dir(d)
+                    .map(|r| {
+                        r.flatten()
+                            .map(|e| e.path())
+                            .filter(|p| is_record(p))
+                            .collect()
+                    })
+                    .unwrap_or_default()
+            })
+            .collect();
+        files.extend(nested.into_iter().flatten());
+        files
     }
 
     /// Every readable record, by key. Unreadable files (none are expected: writes are atomic)
     /// are reported in the second value.
     pub fn all(&self) -> (HashMap<String, RunRecord>, Vec<String>) {
-        let mut out = HashMap::new();
+        let parsed: Vec<Result<RunRecord, String>> = self
+            .files()
+            .par_iter()
+            .map(|p| {
+                fs::read(p)
+                    .ok()
+                    .and_then(|b| serde_json::from_slice::<RunRecord>(&b).ok())
+                    .ok_or_else(|| p.display().to_string())
+            })
+            .collect();
+        let mut out = HashMap::with_capacity(parsed.len());
         let mut bad = Vec::new();
-        let Ok(entries) = fs::read_dir(&self.dir) else {
-            return (out, bad);
-        };
-        for e in entries.flatten() {
-            let p = e.path();
-            if p.extension().is_none_or(|x| x != "json") {
-                continue;
-            }
-            match fs::read(&p)
-                .ok()
-                .and_then(|b| serde_json::from_slice::<RunRecord>(&b).ok())
-            {
-                Some(r) => {
+        for r in parsed {
+            match r {
+                Ok(r) => {
                     out.insert(r.key.clone(), r);
                 }
-                None => bad.push(p.display().to_string()),
+                Err(p) => bad.push(p),
             }
         }
+        bad.sort();
         (out, bad)
     }
+}
+
+fn is_hex(s: &str) -> bool {
+    s.bytes().all(|b| b.is_ascii_hexdigit())
+}
+
+/// A `*.json` file, not a writer's temporary (`.<name>.<pid>.<n>.tmp`).
+fn is_record(p: &Path) -> bool {
+    p.extension().is_some_and(|x| x == "json")
 }

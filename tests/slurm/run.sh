@@ -113,6 +113,6 @@ echo "$codes" | grep -qv 'ExitCode=0:0' && { cat "$w"/task-*.log; fail "a task f
 "$bin" run "$w/study.toml" 2>"$w/rerun.log" >/dev/null || fail "rerun failed"
 grep -q "8 already stored, 0 run now" "$w/rerun.log" || { cat "$w/rerun.log"; fail "the array did not store every run"; }
 # The two M = 0 points' seeds share one run each (nothing is random at M = 0): 6 records.
-n=$(ls "$w/out/runs" | grep -c '\.json$')
+n=$(find "$w/out/runs" -name '*.json' | wc -l)
 [ "$n" = 6 ] || fail "expected 6 stored runs (8 planned, 2 shared by the M = 0 seeds), found $n"
 echo "PASS: 3 Slurm array tasks ran the 8 planned runs (6 distinct); collect merged them"
