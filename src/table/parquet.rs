@@ -3,7 +3,9 @@
 //! Polars' own `ParquetWriter` (0.55) always converts to the newest Arrow compatibility level,
 //! which stores strings as `Utf8View` (`string_view`) in the file's `ARROW:schema`. So the
 //! writer here converts the frame with [`CompatLevel::oldest`] (strings become `LargeUtf8`)
-//! and drives the lower-level `polars_parquet` file writer itself.
+//! and drives the lower-level `polars_parquet` file writer itself. The key–value metadata goes
+//! into the Parquet footer and into the Arrow schema's metadata (`schema_key`), where pyarrow
+//! and polars look for it.
 
 use std::fs::File;
 use std::io::Write;
@@ -20,6 +22,11 @@ use polars_parquet::write::{
     KeyValue, RowGroupIterColumns, StatisticsOptions, Version, WriteOptions, array_to_columns,
     get_dtype_encoding, schema_to_metadata_key,
 };
+
+use base64::Engine as _;
+use polars::prelude::PlSmallStr;
+use polars_arrow::datatypes::Metadata;
+use polars_arrow::io::ipc::write::{default_ipc_fields, schema_to_bytes};
 
 use super::{Column, Table, TableError};
 
@@ -147,13 +154,37 @@ fn encode(
             .write(table.rows() as u64, row_group)
             .map_err(parquet_err)?;
     }
-    let mut kv = vec![schema_to_metadata_key(writer.schema())];
+    let mut kv = vec![schema_key(writer.schema(), metadata)];
     kv.extend(metadata.iter().map(|(key, value)| KeyValue {
         key: key.clone(),
         value: Some(value.clone()),
     }));
     writer.end(Some(kv)).map_err(parquet_err)?;
     Ok(writer.into_inner())
+}
+
+/// The `ARROW:schema` footer entry with the file's key–value metadata also in the Arrow
+/// schema's own metadata: pyarrow's `read_table(f).schema.metadata` and polars read it from
+/// there, not from the Parquet key–value list. The encoding is `schema_to_metadata_key`'s
+/// (polars-parquet 0.55: the IPC schema message, length-prefixed, base64), which passes no
+/// metadata; our tables are flat, so its conversion of nested fields is not needed.
+fn schema_key(schema: &ArrowSchema, metadata: &[(String, String)]) -> KeyValue {
+    if metadata.is_empty() {
+        return schema_to_metadata_key(schema);
+    }
+    let md: Metadata = metadata
+        .iter()
+        .map(|(k, v)| (PlSmallStr::from(k.as_str()), PlSmallStr::from(v.as_str())))
+        .collect();
+    let bytes = schema_to_bytes(schema, &default_ipc_fields(schema.iter_values()), Some(&md));
+    let mut prefixed = Vec::with_capacity(bytes.len() + 8);
+    prefixed.extend_from_slice(&[255u8, 255, 255, 255]);
+    prefixed.extend_from_slice(&(bytes.len() as u32).to_le_bytes());
+    prefixed.extend_from_slice(&bytes);
+    KeyValue {
+        key: ARROW_SCHEMA_KEY.to_string(),
+        value: Some(base64::engine::general_purpose::STANDARD.encode(&prefixed)),
+    }
 }
 
 /// One polars column per table column; non-finite floats become null.
