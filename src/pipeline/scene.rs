@@ -30,7 +30,8 @@ pub struct SceneRequest {
     /// Also write VTK files of the snapshots (for ParaView).
     #[arg(long)]
     pub vtk: bool,
-    /// Output folder for the summary, curves and figures.
+    /// Output folder for the summary, curves and figures (the final nephograms always, the
+    /// other snapshots when asked).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Metrics to compute, comma-separated (default: all).
@@ -71,11 +72,16 @@ pub fn prepare_scene(req: &SceneRequest) -> Result<PreparedScene, Error> {
             .ok_or_else(|| Error::Usage(format!("--set {s}: expected KEY=VALUE")))?;
         params.set_text(k.trim(), v)?;
     }
-    let snapshots = req
+    let mut snapshots = req
         .snapshots
         .iter()
         .map(|s| SnapshotAt::parse(s).map_err(|e| Error::Usage(format!("--snapshot: {e}"))))
         .collect::<Result<Vec<_>, _>>()?;
+    // `--out DIR` is for looking at the run: it gets the final nephograms even without
+    // `--snapshot` (issue 17 item 5).
+    if req.out.is_some() && !snapshots.contains(&SnapshotAt::Final) {
+        snapshots.push(SnapshotAt::Final);
+    }
     let wanted = if req.metrics.is_empty() {
         MetricSet::all()
     } else {
