@@ -20,11 +20,13 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         return run_suite(args, command_line);
     }
     let study = StudyFile::load(&args.study).map_err(pipeline::Error::from)?;
-    let plan = Plan::expand(&study).map_err(pipeline::Error::from)?;
     if args.dry_run {
-        print_dry_run(&study, &plan);
+        let stored = pipeline::stored_runs(&study.output);
+        let plan = Plan::resolve(&study, &stored).map_err(pipeline::Error::from)?;
+        print_dry_run(&study, &plan, &stored);
         return Ok(());
     }
+    let plan = Plan::expand(&study).map_err(pipeline::Error::from)?;
     for w in pipeline::plan_warnings(&study, &plan) {
         eprintln!("warning: {w}");
     }
@@ -33,24 +35,38 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         None => Shard::from_slurm(|k| std::env::var(k).ok())
             .map_err(|e| Failure::User(format!("Slurm array: {e}")))?,
     };
-    let done = pipeline::run_study(
-        &args.study,
-        &study,
-        &plan,
-        shard,
-        command_line,
-        &print_notice,
-    )?;
+    let done = pipeline::run_study(&args.study, &study, shard, command_line, &print_notice)?;
     let e = &done.executed;
     eprintln!(
         "{}: {} runs in this {}: {} already stored, {} run now ({} not ok)",
-        study.name,
+        match shard {
+            Some(s) => format!("{} shard {}", study.name, s.label()),
+            None => study.name.clone(),
+        },
         e.in_shard,
         if shard.is_some() { "shard" } else { "study" },
         e.already_done,
         e.ran,
         e.failed
     );
+    if let Some(s) = shard
+        && (done.other_shards_missing > 0 || !done.waiting.is_empty())
+    {
+        eprintln!(
+            "shard {}: {} run(s) of other shards are not stored yet; this shard planned what the              stored runs decide and ran its part of it",
+            s.label(),
+            done.other_shards_missing
+        );
+        for w in &done.waiting {
+            eprintln!(
+                "  {w}: rerun the shards (or one unsharded `pdstudy run`) once they are stored"
+            );
+        }
+    } else {
+        for w in &done.waiting {
+            eprintln!("note: {w}");
+        }
+    }
     match &done.collected {
         Some(c) => println!(
             "wrote {} ({} of {} runs, {} not ok)",
@@ -67,30 +83,58 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
     Ok(())
 }
 
-fn print_dry_run(study: &StudyFile, plan: &Plan) {
-    let d = pipeline::dry_run(study, plan);
+/// Axis values printed in full up to this many; longer lists are elided in the middle.
+const AXIS_VALUES: usize = 12;
+
+fn print_dry_run(
+    study: &StudyFile,
+    plan: &Plan,
+    stored: &std::collections::HashMap<String, pdstudy::record::RunRecord>,
+) {
+    let d = pipeline::dry_run(study, plan, stored);
     println!(
-        "study {}: scene {}, {} grid point(s) × {} seed(s) = {} runs, output {}",
+        "study {}: scene {}, {} grid point(s), {} runs planned now ({} distinct, {} stored), output {}",
         study.name,
         study.scene,
         d.points,
-        study.seeds,
         d.runs,
+        d.distinct,
+        d.stored,
         study.output.display()
     );
+    println!("  design: {}", d.design);
+    println!("  seeds: {}", d.seeds);
+    if let Some(n) = d.at_most {
+        println!("  the plan grows from the stored runs: at most {n} runs");
+    }
+    for w in &d.waiting {
+        println!("  {w}");
+    }
     for (k, v) in &d.axes {
-        println!("  grid {k}: {}", v.join(", "));
+        let shown = if v.len() > AXIS_VALUES {
+            let (a, b) = (&v[..AXIS_VALUES / 2], &v[v.len() - AXIS_VALUES / 2..]);
+            format!("{}, … ({} values), {}", a.join(", "), v.len(), b.join(", "))
+        } else {
+            v.join(", ")
+        };
+        println!("  axis {k}: {shown}");
     }
     for w in pipeline::plan_warnings(study, plan) {
         eprintln!("warning: {w}");
     }
     for p in &d.estimates {
+        let label = if p.label.is_empty() {
+            "every grid point".to_string()
+        } else {
+            p.label.clone()
+        };
+        let size = format!("{} grid point(s), {} distinct run(s)", p.points, p.runs);
         match &p.estimate {
             Ok(e) => println!(
-                "  [{}] {} points, {} bonds, dt {:.3e} s, ≈ {} {}, ≈ {:.2e} bond updates per run",
-                p.label, e.points, e.bonds, e.dt, e.steps, e.unit, p.work
+                "  [{label}] {size}: {} points, {} bonds, dt {:.3e} s, ≈ {} {}, ≈ {:.2e} bond updates per run",
+                e.points, e.bonds, e.dt, e.steps, e.unit, p.work
             ),
-            Err(err) => println!("  [{}] cannot be set up: {err}", p.label),
+            Err(err) => println!("  [{label}] {size}: cannot be set up: {err}"),
         }
     }
     if let Some(w) = &d.cost_warning {

@@ -15,7 +15,9 @@ pub use error::Error;
 pub use scene::{
     PreparedScene, SceneOutputs, SceneRequest, SceneResult, prepare_scene, run_scene, scene_outputs,
 };
-pub use study::{DryRun, PointEstimate, StudyDone, collect, dry_run, plan_warnings, run_study};
+pub use study::{
+    DryRun, PointEstimate, StudyDone, collect, dry_run, plan_warnings, run_study, stored_runs,
+};
 pub use suite::{SuiteDone, collect_suite, run_suite, suite_dry_run, suite_warnings};
 
 use std::path::Path;

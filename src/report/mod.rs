@@ -7,14 +7,19 @@
 
 mod charts;
 pub mod comparisons;
+mod designs;
 pub mod groups;
 mod markdown;
 mod metadata;
+mod regression;
 mod resolution;
 mod runs_table;
+mod seeds_table;
 pub mod snapshots;
 pub mod suite_tables;
 pub mod summary;
+mod threshold_chart;
+mod thresholds;
 
 pub use metadata::{metadata, table_metadata};
 
@@ -104,7 +109,8 @@ pub fn write_study(
     } else {
         Vec::new()
     };
-    let text = markdown::render(&markdown::ReportInput {
+    let designs = designs::write(folder, study, plan, &groups, &meta)?;
+    let mut text = markdown::render(&markdown::ReportInput {
         study,
         collected: &c,
         groups: &groups,
@@ -115,6 +121,7 @@ pub fn write_study(
         figures,
         command,
     });
+    text.push_str(&designs.markdown);
     write_atomic(&folder.join("report.md"), text.as_bytes())?;
     Ok(c)
 }

@@ -1,4 +1,5 @@
-//! Executes the runs of a plan that are not stored yet: in parallel over a rayon pool (outer
+//! Executes the runs of a plan that are not stored yet ([`run_plan`]; [`run_study`] also
+//! plans and runs the second stages and bisection points the new records decide): in parallel over a rayon pool (outer
 //! parallelism across runs; each run's solver also splits its own work over the same pool, so
 //! when runs are fewer than threads the spare threads work inside the runs), each finished run
 //! stored at once. A failed, unstable or timed-out run is recorded with its status; the study
@@ -9,15 +10,16 @@
 
 use crate::record::{Cost, CrackHistory, RunMetrics, RunRecord, Store, StoreError};
 use crate::scene::{Observer, RunOutcome, RunRequest, Status};
-use crate::study::plan::{Plan, PlannedRun};
+use crate::study::plan::{GridPoint, Plan, PlannedRun};
 use crate::study::progress::Progress;
-use crate::study::{Shard, StudyFile};
+use crate::study::{Shard, StudyError, StudyFile};
 use rayon::prelude::*;
+use std::collections::{HashMap, HashSet};
 use std::time::{Duration, Instant};
 
-/// Called with every run that produced an outcome (e.g. to draw its snapshots); it must not
-/// fail the study: report its own errors.
-pub type OnOutcome<'a> = dyn Fn(&PlannedRun, &RunOutcome) + Sync + 'a;
+/// Called with every run that produced an outcome and its grid point (e.g. to draw its
+/// snapshots); it must not fail the study: report its own errors.
+pub type OnOutcome<'a> = dyn Fn(&PlannedRun, &GridPoint, &RunOutcome) + Sync + 'a;
 
 /// One run, start to record. Never panics: a panic is caught and recorded.
 pub fn execute(
@@ -123,7 +125,7 @@ fn execute_inner(
         }
     };
     if let Some(f) = on_outcome {
-        f(run, &out);
+        f(run, point, &out);
     }
     let m = RunMetrics::of(&out, history.as_ref());
     let mut r = base_record(study, plan, run);
@@ -156,8 +158,8 @@ fn execute_inner(
     r
 }
 
-/// What a call of [`run_plan`] did.
-#[derive(Debug, Clone, PartialEq)]
+/// What a call of [`run_plan`] or [`run_study`] did.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Executed {
     /// Runs of the plan in this shard.
     pub in_shard: usize,
@@ -173,9 +175,9 @@ pub struct Executed {
 /// per key (the seeds of a deterministic point share theirs).
 pub fn to_do<'a>(
     runs: impl IntoIterator<Item = &'a PlannedRun>,
-    stored: &std::collections::HashMap<String, RunRecord>,
+    stored: &HashMap<String, RunRecord>,
 ) -> Vec<&'a PlannedRun> {
-    let mut keys = std::collections::HashSet::new();
+    let mut keys = HashSet::new();
     runs.into_iter()
         .filter(|r| {
             stored
@@ -184,6 +186,41 @@ pub fn to_do<'a>(
         })
         .filter(|r| keys.insert(r.key.as_str()))
         .collect()
+}
+
+/// The runs of `plan` in `shard` (all without one).
+fn in_shard(plan: &Plan, shard: Option<Shard>) -> Vec<&PlannedRun> {
+    plan.runs
+        .iter()
+        .filter(|r| shard.is_none_or(|s| r.shard(s.count) == s.index))
+        .collect()
+}
+
+/// Runs `todo` in parallel, storing each record at once; returns the records written.
+fn execute_all(
+    study: &StudyFile,
+    plan: &Plan,
+    todo: &[&PlannedRun],
+    store: &Store,
+    shard: Option<Shard>,
+    on_outcome: Option<&OnOutcome>,
+) -> Result<Vec<RunRecord>, StoreError> {
+    let label = match shard {
+        Some(s) => format!("{} shard {}", study.name, s.label()),
+        None => study.name.clone(),
+    };
+    let progress = Progress::new(todo.len() as u64, &label);
+    let results: Vec<Result<RunRecord, StoreError>> = todo
+        .par_iter()
+        .map(|run| {
+            let rec = execute(study, plan, run, shard, on_outcome);
+            let res = store.put(&rec).map(|()| rec);
+            progress.done(res.as_ref().map_or(true, |r| !r.is_ok()));
+            res
+        })
+        .collect();
+    progress.finish();
+    results.into_iter().collect()
 }
 
 /// Runs every run of the shard that has no stored record (or only a `timeout` one).
@@ -195,42 +232,100 @@ pub fn run_plan(
     on_outcome: Option<&OnOutcome>,
 ) -> Result<Executed, StoreError> {
     let (done, _) = store.all();
-    let mine: Vec<&PlannedRun> = plan
-        .runs
-        .iter()
-        .filter(|r| shard.is_none_or(|s| r.shard(s.count) == s.index))
-        .collect();
+    let mine = in_shard(plan, shard);
     let todo = to_do(mine.iter().copied(), &done);
-    let label = match shard {
-        Some(s) => format!("{} shard {}", study.name, s.label()),
-        None => study.name.clone(),
-    };
-    let progress = Progress::new(todo.len() as u64, &label);
-    let results: Vec<Result<bool, StoreError>> = todo
-        .par_iter()
-        .map(|run| {
-            let rec = execute(study, plan, run, shard, on_outcome);
-            let bad = !rec.is_ok();
-            let res = store.put(&rec).map(|()| bad);
-            progress.done(bad);
-            res
-        })
-        .collect();
-    progress.finish();
-    let mut failed = 0;
-    for r in results {
-        failed += usize::from(r?);
-    }
+    let recs = execute_all(study, plan, &todo, store, shard, on_outcome)?;
     Ok(Executed {
         in_shard: mine.len(),
-        already_done: mine
-            .iter()
-            .filter(|r| {
-                done.get(&r.key)
-                    .is_some_and(|d| d.status != Status::Timeout)
-            })
-            .count(),
+        already_done: stored_count(&mine, &done),
         ran: todo.len(),
-        failed,
+        failed: recs.iter().filter(|r| !r.is_ok()).count(),
     })
+}
+
+fn stored_count(runs: &[&PlannedRun], done: &HashMap<String, RunRecord>) -> usize {
+    runs.iter()
+        .filter(|r| {
+            done.get(&r.key)
+                .is_some_and(|d| d.status != Status::Timeout)
+        })
+        .count()
+}
+
+/// What [`run_study`] leaves: the plan as the stored runs now decide it, and the records.
+pub struct StudyRuns {
+    /// What this process ran.
+    pub executed: Executed,
+    /// The plan after the last run (what `pdstudy collect` would read).
+    pub plan: Plan,
+    /// Every stored record, by key (this shard's and whatever other shards stored).
+    pub stored: HashMap<String, RunRecord>,
+}
+
+/// Runs a study to the end of what this process can decide: the runs of its plan (of its
+/// shard) that are not stored, then the second stages and bisection points the new records
+/// decide, and so on, until nothing is left to run here. Each run is tried at most once per
+/// call (a run that times out again is not retried in a loop).
+///
+/// Unsharded, that is the whole study. A shard plans from every stored run, its own and
+/// the other shards' (re-read from the folder before every round), so all shards plan the
+/// same runs; what waits for another shard's pilot is left in [`Plan::waiting`].
+pub fn run_study(
+    study: &StudyFile,
+    store: &Store,
+    shard: Option<Shard>,
+    on_outcome: Option<&OnOutcome>,
+) -> Result<StudyRuns, RunError> {
+    let (mut stored, _) = store.all();
+    let before: HashSet<String> = stored
+        .iter()
+        .filter(|(_, r)| r.status != Status::Timeout)
+        .map(|(k, _)| k.clone())
+        .collect();
+    let mut tried: HashSet<String> = HashSet::new();
+    let mut ran = 0;
+    let mut failed = 0;
+    loop {
+        let plan = Plan::resolve(study, &stored)?;
+        let mine = in_shard(&plan, shard);
+        let todo: Vec<&PlannedRun> = to_do(mine.iter().copied(), &stored)
+            .into_iter()
+            .filter(|r| !tried.contains(&r.key))
+            .collect();
+        if todo.is_empty() {
+            let already_done = mine.iter().filter(|r| before.contains(&r.key)).count();
+            return Ok(StudyRuns {
+                executed: Executed {
+                    in_shard: mine.len(),
+                    already_done,
+                    ran,
+                    failed,
+                },
+                plan,
+                stored,
+            });
+        }
+        let recs = execute_all(study, &plan, &todo, store, shard, on_outcome)?;
+        ran += recs.len();
+        failed += recs.iter().filter(|r| !r.is_ok()).count();
+        tried.extend(recs.iter().map(|r| r.key.clone()));
+        if shard.is_some() {
+            // Other shards may have stored pilot runs meanwhile.
+            stored = store.all().0;
+        }
+        for r in recs {
+            stored.insert(r.key.clone(), r);
+        }
+    }
+}
+
+/// Why [`run_study`] stopped.
+#[derive(Debug, thiserror::Error)]
+pub enum RunError {
+    /// A record could not be written.
+    #[error(transparent)]
+    Store(#[from] StoreError),
+    /// A grid point added by the stored runs (a bisection point) has a refused parameter.
+    #[error(transparent)]
+    Study(#[from] StudyError),
 }

@@ -1,14 +1,17 @@
 //! The study file: `[study]`, `[scene]`, `[material]`, `[loading]`, `[solver]`, `[grid]`,
-//! `[metrics]`, `[output]`. Every key is checked; an unknown key is an error with its path and
-//! the nearest valid name, a bad value one with the reason.
+//! `[design]` (`design.rs`), `[metrics]`, `[output]`. Every key is checked; an unknown key is
+//! an error with its path and the nearest valid name, a bad value one with the reason.
 
 use crate::common::Value;
 use crate::record::MetricSet;
+use crate::record::{MetricKind, metric_kind};
 use crate::scene::params::{Params, nearest};
 use crate::scene::{Scene, SnapshotAt};
+use crate::study::design::Design;
 use crate::study::keys::{
     Ctx, StudyError, flatten_keys, name_rule, parse_toml, read_text, type_name, valid_name, value,
 };
+use crate::study::seeds::SeedRule;
 use std::path::{Path, PathBuf};
 
 /// A validated study.
@@ -24,8 +27,11 @@ pub struct StudyFile {
     pub scene: &'static dyn Scene,
     /// `[study] description`.
     pub description: String,
-    /// Seeds per grid point.
+    /// Seeds every grid point starts with: all of them for a fixed number, the pilot n₀ for
+    /// Stein's procedure ([`StudyFile::seed_rule`]).
     pub seeds: u64,
+    /// `[study] seeds`: a fixed number or `{ pilot, max }` (study::seeds).
+    pub seed_rule: SeedRule,
     /// Base seed of the heterogeneity draws.
     pub base_seed: u64,
     /// Output folder (default `results/<name>`).
@@ -34,8 +40,12 @@ pub struct StudyFile {
     pub run_timeout: Option<f64>,
     /// The scene's parameters with the study's fixed overrides.
     pub params: Params,
-    /// Grid axes in file order: (scene parameter key, values).
+    /// Grid axes in file order: (scene parameter key, values). For the report layer the
+    /// pipeline replaces them by every axis of the plan with the values it holds
+    /// ([`StudyFile::with_axes`]).
     pub grid: Vec<(String, Vec<Value>)>,
+    /// `[design]`: space-filling points over ranges, crossed with the grid, and bisection.
+    pub design: Design,
     /// The requested metrics.
     pub metrics: MetricSet,
     /// `[output]`.
@@ -55,12 +65,18 @@ pub struct OutputOptions {
     pub vtk: bool,
     /// Confidence level of the intervals (default 0.95).
     pub confidence_level: f64,
-    /// Target CI half-width per metric name, for the Monte-Carlo error report.
+    /// Target CI half-width per metric name: the Monte-Carlo error report, and the targets
+    /// of `seeds = { pilot, max }`.
     pub target_ci: Vec<(String, f64)>,
+    /// `threshold_probability`: a probability at which thresholds are reported beside 50 %.
+    pub threshold_probability: Option<f64>,
+    /// `threshold_key`: the parameter thresholds of yes/no metrics are on (default: the
+    /// bisection key, else `loading.load` when it varies).
+    pub threshold_key: Option<String>,
 }
 
-const SECTIONS: [&str; 8] = [
-    "study", "scene", "material", "loading", "solver", "grid", "metrics", "output",
+const SECTIONS: [&str; 9] = [
+    "study", "scene", "material", "loading", "solver", "grid", "design", "metrics", "output",
 ];
 const STUDY_KEYS: [&str; 7] = [
     "name",
@@ -72,16 +88,20 @@ const STUDY_KEYS: [&str; 7] = [
     "run_timeout_s",
 ];
 const METRICS_KEYS: [&str; 3] = ["names", "crack_threshold", "sample_interval"];
-const OUTPUT_KEYS: [&str; 5] = [
+const OUTPUT_KEYS: [&str; 8] = [
     "figures",
+    "figure_format",
     "snapshots",
     "vtk",
     "confidence_level",
     "target_ci",
+    "threshold_probability",
+    "threshold_key",
 ];
+const SEEDS_KEYS: [&str; 2] = ["pilot", "max"];
 
 /// Study-file section and key → scene parameter key.
-fn param_key(section: &str, key: &str) -> String {
+pub(crate) fn param_key(section: &str, key: &str) -> String {
     match (section, key) {
         ("material", "heterogeneity") | ("grid", "heterogeneity") | ("grid", "M") => {
             "heterogeneity".into()
@@ -194,7 +214,11 @@ impl StudyFile {
             .ok_or_else(|| ctx.err("study.scene", "is required"))?;
         let scene =
             crate::scene::find(&scene_name).map_err(|e| ctx.err("study.scene", e.reason))?;
-        let seeds = get_int(study, "study", "seeds", 1)?.unwrap_or(1) as u64;
+        let seed_rule = match study.get("seeds") {
+            Some(toml::Value::Table(t)) => parse_seeds(&ctx, t)?,
+            _ => SeedRule::Fixed(get_int(study, "study", "seeds", 1)?.unwrap_or(1) as u64),
+        };
+        let seeds = seed_rule.initial();
         let base_seed = get_int(study, "study", "base_seed", 0)?.unwrap_or(1) as u64;
         let output = get_str(study, "study", "output")?
             .map(PathBuf::from)
@@ -293,6 +317,8 @@ impl StudyFile {
             vtk: false,
             confidence_level: 0.95,
             target_ci: Vec::new(),
+            threshold_probability: None,
+            threshold_key: None,
         };
         if let Some(t) = table("output") {
             for (k, v) in t {
@@ -364,9 +390,36 @@ impl StudyFile {
                             out.target_ci.push((m.clone(), h));
                         }
                     }
+                    "threshold_probability" => {
+                        let p = v
+                            .as_float()
+                            .filter(|p| *p > 0.0 && *p < 1.0)
+                            .ok_or_else(|| ctx.err(&path, "expected a probability in (0, 1)"))?;
+                        out.threshold_probability = Some(p);
+                    }
+                    "threshold_key" => {
+                        let k = v
+                            .as_str()
+                            .ok_or_else(|| ctx.err(&path, "expected a parameter key"))?;
+                        out.threshold_key = Some(param_key("grid", k));
+                    }
                     _ => return Err(ctx.unknown(&path, &OUTPUT_KEYS)),
                 }
             }
+        }
+        let design = match table("design") {
+            Some(t) => Design::parse(&ctx, t, &params, &grid, &metrics, base_seed)?,
+            None => Design::grid(),
+        };
+        check_targets(&ctx, seed_rule, &out, &metrics)?;
+        if let Some(k) = &out.threshold_key
+            && !grid.iter().any(|(g, _)| g == k)
+            && !design.has_range(k)
+        {
+            return Err(ctx.err(
+                "output.threshold_key",
+                format!("{k} is neither a [grid] axis nor a design range"),
+            ));
         }
         let description = get_str(study, "study", "description")?.unwrap_or_default();
         Ok(StudyFile {
@@ -376,13 +429,99 @@ impl StudyFile {
             scene,
             description,
             seeds,
+            seed_rule,
             base_seed,
             output,
             run_timeout,
             params,
             grid,
+            design,
             metrics,
             output_options: out,
         })
     }
+
+    /// The same study with `axes` as its grid: what the report layer reads, which lists every
+    /// axis of the plan (grid, design ranges) with the values the plan holds.
+    pub fn with_axes(&self, axes: Vec<(String, Vec<Value>)>) -> StudyFile {
+        StudyFile {
+            grid: axes,
+            ..self.clone()
+        }
+    }
+
+    /// The parameter thresholds of yes/no metrics are on: `[output] threshold_key`, else the
+    /// bisection key, else `loading.load` when it is an axis of the grid or the design.
+    pub fn threshold_key(&self) -> Option<&str> {
+        if let Some(k) = &self.output_options.threshold_key {
+            return Some(k);
+        }
+        if let Some(b) = &self.design.bisection {
+            return Some(&b.key);
+        }
+        let load = "loading.load";
+        (self.grid.iter().any(|(k, _)| k == load) || self.design.has_range(load)).then_some(load)
+    }
+}
+
+/// `[study] seeds = { pilot = n₀, max = N }`.
+fn parse_seeds(ctx: &Ctx, t: &toml::Table) -> Result<SeedRule, StudyError> {
+    for k in t.keys() {
+        if !SEEDS_KEYS.contains(&k.as_str()) {
+            return Err(ctx.unknown(&format!("study.seeds.{k}"), &SEEDS_KEYS));
+        }
+    }
+    let int = |k: &str| -> Result<u64, StudyError> {
+        match t.get(k) {
+            Some(toml::Value::Integer(i)) if *i >= 2 => Ok(*i as u64),
+            Some(_) => Err(ctx.err(
+                &format!("study.seeds.{k}"),
+                "expected an integer of at least 2 (Stein's pilot needs two values for its SD)",
+            )),
+            None => Err(ctx.err(
+                &format!("study.seeds.{k}"),
+                "is required: seeds = { pilot = 10, max = 200 }",
+            )),
+        }
+    };
+    let (pilot, max) = (int("pilot")?, int("max")?);
+    if max < pilot {
+        return Err(ctx.err(
+            "study.seeds.max",
+            format!("{max} is below the pilot's {pilot} seeds"),
+        ));
+    }
+    Ok(SeedRule::ToTarget { pilot, max })
+}
+
+/// Stein's procedure needs a target half-width for at least one metric the study computes,
+/// and a mean to aim at: a yes/no metric is a proportion with a Wilson interval, not a mean.
+fn check_targets(
+    ctx: &Ctx,
+    rule: SeedRule,
+    out: &OutputOptions,
+    metrics: &MetricSet,
+) -> Result<(), StudyError> {
+    let SeedRule::ToTarget { .. } = rule else {
+        return Ok(());
+    };
+    if out.target_ci.is_empty() {
+        return Err(ctx.err(
+            "study.seeds",
+            "seeds = { pilot, max } needs [output] target_ci = { metric = half-width }",
+        ));
+    }
+    for (m, _) in &out.target_ci {
+        let path = format!("output.target_ci.{m}");
+        if !metrics.contains(m) {
+            return Err(ctx.err(&path, "not among the study's [metrics] names"));
+        }
+        if metric_kind(m) == MetricKind::Bool {
+            return Err(ctx.err(
+                &path,
+                "a yes/no metric is a proportion; Stein's procedure targets the CI of a mean",
+            ));
+        }
+    }
+    Ok(())
 }

@@ -13,7 +13,14 @@ use std::collections::{HashMap, HashSet};
 /// record: the first planned run with the key owns it, the others are copies (`copy_of`)
 /// without compute time.
 pub fn records(plan: &Plan, store: &Store) -> (Vec<Option<RunRecord>>, usize) {
-    let (all, _) = store.all();
+    records_of(plan, &store.all().0)
+}
+
+/// [`records`] from records already read (`Store::all`), by key.
+pub fn records_of(
+    plan: &Plan,
+    all: &HashMap<String, RunRecord>,
+) -> (Vec<Option<RunRecord>>, usize) {
     let keys: HashSet<&str> = plan.runs.iter().map(|r| r.key.as_str()).collect();
     let stale = all.keys().filter(|k| !keys.contains(k.as_str())).count();
     let mut first: HashMap<&str, u64> = HashMap::new();

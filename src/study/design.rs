@@ -1,0 +1,433 @@
+//! The `[design]` table (SPEC §5 revision 2, issue 17 item 2): space-filling points over
+//! parameter ranges, crossed with the `[grid]` axes, and bisection of a binary outcome's
+//! bracket on one parameter.
+//!
+//! ```toml
+//! [design]
+//! kind = "sobol"                 # "grid" (default: the [grid] factorial only), "lhs", "sobol"
+//! points = 16                    # space-filling points, crossed with every [grid] point
+//! seed = 7                       # scramble seed (default: the low 32 bits of base_seed)
+//! load = [1e6, 6e6]              # a uniform range [low, high] of a continuous parameter
+//! "material.youngs_modulus" = { log = [1e10, 4e10] }   # a log-uniform range
+//! bisection = { key = "load", tolerance = 0.05e6 }      # narrow a bracket (study::bisect)
+//! ```
+//!
+//! Sobol points come from `crate::stats::sobol_point` (Owen-scrambled, random access by
+//! index): point i depends only on (i, dimension, seed), so raising `points` keeps the old
+//! points, their parameters and so their run keys. Use a power of two for the net property.
+//! A Latin hypercube (`crate::stats::latin_hypercube`) is redrawn as a whole when `points`
+//! changes: its old runs are then stale. Log ranges map u ∈ [0, 1) to lo·(hi/lo)^u, for
+//! parameters a user scans over decades.
+
+use crate::common::Value;
+use crate::record::{MetricKind, MetricSet, metric_kind};
+use crate::scene::Params;
+use crate::stats::{DesignError, SOBOL_MAX_POINTS, latin_hypercube, sobol_point, to_ranges};
+use crate::study::keys::{Ctx, StudyError, type_name};
+
+/// How the design points are chosen.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DesignKind {
+    /// The full factorial of `[grid]` only.
+    Grid,
+    /// A Latin hypercube over the ranges.
+    Lhs,
+    /// Scrambled Sobol points over the ranges (extensible).
+    Sobol,
+}
+
+impl DesignKind {
+    /// `grid`, `lhs` or `sobol`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            DesignKind::Grid => "grid",
+            DesignKind::Lhs => "lhs",
+            DesignKind::Sobol => "sobol",
+        }
+    }
+}
+
+/// How a range is filled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RangeScale {
+    /// x = lo + u·(hi − lo).
+    Linear,
+    /// x = lo·(hi/lo)^u (lo, hi > 0).
+    Log,
+}
+
+/// One continuous parameter of a space-filling design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Range {
+    /// Scene parameter key (aliases resolved: `load` → `loading.load`).
+    pub key: String,
+    /// Lower end.
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+    /// Linear or log.
+    pub scale: RangeScale,
+}
+
+/// Which groups of runs bisection narrows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BisectGroups {
+    /// Only groups whose runs cannot depend on the seed (M = 0): there the bracket holds
+    /// the threshold for sure.
+    Deterministic,
+    /// Also random groups whose pilot outcomes happen to separate in the key: a new point
+    /// at the midpoint, with all pilot seeds, until the outcomes overlap (then the
+    /// logistic fit takes over) or the bracket is narrow enough.
+    Separated,
+}
+
+/// Bisection of a binary outcome's bracket on one parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bisection {
+    /// The parameter bisected (a grid axis or a design range).
+    pub key: String,
+    /// Stop when the bracket is at most this wide (in the key's unit).
+    pub tolerance: f64,
+    /// The binary metric (default `branched`).
+    pub metric: String,
+    /// Which groups are bisected.
+    pub groups: BisectGroups,
+}
+
+/// A study's design.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// How the points are chosen.
+    pub kind: DesignKind,
+    /// Space-filling points (0 for a grid design).
+    pub points: usize,
+    /// Scramble (Sobol) or draw (LHS) seed.
+    pub seed: u64,
+    /// The ranges, in the file's key order.
+    pub ranges: Vec<Range>,
+    /// Bisection, if asked for.
+    pub bisection: Option<Bisection>,
+}
+
+const DESIGN_KEYS: [&str; 4] = ["kind", "points", "seed", "bisection"];
+const BISECTION_KEYS: [&str; 4] = ["key", "tolerance", "metric", "groups"];
+
+impl Design {
+    /// The design of a study without `[design]`: its grid.
+    pub fn grid() -> Design {
+        Design {
+            kind: DesignKind::Grid,
+            points: 0,
+            seed: 0,
+            ranges: Vec::new(),
+            bisection: None,
+        }
+    }
+
+    /// The points in parameter units: one row per point, one value per range. A grid
+    /// design has one empty point (the grid alone).
+    pub fn values(&self) -> Result<Vec<Vec<f64>>, DesignError> {
+        let dims = self.ranges.len();
+        let unit = match self.kind {
+            DesignKind::Grid => return Ok(vec![Vec::new()]),
+            DesignKind::Lhs => latin_hypercube(self.points, dims, self.seed)?,
+            DesignKind::Sobol => (0..self.points)
+                .map(|i| sobol_point(i, dims, self.seed as u32))
+                .collect::<Result<_, _>>()?,
+        };
+        let lin: Vec<(f64, f64)> = self
+            .ranges
+            .iter()
+            .map(|r| match r.scale {
+                RangeScale::Linear => (r.low, r.high),
+                RangeScale::Log => (r.low.ln(), r.high.ln()),
+            })
+            .collect();
+        unit.iter()
+            .map(|u| {
+                let x = to_ranges(u, &lin)?;
+                Ok(x.iter()
+                    .zip(&self.ranges)
+                    .map(|(v, r)| match r.scale {
+                        RangeScale::Linear => *v,
+                        RangeScale::Log => v.exp().clamp(r.low.min(r.high), r.low.max(r.high)),
+                    })
+                    .collect())
+            })
+            .collect()
+    }
+
+    /// Whether `key` is one of the ranges.
+    pub fn has_range(&self, key: &str) -> bool {
+        self.ranges.iter().any(|r| r.key == key)
+    }
+
+    /// Parses `[design]`; `params` are the study's parameters (to check the ranges), `grid`
+    /// its axes, `metrics` the requested metrics, `base_seed` the default seed.
+    pub(crate) fn parse(
+        ctx: &Ctx,
+        t: &toml::Table,
+        params: &Params,
+        grid: &[(String, Vec<Value>)],
+        metrics: &MetricSet,
+        base_seed: u64,
+    ) -> Result<Design, StudyError> {
+        let mut d = Design::grid();
+        d.seed = base_seed & 0xffff_ffff;
+        let mut points = None;
+        let mut bisection = None;
+        for (k, v) in t {
+            let path = format!("design.{k}");
+            match k.as_str() {
+                "kind" => {
+                    d.kind = match v.as_str() {
+                        Some("grid") => DesignKind::Grid,
+                        Some("lhs") => DesignKind::Lhs,
+                        Some("sobol") => DesignKind::Sobol,
+                        _ => {
+                            return Err(ctx.err(&path, "expected \"grid\", \"lhs\" or \"sobol\""));
+                        }
+                    }
+                }
+                "points" => match v.as_integer() {
+                    Some(n) if (1..=SOBOL_MAX_POINTS as i64).contains(&n) => {
+                        points = Some(n as usize)
+                    }
+                    _ => {
+                        return Err(ctx.err(
+                            &path,
+                            format!("expected a number of points from 1 to {SOBOL_MAX_POINTS}"),
+                        ));
+                    }
+                },
+                "seed" => match v.as_integer() {
+                    Some(s) if (0..=u32::MAX as i64).contains(&s) => d.seed = s as u64,
+                    _ => return Err(ctx.err(&path, "expected an integer from 0 to 4294967295")),
+                },
+                "bisection" => bisection = Some(v),
+                _ => {
+                    // `material = { youngs_modulus = [..] }` and `"material.youngs_modulus" =
+                    // [..]` name the same range, as in [grid].
+                    for (name, v) in range_leaves(k, v) {
+                        let path = format!("design.{name}");
+                        let key = crate::study::file::param_key("grid", &name);
+                        let range = parse_range(ctx, &path, v)?;
+                        for x in [range.0, range.1] {
+                            let mut probe = params.clone();
+                            probe.set(&key, Value::Float(x)).map_err(|e| {
+                                ctx.err(&path, unknown_or(e.reason, &name, &key, params))
+                            })?;
+                        }
+                        if grid.iter().any(|(g, _)| *g == key) || d.has_range(&key) {
+                            return Err(ctx.err(&path, "this parameter is already a design axis"));
+                        }
+                        d.ranges.push(Range {
+                            key,
+                            low: range.0,
+                            high: range.1,
+                            scale: range.2,
+                        });
+                    }
+                }
+            }
+        }
+        match d.kind {
+            DesignKind::Grid => {
+                if let Some(r) = d.ranges.first() {
+                    return Err(ctx.err(
+                        &format!("design.{}", r.key),
+                        "a range needs kind = \"lhs\" or \"sobol\" (a grid lists values in [grid])",
+                    ));
+                }
+                if points.is_some() {
+                    return Err(ctx.err(
+                        "design.points",
+                        "points need kind = \"lhs\" or \"sobol\" (a grid's points are [grid]'s)",
+                    ));
+                }
+            }
+            DesignKind::Lhs | DesignKind::Sobol => {
+                d.points = points.ok_or_else(|| {
+                    ctx.err("design.points", "is required for a space-filling design")
+                })?;
+                if d.ranges.is_empty() {
+                    return Err(ctx.err(
+                        "design",
+                        "a space-filling design needs at least one range, e.g. load = [1e6, 6e6]",
+                    ));
+                }
+            }
+        }
+        if let Some(v) = bisection {
+            d.bisection = Some(parse_bisection(ctx, v, grid, &d, metrics)?);
+        }
+        d.values().map_err(|e| ctx.err("design", e.to_string()))?;
+        Ok(d)
+    }
+}
+
+/// The ranges under a key: itself, or the leaves of a nested table (a `{ log = .. }` table
+/// is one range).
+fn range_leaves<'a>(key: &str, v: &'a toml::Value) -> Vec<(String, &'a toml::Value)> {
+    match v {
+        toml::Value::Table(t) if !t.contains_key("log") => t
+            .iter()
+            .flat_map(|(k, inner)| range_leaves(&format!("{key}.{k}"), inner))
+            .collect(),
+        _ => vec![(key.to_string(), v)],
+    }
+}
+
+/// A range's refusal; an unknown key gets the nearest design key or scene parameter.
+fn unknown_or(reason: String, name: &str, key: &str, params: &Params) -> String {
+    if !reason.starts_with("unknown key") {
+        return reason;
+    }
+    let near = crate::scene::params::nearest(name, DESIGN_KEYS.iter().copied())
+        .or_else(|| crate::scene::params::nearest(key, params.specs().iter().map(|s| s.key)));
+    match near {
+        Some(n) => {
+            format!("neither a design key nor a parameter of this scene; did you mean `{n}`?")
+        }
+        None => "neither a design key nor a parameter of this scene".into(),
+    }
+}
+
+fn number(v: &toml::Value) -> Option<f64> {
+    v.as_float()
+        .or_else(|| v.as_integer().map(|i| i as f64))
+        .filter(|x| x.is_finite())
+}
+
+/// `[lo, hi]` or `{ log = [lo, hi] }`.
+fn parse_range(
+    ctx: &Ctx,
+    path: &str,
+    v: &toml::Value,
+) -> Result<(f64, f64, RangeScale), StudyError> {
+    let pair = |a: &toml::Value, at: &str| -> Result<(f64, f64), StudyError> {
+        let arr = a.as_array().filter(|a| a.len() == 2).ok_or_else(|| {
+            ctx.err(
+                at,
+                format!("expected a range [low, high], got {}", type_name(a)),
+            )
+        })?;
+        match (number(&arr[0]), number(&arr[1])) {
+            (Some(lo), Some(hi)) if lo < hi => Ok((lo, hi)),
+            (Some(lo), Some(hi)) => Err(ctx.err(at, format!("low {lo} is not below high {hi}"))),
+            _ => Err(ctx.err(at, "expected two numbers")),
+        }
+    };
+    match v {
+        toml::Value::Table(t) => {
+            if let Some(k) = t.keys().find(|k| *k != "log") {
+                return Err(ctx.unknown(&format!("{path}.{k}"), &["log"]));
+            }
+            let inner = t
+                .get("log")
+                .ok_or_else(|| ctx.err(path, "expected [low, high] or { log = [low, high] }"))?;
+            let at = format!("{path}.log");
+            let (lo, hi) = pair(inner, &at)?;
+            if lo <= 0.0 {
+                return Err(ctx.err(&at, "a log range needs low > 0"));
+            }
+            Ok((lo, hi, RangeScale::Log))
+        }
+        _ => pair(v, path).map(|(lo, hi)| (lo, hi, RangeScale::Linear)),
+    }
+}
+
+fn parse_bisection(
+    ctx: &Ctx,
+    v: &toml::Value,
+    grid: &[(String, Vec<Value>)],
+    d: &Design,
+    metrics: &MetricSet,
+) -> Result<Bisection, StudyError> {
+    let path = "design.bisection";
+    let t = v.as_table().ok_or_else(|| {
+        ctx.err(
+            path,
+            "expected a table such as { key = \"load\", tolerance = 0.05e6 }",
+        )
+    })?;
+    for k in t.keys() {
+        if !BISECTION_KEYS.contains(&k.as_str()) {
+            return Err(ctx.unknown(&format!("{path}.{k}"), &BISECTION_KEYS));
+        }
+    }
+    let key = t
+        .get("key")
+        .and_then(|k| k.as_str())
+        .map(|k| crate::study::file::param_key("grid", k))
+        .ok_or_else(|| ctx.err(&format!("{path}.key"), "is required (a parameter key)"))?;
+    let on_grid = grid
+        .iter()
+        .find(|(g, _)| *g == key)
+        .map(|(_, vals)| vals.iter().filter_map(Value::as_f64).count());
+    match on_grid {
+        Some(n) if n >= 2 => {}
+        Some(_) => {
+            return Err(ctx.err(
+                &format!("{path}.key"),
+                format!("the [grid] axis {key} needs at least two numbers to start a bracket"),
+            ));
+        }
+        None if d.has_range(&key) => {}
+        None => {
+            return Err(ctx.err(
+                &format!("{path}.key"),
+                format!("{key} is neither a [grid] axis nor a design range"),
+            ));
+        }
+    }
+    if let Some(r) = d.ranges.iter().find(|r| r.key != key) {
+        return Err(ctx.err(
+            &format!("{path}.key"),
+            format!(
+                "bisection on {key} groups runs by the other parameters, so they must be \
+                 [grid] axes; {} is a design range",
+                r.key
+            ),
+        ));
+    }
+    let tolerance = t
+        .get("tolerance")
+        .and_then(number)
+        .filter(|x| *x > 0.0)
+        .ok_or_else(|| {
+            ctx.err(
+                &format!("{path}.tolerance"),
+                "is required: a positive width in the key's unit",
+            )
+        })?;
+    let metric = match t.get("metric") {
+        None => "branched".to_string(),
+        Some(m) => m
+            .as_str()
+            .ok_or_else(|| ctx.err(&format!("{path}.metric"), "expected a metric name"))?
+            .to_string(),
+    };
+    if metric_kind(&metric) != MetricKind::Bool || !metrics.contains(&metric) {
+        return Err(ctx.err(
+            &format!("{path}.metric"),
+            format!("{metric} must be a yes/no metric the study computes (e.g. branched)"),
+        ));
+    }
+    let groups = match t.get("groups").map(|g| g.as_str()) {
+        None | Some(Some("deterministic")) => BisectGroups::Deterministic,
+        Some(Some("separated")) => BisectGroups::Separated,
+        _ => {
+            return Err(ctx.err(
+                &format!("{path}.groups"),
+                "expected \"deterministic\" or \"separated\"",
+            ));
+        }
+    };
+    Ok(Bisection {
+        key,
+        tolerance,
+        metric,
+        groups,
+    })
+}
