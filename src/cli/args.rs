@@ -34,6 +34,14 @@ pub enum Command {
     },
     /// Run one scene directly and print a one-line summary.
     Scene(SceneArgs),
+    /// Runs done, failed and remaining (per shard) and an ETA of a study folder.
+    Status {
+        /// The study's output folder, e.g. results/demo.
+        folder: PathBuf,
+        /// Shard count of the array (default: read from the stored runs).
+        #[arg(long)]
+        shards: Option<u64>,
+    },
 }
 
 /// `pdstudy bench`.

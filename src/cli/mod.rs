@@ -7,6 +7,7 @@ mod args;
 mod bench;
 mod run;
 mod scene;
+mod status;
 
 use args::{Cli, Command};
 use clap::Parser;
@@ -76,6 +77,7 @@ pub fn main() -> ExitCode {
         Command::Collect { folder } => run::collect(&folder, &command_line),
         Command::Scene(a) => scene::scene(&a),
         Command::Bench(a) => bench::bench(&a),
+        Command::Status { folder, shards } => status::status(&folder, shards),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,11 +1,13 @@
 //! The commands a user runs, from input to files: a study (`pdstudy run STUDY.toml`), a suite
-//! (`pdstudy run SUITE.toml`), `pdstudy collect FOLDER` and one scene (`pdstudy scene`). This
+//! (`pdstudy run SUITE.toml`), `pdstudy collect FOLDER`, `pdstudy status FOLDER` and one scene
+//! (`pdstudy scene`). This
 //! is the only module that joins the study layer (plans, runs, records) and the report layer
 //! (tables, figures, report). It returns what it did as data; the CLI prints it.
 
 mod error;
 mod keep;
 mod scene;
+mod status;
 mod study;
 mod suite;
 
@@ -15,6 +17,7 @@ pub use error::Error;
 pub use scene::{
     PreparedScene, SceneOutputs, SceneRequest, SceneResult, prepare_scene, run_scene, scene_outputs,
 };
+pub use status::{Counts, StudyStatus, status};
 pub use study::{
     DryRun, PointEstimate, StudyDone, collect, dry_run, plan_warnings, run_study, stored_runs,
 };
