@@ -74,10 +74,16 @@ fn synthesize(dir: &Path, points: usize, seeds: usize, figures: bool) -> usize {
         let speed = 900.0 + 400.0 * u(&mut r);
         let defl = 2.0 * (u(&mut r) - 0.5);
         let vals: Vec<(&str, Option<MetricValue>)> = vec![
-            ("crack_length", Some(MetricValue::Float(0.045 + 0.005 * u(&mut r)))),
+            (
+                "crack_length",
+                Some(MetricValue::Float(0.045 + 0.005 * u(&mut r))),
+            ),
             ("deflection_angle", Some(MetricValue::Float(defl))),
             ("abs_deflection", Some(MetricValue::Float(defl.abs()))),
-            ("branch_count", Some(MetricValue::Int(1 + i64::from(branched)))),
+            (
+                "branch_count",
+                Some(MetricValue::Int(1 + i64::from(branched))),
+            ),
             ("branched", Some(MetricValue::Bool(branched))),
             (
                 "branching_time",
@@ -86,10 +92,19 @@ fn synthesize(dir: &Path, points: usize, seeds: usize, figures: bool) -> usize {
             ("asymmetry_index", Some(MetricValue::Float(u(&mut r)))),
             ("max_crack_speed", Some(MetricValue::Float(speed))),
             ("mean_crack_speed", Some(MetricValue::Float(0.7 * speed))),
-            ("mean_speed_ratio", Some(MetricValue::Float(0.7 * speed / 1309.0))),
-            ("dissipated_energy", Some(MetricValue::Float(1e-3 * (1.0 + u(&mut r))))),
+            (
+                "mean_speed_ratio",
+                Some(MetricValue::Float(0.7 * speed / 1309.0)),
+            ),
+            (
+                "dissipated_energy",
+                Some(MetricValue::Float(1e-3 * (1.0 + u(&mut r)))),
+            ),
             ("energy_error", Some(MetricValue::Float(1e-6 * u(&mut r)))),
-            ("initial_damage", Some(MetricValue::Float(m + 1e-3 * (u(&mut r) - 0.5)))),
+            (
+                "initial_damage",
+                Some(MetricValue::Float(m + 1e-3 * (u(&mut r) - 0.5))),
+            ),
         ];
         let mut cost = Cost::none(2);
         cost.wall_s = 1.0 + u(&mut r);
@@ -112,7 +127,10 @@ fn synthesize(dir: &Path, points: usize, seeds: usize, figures: bool) -> usize {
                 .names()
                 .iter()
                 .map(|n| {
-                    let v = vals.iter().find(|(k, _)| k == n).and_then(|(_, v)| v.clone());
+                    let v = vals
+                        .iter()
+                        .find(|(k, _)| k == n)
+                        .and_then(|(_, v)| v.clone());
                     (n.to_string(), v)
                 })
                 .collect(),
@@ -155,7 +173,10 @@ fn collect_reads_every_synthetic_record() {
     let subfolders = std::fs::read_dir(dir.join("runs")).unwrap().count();
     assert_eq!(subfolders, 256, "one folder per first key byte");
     let c = pdstudy::pipeline::collect(&dir, "test").unwrap();
-    assert_eq!((c.planned, c.stored, c.missing, c.stale), (10_000, 10_000, 0, 0));
+    assert_eq!(
+        (c.planned, c.stored, c.missing, c.stale),
+        (10_000, 10_000, 0, 0)
+    );
     let runs = read_parquet(&dir.join("runs.parquet")).unwrap().0;
     assert_eq!(runs.rows(), 10_000);
     let summary = read_parquet(&dir.join("summary.parquet")).unwrap().0;
@@ -163,7 +184,11 @@ fn collect_reads_every_synthetic_record() {
         panic!("metric")
     };
     let kinds: std::collections::HashSet<&Option<String>> = metric.iter().collect();
-    assert_eq!(summary.rows(), 100 * kinds.len(), "one row per grid point and metric");
+    assert_eq!(
+        summary.rows(),
+        100 * kinds.len(),
+        "one row per grid point and metric"
+    );
     let st = pdstudy::pipeline::status(&dir, None).unwrap();
     assert_eq!((st.total.ok, st.total.remaining), (10_000, 0));
     let _ = std::fs::remove_dir_all(&dir);

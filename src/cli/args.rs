@@ -42,6 +42,8 @@ pub enum Command {
         #[arg(long)]
         shards: Option<u64>,
     },
+    /// Regenerate the figures of the paper's §4 (Figs 6, 9–11, 13–17) with a README.
+    PaperFigures(pdstudy::pipeline::PaperFigureArgs),
 }
 
 /// `pdstudy bench`.

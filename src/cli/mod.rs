@@ -78,6 +78,13 @@ pub fn main() -> ExitCode {
         Command::Scene(a) => scene::scene(&a),
         Command::Bench(a) => bench::bench(&a),
         Command::Status { folder, shards } => status::status(&folder, shards),
+        Command::PaperFigures(a) => pdstudy::pipeline::paper_figures(&a)
+            .map(|w| {
+                for p in w {
+                    println!("wrote {}", p.display());
+                }
+            })
+            .map_err(Failure::from),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -5,10 +5,10 @@ use crate::common::Value;
 use crate::pipeline::keep::{keep_file, kept_study};
 use crate::pipeline::{Error, Notice};
 use crate::record::{RunRecord, Store};
-use crate::report::{Collected, snapshots};
-use crate::scene::{Estimate, Params, RunOutcome};
+use crate::report::Collected;
+use crate::scene::{Estimate, Params};
 use crate::study::{
-    Executed, GridPoint, Plan, PlannedRun, SeedRule, Shard, StudyError, StudyFile, Wait, records_of,
+    Executed, GridPoint, Plan, SeedRule, Shard, StudyError, StudyFile, Wait, records, records_of,
 };
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -365,21 +365,7 @@ pub fn run_study(
     if let Some(n) = keep_file(path, &kept_study(&study.output), "study")? {
         notify(Notice::Note(n));
     }
-    let o = &study.output_options;
-    let draw = |run: &PlannedRun, point: &GridPoint, out: &RunOutcome| {
-        // Field figures of the first seed of every grid point (the paper's nephogram sequences).
-        if out.snapshots.is_empty() || run.seed_index != 0 || !(o.figures || o.vtk) {
-            return;
-        }
-        let dir = snapshots::grid_point_dir(&study.output, &point.values);
-        if let Err(e) = snapshots::write(&dir, study.scene.name(), out, o.vtk) {
-            notify(Notice::Warning(format!(
-                "snapshot figures of run {}: {e}",
-                run.key
-            )));
-        }
-    };
-    let done = crate::study::run_study(study, &store, shard, Some(&draw)).map_err(|e| match e {
+    let done = crate::study::run_study(study, &store, shard, None).map_err(|e| match e {
         crate::study::RunError::Store(s) => Error::Store(s),
         crate::study::RunError::Study(s) => Error::Study(s),
     })?;
@@ -395,9 +381,14 @@ pub fn run_study(
         }
         None => 0,
     };
-    // Unsharded: the tables exactly as `pdstudy collect` builds them, from the kept file.
+    // Unsharded: the field figures of chosen seeds, then the tables exactly as
+    // `pdstudy collect` builds them, from the kept file.
     let collected = match shard {
-        None => Some(collect(&study.output, command)?),
+        None => {
+            let (recs, _) = records(&done.plan, &store);
+            crate::pipeline::snapshot_runs::draw_snapshots(study, &done.plan, &recs, notify);
+            Some(collect(&study.output, command)?)
+        }
         Some(_) => None,
     };
     Ok(StudyDone {

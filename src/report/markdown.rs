@@ -34,7 +34,9 @@ pub struct ReportInput<'a> {
     pub comparisons: &'a [comparisons::Row],
     pub statuses: Vec<(String, usize)>,
     pub wall_total: f64,
-    pub figures: Vec<(String, String)>,
+    pub figures: Vec<crate::report::charts::Written>,
+    /// Field figures under `figures/snapshots/`, relative paths.
+    pub snapshots: Vec<String>,
     pub command: &'a str,
 }
 
@@ -193,10 +195,29 @@ pub fn render(r: &ReportInput) -> String {
         }
         let _ = writeln!(o);
     }
-    if !r.figures.is_empty() {
-        let _ = writeln!(o, "## Figures\n");
-        for (title, path) in &r.figures {
-            let _ = writeln!(o, "- [{title}]({path})");
+    if !r.snapshots.is_empty() {
+        let _ = writeln!(o, "## Field snapshots\n");
+        let _ = writeln!(
+            o,
+            "Damage (a) and horizontal displacement (b) at the study's snapshot times, for the seed \
+             with the median and the seed with the largest |deflection| of each grid point (one run \
+             where the point is deterministic), cropped to where the crack runs, the notch outlined \
+             in magenta:\n"
+        );
+        for p in &r.snapshots {
+            let _ = writeln!(o, "- [{p}]({p})");
+        }
+        let _ = writeln!(o);
+    }
+    let more: Vec<&crate::report::charts::Written> = r.figures.iter().filter(|f| !f.main).collect();
+    if !more.is_empty() {
+        let _ = writeln!(o, "## More figures\n");
+        let _ = writeln!(
+            o,
+            "Numerical health, resolutions and the Monte-Carlo error against run time, in `figures/more/`:\n"
+        );
+        for f in more {
+            let _ = writeln!(o, "- [{}]({})", f.title, f.path);
         }
         let _ = writeln!(o);
     }
@@ -204,8 +225,9 @@ pub fn render(r: &ReportInput) -> String {
 }
 
 /// Numerical health and controls: reported, never findings.
-const HEALTH: [&str; 8] = [
+const HEALTH: [&str; 9] = [
     "energy_error",
+    "damped_energy",
     "max_displacement",
     "non_finite",
     "validation_value",

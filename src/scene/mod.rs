@@ -24,7 +24,7 @@ mod snapshot;
 mod spec;
 mod warnings;
 
-pub use crack::{CrackFrame, Mirror, crack_threshold};
+pub use crack::{CrackFrame, Mirror, NotchShape, crack_threshold};
 pub use outcome::{Estimate, Profile, RunOutcome, SetupError, Status, Validation};
 pub use params::{ParamError, ParamSpec, Params, Value};
 pub use request::{CrackSample, Observer, RunRequest};
@@ -54,8 +54,17 @@ pub trait Scene: Sync {
     /// Runs the scene. Errors are refusals before the run starts (bad parameters).
     fn run(&self, req: RunRequest) -> Result<RunOutcome, SetupError>;
 
-    /// The run's size before running it, for `pdstudy run --dry-run`.
-    fn estimate(&self, params: &Params) -> Result<Estimate, SetupError>;
+    /// The run's size before running it, for `pdstudy run --dry-run` (by default: not
+    /// estimated, e.g. the validation scenes).
+    fn estimate(&self, _params: &Params) -> Result<Estimate, SetupError> {
+        Ok(Estimate {
+            points: 0,
+            bonds: 0,
+            dt: 0.0,
+            steps: 0,
+            unit: "(not estimated)",
+        })
+    }
 
     /// Warnings about legal parameters that are probably not what the user meant, beyond the
     /// ones every scene shares.
@@ -64,10 +73,10 @@ pub trait Scene: Sync {
     }
 
     /// Whether a run with these parameters cannot depend on the seed: then every seed of a grid
-    /// point is the same run, run once and counted once (SPEC §5). Independent pre-broken bonds
-    /// draw nothing at M = 0.
+    /// point is the same run, run once and counted once (SPEC §5). Pre-broken bonds (independent
+    /// or from a correlated field) draw nothing at M = 0; Weibull strengths are random at any M.
     fn is_deterministic(&self, params: &Params) -> bool {
-        params.f64("heterogeneity") == 0.0
+        params.f64("heterogeneity") == 0.0 && params.text("heterogeneity.model") != "weibull"
     }
 }
 

@@ -75,8 +75,17 @@ pub struct OutputOptions {
     pub threshold_key: Option<String>,
 }
 
-const SECTIONS: [&str; 9] = [
-    "study", "scene", "material", "loading", "solver", "grid", "design", "metrics", "output",
+const SECTIONS: [&str; 10] = [
+    "study",
+    "scene",
+    "material",
+    "heterogeneity",
+    "loading",
+    "solver",
+    "grid",
+    "design",
+    "metrics",
+    "output",
 ];
 const STUDY_KEYS: [&str; 7] = [
     "name",
@@ -236,7 +245,7 @@ impl StudyFile {
             },
         };
         let mut params = scene.defaults();
-        for sec in ["scene", "material", "loading", "solver"] {
+        for sec in ["scene", "material", "heterogeneity", "loading", "solver"] {
             if let Some(t) = table(sec) {
                 for (k, v) in t {
                     let path = format!("{sec}.{k}");

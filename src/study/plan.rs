@@ -11,10 +11,10 @@
 //!
 //! A run's key is the SHA-256 of a canonical text of everything that determines its result:
 //! the pdstudy version, the scene, every resolved parameter (sorted), the seed, the requested
-//! metrics and snapshots. Changing any of them gives new keys, so results of a changed study
-//! are never mixed with old ones; an unchanged run keeps its key and is not run again. The
-//! key does not depend on how the point was chosen (grid, Sobol, bisection) or on the stage
-//! of its seed, so seed 12 of a point is the same run under `seeds = 20` and under Stein.
+//! metrics and the time limit. Changing any of them gives new keys, so results of a changed
+//! study are never mixed with old ones; an unchanged run keeps its key and is not run again.
+//! The key does not depend on how the point was chosen (grid, Sobol, bisection) or on the
+//! stage of its seed, so seed 12 of a point is the same run under `seeds = 20` and under Stein.
 //!
 //! Common random numbers: every grid point uses the same seed indices, so runs that differ
 //! only in M or load share their random field (SPEC §1.5) and are paired.
@@ -27,7 +27,7 @@
 //! parameters is built once, so a plan of 10⁶ runs stays small and quick (keys are hashed in
 //! parallel, in a fixed order).
 
-use crate::common::Value;
+use crate::common::{Value, sha256_hex};
 use crate::model::HeterogeneitySeed;
 use crate::record::RunRecord;
 use crate::scene::{Params, Status};
@@ -36,7 +36,6 @@ use crate::study::design::BisectGroups;
 use crate::study::seeds::{SeedDecision, SeedRule, decide};
 use crate::study::{StudyError, StudyFile};
 use rayon::prelude::*;
-use sha2::{Digest, Sha256};
 use std::collections::{HashMap, HashSet};
 use std::fmt::Write;
 
@@ -368,14 +367,13 @@ fn set_keys(study: &StudyFile, d: &mut Draft) {
 }
 
 /// The part of a run's key text that depends on the grid point: its parameters, the metrics,
-/// the snapshots, the time limit.
+/// the time limit (not the snapshots: a figure run reruns a stored run, pipeline::snapshot_runs).
 fn key_body(study: &StudyFile, params: &Params) -> String {
     let mut text = String::new();
     for (k, v) in params.iter() {
         let _ = writeln!(text, "{k}={v}");
     }
     let _ = writeln!(text, "metrics={:?}", study.metrics.names());
-    let _ = writeln!(text, "snapshots={:?}", study.output_options.snapshots);
     let _ = writeln!(text, "timeout={:?}", study.run_timeout);
     text
 }
@@ -389,15 +387,7 @@ fn run_key(study: &StudyFile, body: &str, seed_index: u64) -> String {
         study.base_seed,
         seed_index
     );
-    let digest = Sha256::new()
-        .chain_update(head.as_bytes())
-        .chain_update(body.as_bytes())
-        .finalize();
-    let mut hex = String::with_capacity(64);
-    for b in digest {
-        let _ = write!(hex, "{b:02x}");
-    }
-    hex
+    sha256_hex(format!("{head}{body}").as_bytes())
 }
 
 /// The groups bisection works on: (label, indices of the drafts), in first-seen order.
