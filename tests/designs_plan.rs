@@ -146,8 +146,8 @@ load = [1e6, 6e6]
 #[test]
 fn run_keys_are_the_documented_hash() {
     // study::plan: SHA-256 of "pdstudy-run v<version>\nscene=..\nbase_seed=..\nseed_index=..\n",
-    // then every parameter "k=v\n" (sorted), "metrics=[..]\n", "snapshots=[..]\n",
-    // "timeout=..\n". Unchanged by the design layer: old results keep their keys.
+    // then every parameter "k=v\n" (sorted), "metrics=[..]\n", "timeout=..\n" (as on main:
+    // snapshots are not in the key). Unchanged by the design layer: old results keep their keys.
     let s = sobol(4);
     let p = Plan::expand(&s).unwrap();
     for r in &p.runs {
@@ -162,7 +162,6 @@ fn run_keys_are_the_documented_hash() {
             text += &format!("{k}={v}\n");
         }
         text += &format!("metrics={:?}\n", s.metrics.names());
-        text += &format!("snapshots={:?}\n", s.output_options.snapshots);
         text += &format!("timeout={:?}\n", s.run_timeout);
         assert_eq!(r.key, sha256_hex(text.as_bytes()));
     }
