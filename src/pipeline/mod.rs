@@ -1,5 +1,6 @@
 //! The commands a user runs, from input to files: a study (`pdstudy run STUDY.toml`), a suite
-//! (`pdstudy run SUITE.toml`), `pdstudy collect FOLDER` and one scene (`pdstudy scene`). This
+//! (`pdstudy run SUITE.toml`), `pdstudy collect FOLDER`, `pdstudy status FOLDER` and one scene
+//! (`pdstudy scene`). This
 //! is the only module that joins the study layer (plans, runs, records) and the report layer
 //! (tables, figures, report). It returns what it did as data; the CLI prints it.
 
@@ -8,6 +9,7 @@ mod keep;
 mod paper_figures;
 mod scene;
 mod snapshot_runs;
+mod status;
 mod study;
 mod suite;
 
@@ -18,7 +20,10 @@ pub use paper_figures::{PaperFigureArgs, paper_figures, readme};
 pub use scene::{
     PreparedScene, SceneOutputs, SceneRequest, SceneResult, prepare_scene, run_scene, scene_outputs,
 };
-pub use study::{DryRun, PointEstimate, StudyDone, collect, dry_run, plan_warnings, run_study};
+pub use status::{Counts, StudyStatus, status};
+pub use study::{
+    DryRun, PointEstimate, StudyDone, collect, dry_run, plan_warnings, run_study, stored_runs,
+};
 pub use suite::{SuiteDone, collect_suite, run_suite, suite_dry_run, suite_warnings};
 
 use std::path::Path;

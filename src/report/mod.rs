@@ -7,16 +7,21 @@
 
 mod charts;
 pub mod comparisons;
+mod designs;
 pub mod groups;
 mod markdown;
 mod metadata;
 pub mod paper_figures;
 mod present;
+mod regression;
 mod resolution;
 mod runs_table;
+mod seeds_table;
 pub mod snapshots;
 pub mod suite_tables;
 pub mod summary;
+mod threshold_chart;
+mod thresholds;
 
 pub use metadata::{metadata, table_metadata};
 
@@ -124,8 +129,9 @@ pub fn write_study(
     } else {
         Vec::new()
     };
+    let designs = designs::write(folder, study, plan, &groups, &meta)?;
     let snapshots = snapshot_figures(folder);
-    let text = markdown::render(&markdown::ReportInput {
+    let mut text = markdown::render(&markdown::ReportInput {
         study,
         collected: &c,
         groups: &groups,
@@ -137,6 +143,7 @@ pub fn write_study(
         snapshots,
         command,
     });
+    text.push_str(&designs.markdown);
     write_atomic(&folder.join("report.md"), text.as_bytes())?;
     Ok(c)
 }
