@@ -110,6 +110,8 @@ pub fn grid_value(key: &str, v: &Value) -> String {
             format!("{symbol} = {}{unit}", number(x))
         }
         Value::Bool(b) => format!("{symbol} = {b}"),
+        // The load convention names itself (SPEC §2): "traction", "per-row".
+        Value::Text(t) if key == "loading.body_force" => t.clone(),
         Value::Text(t) => format!("{symbol} = {t}"),
     }
 }
@@ -136,6 +138,11 @@ mod tests {
             ("loading.load".to_string(), Value::Float(2e6)),
         ];
         assert_eq!(grid_label(&g), "M = 2.5 %, σ = 2 MPa");
+        let bf = (
+            "loading.body_force".to_string(),
+            Value::Text("per-row".into()),
+        );
+        assert_eq!(grid_label(&[g[0].clone(), bf]), "M = 2.5 %, per-row");
         assert_eq!(
             grid_value("material.kernel", &Value::Text("conical".into())),
             "kernel = conical"

@@ -6,6 +6,7 @@
 
 use crate::figures::FigureError;
 use crate::figures::chart::{Axis, Band, Chart, Curve, HInterval, Layer, Point, Series};
+use crate::report::present;
 use crate::report::thresholds::{Fitted, Row};
 use crate::stats::{LogitFit, wilson, z_critical};
 use std::path::Path;
@@ -70,24 +71,22 @@ pub fn chart(
     subtitle: &str,
 ) -> Chart {
     let pct = 100.0 * level;
-    let x_label = if key == "loading.load" {
-        "load σ (Pa)".to_string()
-    } else {
-        key.to_string()
-    };
+    // The key in the unit a reader uses (σ in MPa), as the other study figures.
+    let (x_label, sx, symbol, unit) = present::axis(key);
     let mut c = Chart::new(
-        format!("{metric}: probability against {key}, fitted threshold with its CI"),
+        format!("P({metric}) against {symbol}, with the threshold where P crosses its level"),
         Axis::linear(x_label),
         Axis::linear(format!("P({metric})")).including(&[0.0, 1.0]),
     )
     .subtitled(subtitle);
-    c.note = format!("bars and bands: {pct:.0} % CI");
+    c.note = format!("bars and bands: {pct:.0} % CI; thresholds drawn at their P");
     for f in fitted {
         let points: Vec<Point> = f
             .data
             .iter()
             .filter(|(_, _, n, _)| *n > 0)
             .map(|&(x, k, n, det)| {
+                let x = x * sx;
                 let p = k as f64 / n as f64;
                 if det {
                     return Point::exact(x, p);
@@ -114,6 +113,8 @@ pub fn chart(
         {
             if f.others.is_empty() {
                 let (curve, band) = curve_and_band(fit, lo, hi, &[]);
+                let curve = curve.into_iter().map(|(x, y)| (x * sx, y)).collect();
+                let band = band.into_iter().map(|(x, a, b)| (x * sx, a, b)).collect();
                 c = c
                     .with(Layer::Band(Band {
                         label: String::new(),
@@ -134,6 +135,7 @@ pub fn chart(
                     let mut at = mids.clone();
                     at[0] = v;
                     let (curve, _) = curve_and_band(fit, lo, hi, &at);
+                    let curve = curve.into_iter().map(|(x, y)| (x * sx, y)).collect();
                     c = c.with(Layer::Curve(Curve {
                         label: format!("fit at {name} = {v:.4}"),
                         points: curve,
@@ -151,10 +153,13 @@ pub fn chart(
                 } else {
                     "threshold"
                 };
+                let (x, low, high) = (x * sx, low * sx, high * sx);
                 c = c.with(Layer::HInterval(HInterval {
                     label: format!(
-                        "{what} at P = {}: {x:.4e} [{low:.4e}, {high:.4e}]",
-                        r.probability
+                        "{what} {}{unit} [{}, {}]",
+                        present::number(x),
+                        present::number(low),
+                        present::number(high)
                     ),
                     y: r.probability,
                     x,

@@ -250,7 +250,7 @@ fn group_rows(
     }
     Fitted {
         metric: metric.to_string(),
-        label: crate::report::groups::label(ctx),
+        label: crate::report::present::grid_label(ctx),
         data,
         fit,
         others: s.others.iter().map(|o| (o.1.clone(), o.2, o.3)).collect(),
