@@ -1,4 +1,6 @@
 //! The force loop: the hot path of every run.
+//! (Longer than 500 lines: the band pass, its instruction-set variants and the state layout
+//! they rely on are read together.)
 //!
 //! # Data layout (why it is fast)
 //! The lattice is uniform, so the family of a point is a list of offsets, not a neighbour list:

@@ -1,4 +1,6 @@
 //! The state of one run and its time stepping.
+//! (Longer than 500 lines: the state and every per-step pass over its arrays — kicks, drift,
+//! loads, energies, the band split — belong together; the force loop is `force.rs`.)
 
 use crate::model::{BondLaw, BondRules, BondState, Horizon, Lattice, Material, ModelError};
 use crate::solver::force::{self, Band, Grid, Isa, PairCoef};

@@ -1,6 +1,10 @@
 //! The study file: `[study]`, `[scene]`, `[material]`, `[loading]`, `[solver]`, `[grid]`,
 //! `[design]` (`design.rs`), `[metrics]`, `[output]`. Every key is checked; an unknown key is
 //! an error with its path and the nearest valid name, a bad value one with the reason.
+//!
+//! Longer than 500 lines because every section is checked in one pass with one error context
+//! (file, key path, nearest name); the `[design]` and seed rules parse in `design.rs` and
+//! `seeds.rs`.
 
 use crate::common::Value;
 use crate::record::MetricSet;

@@ -1,5 +1,7 @@
 //! The convergence suite's tables, figures and report: one row per series level and quantity,
 //! the observed orders and the recommendation per series and quantity.
+//! (Longer than 500 lines: rows, orders, recommendation, figures and report text are one pass
+//! over the same rows; the chart layers themselves are in `figures::chart`.)
 
 use super::{float, fmt, header};
 use crate::figures::chart::{Axis, Chart, Layer, Point, PowerFit, Series, convergence_layers};

@@ -1,4 +1,6 @@
 //! The quasi-static driver: load increments of a prescribed displacement to a stop rule.
+//! (Longer than 500 lines: the increment loop, step cutting and the stop rules share the
+//! loop's state; one equilibrium, the linear solver and breaking are in their own files.)
 //!
 //! Per increment (method [`Method::Newton`]):
 //! 1. predictor: the last equilibrium scaled by d_{n+1}/d_n. For a fixed bond set the
