@@ -260,14 +260,15 @@ pub fn write(
             chart.write(p)
         })?;
     }
-    // The beam's force–displacement curves, one colour per grid point.
+    // The beam's force–displacement curves, one colour per grid point: `ok` runs only, as the
+    // statistics (an unstable run's last states are not a response of the beam).
     let curves: Vec<CurveGroup> = groups
         .iter()
         .filter_map(|g| {
             let k = 1e-3 / g.thickness;
             let c: Vec<Vec<(f64, f64)>> = g
                 .distinct()
-                .filter(|r| !r.curve.is_empty())
+                .filter(|r| r.is_ok() && !r.curve.is_empty())
                 .map(|r| r.curve.iter().map(|(d, f)| (d * 1e3, f * k)).collect())
                 .collect();
             (!c.is_empty()).then(|| CurveGroup {
