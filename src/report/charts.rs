@@ -38,6 +38,20 @@ fn axis_index(study: &StudyFile, key: &str) -> Option<usize> {
     study.grid.iter().position(|(k, _)| k == key)
 }
 
+/// The abscissa of the metric figures: M when the grid varies it, else the first numeric grid
+/// axis other than the load (e.g. the correlation length of a study at one M).
+fn x_axis(study: &StudyFile) -> Option<(usize, &str)> {
+    if let Some(i) = axis_index(study, M) {
+        return Some((i, M));
+    }
+    study
+        .grid
+        .iter()
+        .enumerate()
+        .find(|(_, (k, v))| k != LOAD && v.first().is_some_and(|x| x.as_f64().is_some()))
+        .map(|(i, (k, _))| (i, k.as_str()))
+}
+
 /// The grid values of a group without axis `skip`, as a legend writes them.
 fn context(g: &Group, skip: usize) -> String {
     let rest: Vec<_> = g
@@ -164,18 +178,23 @@ pub fn write(
         if !varies(groups, metric) {
             continue;
         }
-        if let Some(mi) = axis_index(study, M) {
+        if let Some((mi, key)) = x_axis(study) {
             let s = series_against(groups, rows, metric, mi);
-            let (xl, _, _, _) = present::axis(M);
-            let title = format!("{} against M ({pct:.0} % CI)", shown.label);
+            let (xl, _, symbol, _) = present::axis(key);
+            let title = format!("{} against {symbol} ({pct:.0} % CI)", shown.label);
             let chart = s.into_iter().fold(
                 Chart::new(title.clone(), Axis::linear(xl), Axis::linear(shown.label))
                     .subtitled(subtitle.clone()),
                 |c, s| c.with(Layer::Series(s)),
             );
+            let suffix = if key == M {
+                "M"
+            } else {
+                key.rsplit('.').next().unwrap_or(key)
+            };
             put(
                 title,
-                format!("{metric}_vs_M.{ext}"),
+                format!("{metric}_vs_{suffix}.{ext}"),
                 shown.physical,
                 &|p| chart.write(p),
             )?;
