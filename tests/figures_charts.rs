@@ -10,44 +10,15 @@
 //!
 //! Set `PDSTUDY_FIG_DIR` to keep the files for inspection.
 
-use std::path::{Path, PathBuf};
+#[path = "common/fig_dir.rs"]
+mod fig_dir;
+use fig_dir::Dir;
+use std::path::Path;
 
 use pdstudy::figures::FigureError;
 use pdstudy::figures::chart::{
     Axis, Band, Chart, Color, Curve, HInterval, Interval, Layer, Point, Series,
 };
-
-struct Dir(PathBuf, bool);
-
-impl Dir {
-    fn new(name: &str) -> Self {
-        match std::env::var_os("PDSTUDY_FIG_DIR") {
-            Some(d) => {
-                let p = PathBuf::from(d).join(name);
-                std::fs::create_dir_all(&p).expect("create figure dir");
-                Dir(p, false)
-            }
-            None => {
-                let p = std::env::temp_dir()
-                    .join(format!("pdstudy-charts-{name}-{}", std::process::id()));
-                let _ = std::fs::remove_dir_all(&p);
-                std::fs::create_dir_all(&p).expect("create temp dir");
-                Dir(p, true)
-            }
-        }
-    }
-    fn path(&self, f: &str) -> PathBuf {
-        self.0.join(f)
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        if self.1 {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
 
 fn decode(path: &Path) -> image::RgbImage {
     image::open(path).expect("decode png").to_rgb8()
@@ -107,7 +78,7 @@ const MAGENTA: [u8; 3] = [230, 0, 120];
 
 #[test]
 fn error_bars_span_the_ci_and_an_exact_point_has_none() -> Result<(), FigureError> {
-    let d = Dir::new("bars");
+    let d = Dir::new("charts", "bars");
     // Means with 95 % CIs at x = 1, 2 and one exact value (M = 0 style) at x = 3.
     let pts = vec![
         Point::mean(1.0, 5.0, 3.0, 7.0, 12),
@@ -189,7 +160,7 @@ fn error_bars_span_the_ci_and_an_exact_point_has_none() -> Result<(), FigureErro
 
 #[test]
 fn log_axes_space_decades_equally() -> Result<(), FigureError> {
-    let d = Dir::new("log");
+    let d = Dir::new("charts", "log");
     // y = 0.1 / x at x = 1, 10, 100: on log–log axes the markers lie on a straight line,
     // one decade apart in both directions.
     let pts = [1.0, 10.0, 100.0]
@@ -247,7 +218,7 @@ fn log_axes_space_decades_equally() -> Result<(), FigureError> {
 
 #[test]
 fn threshold_interval_and_fit_band() -> Result<(), FigureError> {
-    let d = Dir::new("threshold");
+    let d = Dir::new("charts", "threshold");
     // P(branched) at loads 1..3 MPa, a logistic curve through them with a band, and the
     // 50 % threshold 2.0 MPa with its CI 1.7..2.3 MPa (n = 60 runs).
     let logistic = |x: f64| 1.0 / (1.0 + (-(x - 2.0) / 0.25f64).exp());
@@ -342,7 +313,7 @@ fn threshold_interval_and_fit_band() -> Result<(), FigureError> {
 
 #[test]
 fn reruns_give_the_same_bytes_and_bad_input_is_an_error() -> Result<(), FigureError> {
-    let d = Dir::new("rerun");
+    let d = Dir::new("charts", "rerun");
     let pts: Vec<Point> = (0..30)
         .map(|k| {
             let x = k as f64 * 0.1;

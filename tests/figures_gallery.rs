@@ -8,41 +8,12 @@
 //!
 //! Set `PDSTUDY_FIG_DIR` to keep the files for inspection.
 
-use std::path::{Path, PathBuf};
+#[path = "common/fig_dir.rs"]
+mod fig_dir;
+use fig_dir::Dir;
+use std::path::Path;
 
 use pdstudy::figures::FigureError;
-
-struct Dir(PathBuf, bool);
-
-impl Dir {
-    fn new(name: &str) -> Self {
-        match std::env::var_os("PDSTUDY_FIG_DIR") {
-            Some(d) => {
-                let p = PathBuf::from(d).join(name);
-                std::fs::create_dir_all(&p).expect("create figure dir");
-                Dir(p, false)
-            }
-            None => {
-                let p = std::env::temp_dir()
-                    .join(format!("pdstudy-gallery-{name}-{}", std::process::id()));
-                let _ = std::fs::remove_dir_all(&p);
-                std::fs::create_dir_all(&p).expect("create temp dir");
-                Dir(p, true)
-            }
-        }
-    }
-    fn path(&self, f: &str) -> PathBuf {
-        self.0.join(f)
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        if self.1 {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
 
 /// PNG signature and the default chart size, 1200 × 760.
 fn check_png(p: &Path) {
@@ -97,7 +68,7 @@ fn assert_has(svg: &str, wants: &[&str]) {
 
 #[test]
 fn chart_gallery_of_a_study_report() -> Result<(), FigureError> {
-    let d = Dir::new("gallery");
+    let d = Dir::new("gallery", "gallery");
     let mut rng = Lcg(7);
 
     // 1. Deflection against M (%) per load; M = 0 is one deterministic run per load.

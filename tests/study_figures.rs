@@ -5,7 +5,10 @@
 //!
 //! Set `PDSTUDY_FIG_DIR` to keep the files for inspection (default: a temp dir, removed).
 
-use std::path::{Path, PathBuf};
+#[path = "common/fig_dir.rs"]
+mod fig_dir;
+use fig_dir::Dir;
+use std::path::Path;
 
 use pdstudy::figures::FigureError;
 use shapes::{
@@ -226,38 +229,6 @@ mod shapes {
     }
 }
 
-struct Dir(PathBuf, bool);
-
-impl Dir {
-    fn new(name: &str) -> Self {
-        match std::env::var_os("PDSTUDY_FIG_DIR") {
-            Some(d) => {
-                let p = PathBuf::from(d).join(name);
-                std::fs::create_dir_all(&p).expect("create figure dir");
-                Dir(p, false)
-            }
-            None => {
-                let p = std::env::temp_dir()
-                    .join(format!("pdstudy-studyfig-{name}-{}", std::process::id()));
-                let _ = std::fs::remove_dir_all(&p);
-                std::fs::create_dir_all(&p).expect("create temp dir");
-                Dir(p, true)
-            }
-        }
-    }
-    fn path(&self, f: &str) -> PathBuf {
-        self.0.join(f)
-    }
-}
-
-impl Drop for Dir {
-    fn drop(&mut self) {
-        if self.1 {
-            let _ = std::fs::remove_dir_all(&self.0);
-        }
-    }
-}
-
 /// PNG signature and IHDR size 1200 × 760.
 fn check_png(p: &Path) {
     let b = std::fs::read(p).unwrap_or_else(|e| panic!("{p:?}: {e}"));
@@ -335,7 +306,7 @@ fn metric_series() -> Vec<CiSeries> {
 
 #[test]
 fn metric_vs_m_png_svg_and_degenerate() -> Result<(), FigureError> {
-    let d = Dir::new("metric");
+    let d = Dir::new("studyfig", "metric");
     let s = metric_series();
     let title = "crack length against M";
     metric_vs_m(
@@ -386,7 +357,7 @@ fn metric_vs_m_png_svg_and_degenerate() -> Result<(), FigureError> {
 
 #[test]
 fn probability_vs_load_png_svg() -> Result<(), FigureError> {
-    let d = Dir::new("prob");
+    let d = Dir::new("studyfig", "prob");
     let loads = [1.0e6, 1.5e6, 2.0e6, 2.5e6, 3.0e6];
     let mut s: Vec<CiSeries> = [0.0, 0.025, 0.05, 0.1]
         .iter()
@@ -423,7 +394,7 @@ fn probability_vs_load_png_svg() -> Result<(), FigureError> {
 
 #[test]
 fn strip_plot_png_svg_and_degenerate() -> Result<(), FigureError> {
-    let d = Dir::new("strip");
+    let d = Dir::new("studyfig", "strip");
     let mut groups: Vec<Group> = Vec::new();
     for (k, m) in [0.0, 0.025, 0.05, 0.1].iter().enumerate() {
         for load in ["1e6", "2e6"] {
@@ -504,7 +475,7 @@ fn mc_series() -> Vec<McSeries> {
 
 #[test]
 fn mc_error_png_svg_and_degenerate() -> Result<(), FigureError> {
-    let d = Dir::new("mc");
+    let d = Dir::new("studyfig", "mc");
     let s = mc_series();
     let title = "Monte-Carlo error against run time";
     mc_error(&s, Some(0.003), title, &d.path("mc.png"))?;
@@ -530,7 +501,7 @@ fn mc_error_png_svg_and_degenerate() -> Result<(), FigureError> {
 
 #[test]
 fn curves_40_runs_and_few() -> Result<(), FigureError> {
-    let d = Dir::new("curves");
+    let d = Dir::new("studyfig", "curves");
     let mk = |k: usize, label: String| Curve {
         label,
         points: (0..=200)
@@ -576,7 +547,7 @@ fn curves_40_runs_and_few() -> Result<(), FigureError> {
 
 #[test]
 fn loglog_error_slopes() -> Result<(), FigureError> {
-    let d = Dir::new("loglog");
+    let d = Dir::new("studyfig", "loglog");
     let conv = |label: &str, order: f64, c: f64| McSeries {
         label: label.into(),
         points: (0..6)
