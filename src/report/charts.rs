@@ -24,6 +24,9 @@ use std::path::Path;
 const M: &str = "heterogeneity";
 const LOAD: &str = "loading.load";
 
+/// Fewest runs whose t interval a metric figure draws as an error bar.
+pub const MIN_N_FOR_BAR: usize = 3;
+
 /// A written figure: (title for the report, path relative to the study folder, main or more).
 pub struct Written {
     /// What it shows.
@@ -86,7 +89,12 @@ fn point(g: &Group, r: &Row, x: f64) -> Option<Point> {
         Point::exact(x, y)
     } else {
         match (r.ci_low, r.ci_high) {
-            (Some(lo), Some(hi)) => Point::mean(x, y, lo * k, hi * k, r.n_valid),
+            // A t interval from two runs (t = 12.7 at 1 df) would set the axis and hide every
+            // other point: below MIN_N_FOR_BAR a mean is drawn without a bar (the interval stays
+            // in summary.parquet). Wilson intervals of proportions are bounded and always drawn.
+            (Some(lo), Some(hi)) if r.kind == "proportion" || r.n_valid >= MIN_N_FOR_BAR => {
+                Point::mean(x, y, lo * k, hi * k, r.n_valid)
+            }
             _ => Point {
                 n: r.n_valid,
                 ..Point::plain(x, y)
@@ -182,11 +190,14 @@ pub fn write(
             let s = series_against(groups, rows, metric, mi);
             let (xl, _, symbol, _) = present::axis(key);
             let title = format!("{} against {symbol} ({pct:.0} % CI)", shown.label);
-            let chart = s.into_iter().fold(
+            let mut chart = s.into_iter().fold(
                 Chart::new(title.clone(), Axis::linear(xl), Axis::linear(shown.label))
                     .subtitled(subtitle.clone()),
                 |c, s| c.with(Layer::Series(s)),
             );
+            if !is_flag {
+                chart.note = format!("bars: {pct:.0} % t CI, none where n < {MIN_N_FOR_BAR}");
+            }
             let suffix = if key == M {
                 "M"
             } else {

@@ -11,6 +11,10 @@ use crate::table::{Column, Table};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+/// Values smaller than this in magnitude are zeros in round-off, not references for a
+/// relative error (lengths in m, times in s, angles in degrees, energies in J).
+const ROUNDOFF: f64 = 1e-12;
+
 /// One level of one series for one quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvergenceRow {
@@ -144,7 +148,11 @@ pub fn convergence_rows<'a>(suite: &Suite, results: &'a [CaseResult]) -> Vec<Con
                     let refs: Vec<f64> = finest
                         .map(|(_, fr)| runs(fr).iter().filter_map(|r| float(r, q)).collect())
                         .unwrap_or_default();
-                    let (v, reference) = (mean(&vals), mean(&refs));
+                    // A mean below ROUNDOFF in the quantity's unit (SI, or degrees) is a zero
+                    // in round-off (the symmetric plate's deflection reads 1e-27°): relative to
+                    // it, any level's error would read 1e27.
+                    let zero = |x: Option<f64>| x.map(|x| if x.abs() < ROUNDOFF { 0.0 } else { x });
+                    let (v, reference) = (zero(mean(&vals)), zero(mean(&refs)));
                     let is_ref = finest.is_some_and(|(fk, _)| fk == *k);
                     let (signed, kind, scale) = match (v, reference) {
                         (Some(v), Some(rf)) if rf != 0.0 => {
