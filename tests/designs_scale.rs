@@ -12,8 +12,9 @@
 //! the store's layout, without the atomic writer's syncs (what is timed is reading them).
 //! The test that always runs does the same for 10⁴ runs and checks the tables' row counts.
 
-use pdstudy::record::{Cost, MetricValue, RunRecord, Store};
-use pdstudy::scene::Status;
+mod designs_support;
+
+use pdstudy::record::{Cost, MetricValue, Store};
 use pdstudy::study::{Plan, StudyFile};
 use pdstudy::table::read_parquet;
 use rand_chacha::ChaCha8Rng;
@@ -106,40 +107,15 @@ fn synthesize(dir: &Path, points: usize, seeds: usize, figures: bool) -> usize {
                 Some(MetricValue::Float(m + 1e-3 * (u(&mut r) - 0.5))),
             ),
         ];
-        let mut cost = Cost::none(2);
-        cost.wall_s = 1.0 + u(&mut r);
-        cost.steps = 2000;
-        cost.points = 20_000;
-        cost.bonds = 2_000_000;
-        let rec = RunRecord {
-            key: run.key.clone(),
-            study: study.name.clone(),
-            index: run.index as u64,
-            point: run.point as u64,
-            grid: p.values.clone(),
-            seed_index: run.seed_index,
-            base_seed: run.seed.base_seed,
-            status: Status::Ok,
-            message: None,
-            stop_reason: "crack reached a boundary".into(),
-            metrics: study
-                .metrics
-                .names()
-                .iter()
-                .map(|n| {
-                    let v = vals
-                        .iter()
-                        .find(|(k, _)| k == n)
-                        .and_then(|(_, v)| v.clone());
-                    (n.to_string(), v)
-                })
-                .collect(),
-            cost,
-            curve: Vec::new(),
-            version: env!("CARGO_PKG_VERSION").into(),
-            shard: None,
-            copy_of: None,
-        };
+        let vals: Vec<(String, Option<MetricValue>)> =
+            vals.into_iter().map(|(k, v)| (k.to_string(), v)).collect();
+        let mut rec = designs_support::record(&study, &plan, run.index, &vals);
+        rec.stop_reason = "crack reached a boundary".into();
+        rec.cost = Cost::none(2);
+        rec.cost.wall_s = 1.0 + u(&mut r);
+        rec.cost.steps = 2000;
+        rec.cost.points = 20_000;
+        rec.cost.bonds = 2_000_000;
         let path = store.path(&rec.key);
         std::fs::create_dir_all(path.parent().unwrap()).unwrap();
         std::fs::write(&path, serde_json::to_vec_pretty(&rec).unwrap()).unwrap();
