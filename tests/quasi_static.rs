@@ -441,3 +441,70 @@ fn an_unconverged_increment_is_cut_then_marked() {
     );
     assert_eq!(inc.bonds_broken, 0);
 }
+
+// A point held by a single bond is a mechanism: it may swing freely about the other end, and
+// its equilibrium is the circle of zero stretch. Its residual lies along the bond's *current*
+// direction, so a stiffness on the reference directions ξ̂ cannot represent it (CG grows the
+// swing, Newton oscillates; 2 mm beams at m = 3 with pre-broken bonds hung and diverged this
+// way). The chain A — Q — P (Δx = 1 mm, m = 1.2: nearest neighbours only, no bond may break):
+// A fixed, Q the load point pushed down by d = 0.05 Δx in one increment, P free. The bond QP
+// then starts rotated by θ = d/Δx = 0.05 rad and stretched by √(1 + θ²) − 1 = 1.25e-3, and so
+// does QA, which carries the load. At equilibrium the criterion ‖r_free‖₁ ≤ tol |F_load|
+// reads c|ξ| |s_QP| ≤ tol c|ξ| s_QA (the two bonds have the same micromodulus): |s_QP| ≤
+// 1e-3 · 1.25e-3, without a step cut, in a few Newton steps.
+#[test]
+fn a_point_held_by_one_bond_swings_to_zero_stretch() {
+    use pdstudy::model::{BondRules, Lattice, Material};
+    use pdstudy::solver::SystemSpec;
+    use pdstudy::solver::adr::Prescribed;
+    let dx = 1e-3;
+    let lattice = Lattice::new(3, 1, dx, 1).unwrap();
+    let mut bonds = BondRules::homogeneous();
+    bonds.no_fail = vec![true; lattice.cells()];
+    let mut sys = PdSystem::new(SystemSpec {
+        lattice,
+        horizon_factor: 1.2,
+        material: Material::paper_plate(),
+        bonds,
+        loads: vec![],
+        damping: 0.0,
+    })
+    .unwrap();
+    let fixed = [
+        Prescribed {
+            i: 1,
+            j: 0,
+            ux: Some(0.0),
+            uy: Some(0.0),
+        },
+        Prescribed {
+            i: 0,
+            j: 0,
+            ux: Some(0.0),
+            uy: Some(0.0),
+        },
+    ];
+    let d = 0.05 * dx;
+    let qs = QuasiStatic::new(&sys, &fixed, 1, Settings::new(dx)).unwrap();
+    let run = qs
+        .run(&mut sys, &schedule(d), |_, _| Control::Continue)
+        .unwrap();
+    let inc = &run.increments[0];
+    assert!(inc.converged(), "{inc:?}");
+    assert!(
+        !inc.events
+            .iter()
+            .any(|e| matches!(e, Event::StepCut { .. })),
+        "{inc:?}"
+    );
+    let s_qa = (1.0f64 + 0.05 * 0.05).sqrt() - 1.0;
+    let (q, p) = (sys.displacement(1, 0), sys.displacement(2, 0));
+    let s_qp = (dx + p.0 - q.0).hypot(p.1 - q.1) / dx - 1.0;
+    assert!((q.1 + d).abs() < 1e-15, "Q at {q:?}");
+    assert!(
+        s_qp.abs() <= 1e-3 * s_qa * 1.01,
+        "stretch of QP {s_qp:.3e} against the bound {:.3e}",
+        1e-3 * s_qa
+    );
+    assert!(inc.force_evaluations <= 20, "{inc:?}");
+}

@@ -120,7 +120,7 @@ const OWN: &[ParamSpec] = &[
     spec(
         "solver.recycled",
         "",
-        "newton: earlier corrections reused to start each solve",
+        "newton: earlier corrections reused to start each solve (0: none, the default; they can re-inject the swing of loose fragments on heterogeneous lattices)",
         Kind::Int { min: 0, max: 64 },
     ),
     spec(
@@ -205,7 +205,7 @@ impl Scene for ThreePointBending {
             f("solver.tolerance", 1e-3),
             ("solver.max_iterations", Value::Int(20_000)),
             ("solver.coarse_spacing", Value::Int(3)),
-            ("solver.recycled", Value::Int(8)),
+            ("solver.recycled", Value::Int(0)),
             f("loading.velocity", 3e-3),
             f("solver.damping", 0.0),
             ("solver.sample_every", Value::Int(200)),

@@ -70,7 +70,8 @@ pub struct Settings {
     pub thickness: f64,
     /// Spacing of the coarse grid of the preconditioner, in lattice cells (0: none).
     pub coarse_spacing: usize,
-    /// Newton corrections kept to start each solve from their span (0: none).
+    /// Newton corrections kept to start each solve from their span (0: none, the default;
+    /// why in the `recycle` module).
     pub recycled: usize,
     /// Start each increment from the extrapolated equilibria ([`super::predictor`]); false:
     /// from the last equilibrium as it is (a worse guess, for checking that the result does
@@ -90,7 +91,7 @@ impl Settings {
             min_step_fraction: 1.0 / 16.0,
             thickness,
             coarse_spacing: 3,
-            recycled: 8,
+            recycled: 0,
             extrapolate: true,
         }
     }
@@ -368,7 +369,9 @@ impl QuasiStatic {
                 break;
             }
             let d = inc.displacement;
-            if run.peak.is_none_or(|p| inc.force > p.0) {
+            // The force of an equilibrium kept unconverged is not a force of the beam: it does
+            // not set the peak (a diverging state once reported 10¹⁴³ N).
+            if inc.converged() && run.peak.is_none_or(|p| inc.force > p.0) {
                 run.peak = Some((inc.force, d));
             }
             let control = callback(sys, &inc);

@@ -7,11 +7,18 @@
 //! right for dynamics but makes a quasi-static crack depend on the iteration path. Here bonds
 //! only break in [`super::breaking`], between converged states.
 //!
-//! The small-strain stiffness of a pair is K_b = c V/|ξ| ξ̂ξ̂ᵀ (the tangent of eq 9 at η = 0);
-//! the exact tangent differs from it by terms of the order of the stretch and rotation
-//! (≈ 10⁻³ in a beam at the peak), so a Newton step on K_b reduces the residual by about that
-//! factor. K_b is constant for a bond set, symmetric and positive semi-definite: CG on it never
-//! breaks down, and previous search directions stay valid until a bond breaks.
+//! The stiffness of a pair is K_b = c V/|ξ| ŷŷᵀ with ŷ the bond's direction in the current
+//! configuration, y = ξ + η: the tangent of eq 9 without its geometric term c s/|y| (I − ŷŷᵀ),
+//! which is of the order of the stretch (≈ 10⁻³ at the peak), so a Newton step on K_b reduces
+//! the residual by about that factor. Why the current direction and not ξ̂ (the small-strain
+//! stiffness, constant for a bond set): a point or fragment held by a single bond, or by
+//! collinear ones, is a mechanism, and its residual lies along its bonds' *current*
+//! directions. On K(ξ̂) that residual has a part outside the range of K, so CG grows the
+//! mechanism without bound and Newton swings the fragment back and forth (heterogeneous beams
+//! at m = 3 hung or diverged this way); on K(ŷ) the residual is in the range and the swing
+//! costs nothing. K_b is symmetric and positive semi-definite: CG on it does not break down on a
+//! consistent system. It depends on the displacements, so it is re-read at every product
+//! (one division per bond instead of none).
 //!
 //! Each pair is evaluated once and applied to both ends; a band writes its own rows and a halo
 //! for the `radius` rows above, added afterwards in band order: results are bit-identical on
@@ -34,13 +41,13 @@ pub(crate) struct BandScratch {
 pub(crate) struct Sweeps {
     grid: Grid,
     isa: Isa,
-    /// Per half-stencil offset: c V/|ξ|³, so that K_b = kl ξξᵀ.
-    kl: Vec<f64>,
     pub bands: Vec<BandScratch>,
 }
 
 /// What one sweep computes for a row of pairs: `t[n][i]` is added to end p and
-/// `Q_SIGN · t[n][i]` to end q; `acc[i]` is summed over the band.
+/// `Q_SIGN · t[n][i]` to end q; `acc[i]` is summed over the band. `xp`, `xq`: the swept
+/// vector at the row's p and q ends; `u`: the displacements (u_x, u_y at p, then at q), which
+/// give the bonds' current directions.
 trait RowOp<const N: usize>: Sync {
     const Q_SIGN: f64;
     /// Whether the sweep decides which rows the break pass examines (the residual does).
@@ -50,10 +57,10 @@ trait RowOp<const N: usize>: Sync {
     fn row(
         &self,
         c: &PairCoef,
-        kl: f64,
         st: &[u8],
         xp: [&[f64]; 2],
         xq: [&[f64]; 2],
+        u: [&[f64]; 4],
         t: &mut [Vec<f64>; 3],
         acc: &mut [f64],
     ) -> bool;
@@ -70,10 +77,10 @@ impl RowOp<2> for Residual {
     fn row(
         &self,
         c: &PairCoef,
-        _kl: f64,
         st: &[u8],
         xp: [&[f64]; 2],
         xq: [&[f64]; 2],
+        _u: [&[f64]; 4],
         t: &mut [Vec<f64>; 3],
         acc: &mut [f64],
     ) -> bool {
@@ -100,7 +107,8 @@ impl RowOp<2> for Residual {
     }
 }
 
-/// y = K x with the small-strain stiffness: the pair term kl (ξ·(x_p − x_q)) ξ.
+/// y = K x with the stiffness at the current displacements: the pair term
+/// (c V/|ξ|) (ŷ·(x_p − x_q)) ŷ = cfl/|y|² (y·(x_p − x_q)) y.
 struct Product;
 
 impl RowOp<2> for Product {
@@ -109,28 +117,32 @@ impl RowOp<2> for Product {
     fn row(
         &self,
         c: &PairCoef,
-        kl: f64,
         st: &[u8],
         xp: [&[f64]; 2],
         xq: [&[f64]; 2],
+        u: [&[f64]; 4],
         t: &mut [Vec<f64>; 3],
         _acc: &mut [f64],
     ) -> bool {
         let n = st.len();
+        let (uxp, uyp, uxq, uyq) = (&u[0][..n], &u[1][..n], &u[2][..n], &u[3][..n]);
         let (xxp, xyp, xxq, xyq) = (&xp[0][..n], &xp[1][..n], &xq[0][..n], &xq[1][..n]);
         let [t0, t1, _] = t;
         let (t0, t1) = (&mut t0[..n], &mut t1[..n]);
         for i in 0..n {
-            let proj = kl * (c.ax * (xxp[i] - xxq[i]) + c.ay * (xyp[i] - xyq[i]));
+            let ex = c.ax + (uxq[i] - uxp[i]);
+            let ey = c.ay + (uyq[i] - uyp[i]);
+            let k = c.cfl / (ex * ex + ey * ey);
+            let proj = k * (ex * (xxp[i] - xxq[i]) + ey * (xyp[i] - xyq[i]));
             let proj = if st[i] != 0 { proj } else { 0.0 };
-            t0[i] = proj * c.ax;
-            t1[i] = proj * c.ay;
+            t0[i] = proj * ex;
+            t1[i] = proj * ey;
         }
         false
     }
 }
 
-/// The 2×2 diagonal blocks of K: (Kxx, Kxy, Kyy) per point.
+/// The 2×2 diagonal blocks of K at the current displacements: (Kxx, Kxy, Kyy) per point.
 struct Diagonal;
 
 impl RowOp<3> for Diagonal {
@@ -139,22 +151,28 @@ impl RowOp<3> for Diagonal {
     fn row(
         &self,
         c: &PairCoef,
-        kl: f64,
         st: &[u8],
         _xp: [&[f64]; 2],
         _xq: [&[f64]; 2],
+        u: [&[f64]; 4],
         t: &mut [Vec<f64>; 3],
         _acc: &mut [f64],
     ) -> bool {
         let n = st.len();
+        let (uxp, uyp, uxq, uyq) = (&u[0][..n], &u[1][..n], &u[2][..n], &u[3][..n]);
         let [t0, t1, t2] = t;
         let (t0, t1, t2) = (&mut t0[..n], &mut t1[..n], &mut t2[..n]);
-        let (xx, xy, yy) = (kl * c.ax * c.ax, kl * c.ax * c.ay, kl * c.ay * c.ay);
         for i in 0..n {
-            let live = st[i] != 0;
-            t0[i] = if live { xx } else { 0.0 };
-            t1[i] = if live { xy } else { 0.0 };
-            t2[i] = if live { yy } else { 0.0 };
+            let ex = c.ax + (uxq[i] - uxp[i]);
+            let ey = c.ay + (uyq[i] - uyp[i]);
+            let k = if st[i] != 0 {
+                c.cfl / (ex * ex + ey * ey)
+            } else {
+                0.0
+            };
+            t0[i] = k * ex * ex;
+            t1[i] = k * ex * ey;
+            t2[i] = k * ey * ey;
         }
         false
     }
@@ -176,7 +194,6 @@ impl Sweeps {
         Sweeps {
             grid: g,
             isa: sys.isa(),
-            kl: sys.pairs.iter().map(|c| c.cfl / (c.len * c.len)).collect(),
             bands,
         }
     }
@@ -193,12 +210,12 @@ impl Sweeps {
         e
     }
 
-    /// y = K x (small-strain stiffness of the intact bonds).
+    /// y = K x (the stiffness of the intact bonds at the current displacements).
     pub fn product(&mut self, sys: &PdSystem, x: [&[f64]; 2], mut y: [&mut [f64]; 2]) {
         self.sweep(sys, &Product, x, &mut y);
     }
 
-    /// The 2×2 diagonal blocks of K into (xx, xy, yy).
+    /// The 2×2 diagonal blocks of K (at the current displacements) into (xx, xy, yy).
     pub fn diagonal(&mut self, sys: &PdSystem, mut d: [&mut [f64]; 3]) {
         let z: &[f64] = &sys.ux;
         self.sweep(sys, &Diagonal, [z, z], &mut d);
@@ -227,10 +244,11 @@ impl Sweeps {
                 std::array::from_fn(|n| iters[n].next().expect("one chunk per band"));
             work.push((b, s, o));
         }
-        let (isa, pairs, kl) = (self.isa, &sys.pairs, &self.kl);
+        let (isa, pairs) = (self.isa, &sys.pairs);
+        let u: [&[f64]; 2] = [&sys.ux, &sys.uy];
         let sums: Vec<f64> = work
             .par_iter_mut()
-            .map(|(band, s, o)| band_sweep(isa, &g, pairs, kl, op, x, band, s, o))
+            .map(|(band, s, o)| band_sweep(isa, &g, pairs, op, x, u, band, s, o))
             .collect();
         // Halos in band order: band b's halo lands on the first rows of band b + 1 (a band is
         // at least `radius` rows high).
@@ -254,9 +272,9 @@ fn band_sweep<const N: usize, O: RowOp<N>>(
     isa: Isa,
     g: &Grid,
     pairs: &[PairCoef],
-    kl: &[f64],
     op: &O,
     x: [&[f64]; 2],
+    u: [&[f64]; 2],
     band: &Band,
     s: &mut BandScratch,
     out: &mut [&mut [f64]; N],
@@ -264,10 +282,10 @@ fn band_sweep<const N: usize, O: RowOp<N>>(
     match isa {
         // SAFETY: `Isa::detect` saw these features on this CPU.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { band_sweep_avx512(g, pairs, kl, op, x, band, s, out) },
+        Isa::Avx512 => unsafe { band_sweep_avx512(g, pairs, op, x, u, band, s, out) },
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { band_sweep_avx2(g, pairs, kl, op, x, band, s, out) },
-        _ => band_sweep_impl(g, pairs, kl, op, x, band, s, out),
+        Isa::Avx2 => unsafe { band_sweep_avx2(g, pairs, op, x, u, band, s, out) },
+        _ => band_sweep_impl(g, pairs, op, x, u, band, s, out),
     }
 }
 
@@ -277,14 +295,14 @@ fn band_sweep<const N: usize, O: RowOp<N>>(
 fn band_sweep_avx512<const N: usize, O: RowOp<N>>(
     g: &Grid,
     pairs: &[PairCoef],
-    kl: &[f64],
     op: &O,
     x: [&[f64]; 2],
+    u: [&[f64]; 2],
     band: &Band,
     s: &mut BandScratch,
     out: &mut [&mut [f64]; N],
 ) -> f64 {
-    band_sweep_impl(g, pairs, kl, op, x, band, s, out)
+    band_sweep_impl(g, pairs, op, x, u, band, s, out)
 }
 
 #[cfg(target_arch = "x86_64")]
@@ -293,14 +311,14 @@ fn band_sweep_avx512<const N: usize, O: RowOp<N>>(
 fn band_sweep_avx2<const N: usize, O: RowOp<N>>(
     g: &Grid,
     pairs: &[PairCoef],
-    kl: &[f64],
     op: &O,
     x: [&[f64]; 2],
+    u: [&[f64]; 2],
     band: &Band,
     s: &mut BandScratch,
     out: &mut [&mut [f64]; N],
 ) -> f64 {
-    band_sweep_impl(g, pairs, kl, op, x, band, s, out)
+    band_sweep_impl(g, pairs, op, x, u, band, s, out)
 }
 
 #[inline(always)]
@@ -308,9 +326,9 @@ fn band_sweep_avx2<const N: usize, O: RowOp<N>>(
 fn band_sweep_impl<const N: usize, O: RowOp<N>>(
     g: &Grid,
     pairs: &[PairCoef],
-    kl: &[f64],
     op: &O,
     x: [&[f64]; 2],
+    u: [&[f64]; 2],
     band: &Band,
     s: &mut BandScratch,
     out: &mut [&mut [f64]; N],
@@ -331,10 +349,16 @@ fn band_sweep_impl<const N: usize, O: RowOp<N>>(
             let st = band.state_row(k, l, nx);
             let xp = [&x[0][gp..gp + nx], &x[1][gp..gp + nx]];
             let xq = [&x[0][gq..gq + nx], &x[1][gq..gq + nx]];
+            let up = [
+                &u[0][gp..gp + nx],
+                &u[1][gp..gp + nx],
+                &u[0][gq..gq + nx],
+                &u[1][gq..gq + nx],
+            ];
             // With a critical length per pair (the Weibull model, `Band::rcrit`) the per-offset
             // test of the row cannot tell: every row of the band is examined by the break pass
             // (once per equilibrium, not per iteration), which reads each pair's own length.
-            let over = op.row(c, kl[k], st, xp, xq, &mut s.t, &mut s.acc);
+            let over = op.row(c, st, xp, xq, up, &mut s.t, &mut s.acc);
             if over || (!band.rcrit.is_empty() && O::FLAGS) {
                 s.flagged.push((k as u32, l as u32));
             }

@@ -1,5 +1,6 @@
 //! Equilibrium at a fixed bond set and fixed prescribed displacements: inexact Newton steps on
-//! the small-strain stiffness, each solved by PCG ([`super::pcg`]).
+//! the bond stiffness at the current directions ([`super::kernel`]), each solved by PCG
+//! ([`super::pcg`]).
 //!
 //! Convergence (SPEC §1.7 revision 2): ‖r_free‖₁ ≤ tol · |F_load|, the sum over the free points
 //! of the magnitude of their unbalanced force against the resultant on the load patch. Why the
@@ -20,7 +21,7 @@ use crate::solver::quasi_static::recycle::Recycle;
 use crate::solver::quasi_static::vector::{Field, sum_points};
 
 /// Share of the tolerance the linear solve aims at, leaving the rest to the O(strain)
-/// difference between the small-strain stiffness and the tangent.
+/// difference between the stiffness and the exact tangent (its geometric term).
 const LINEAR_SHARE: f64 = 0.5;
 
 /// What one equilibrium solve reached.
@@ -59,6 +60,8 @@ pub(crate) struct Newton {
     f: Field,
     du: Field,
     r0: Field,
+    /// K du₀ of the recycled start.
+    kdu: Field,
     recycle: Recycle,
     /// `f` and `elastic` hold the residual of the current displacements (set after bonds were
     /// removed from a converged state, so the next solve needs no sweep to start).
@@ -93,6 +96,7 @@ impl Newton {
             f: Field::zeros(cells),
             du: Field::zeros(cells),
             r0: Field::zeros(cells),
+            kdu: Field::zeros(if recycled > 0 { cells } else { 0 }),
             recycle: Recycle::new(recycled),
             current: None,
             load: c.fixed[..c.load_points].iter().map(|f| f.0).collect(),
@@ -182,9 +186,25 @@ impl Newton {
             self.du.fill(0.0);
             self.r0.x.copy_from_slice(&self.pcg.r.x);
             self.r0.y.copy_from_slice(&self.pcg.r.y);
-            let df0 = self
+            let mut df0 = self
                 .recycle
                 .project(&mut self.pcg.r, &mut self.du, &self.load);
+            if !self.recycle.is_empty() {
+                // The recycled products are of earlier stiffnesses (K follows the bonds'
+                // directions): the projected start's residual with today's, one product.
+                self.sw.product(sys, self.du.r(), self.kdu.w());
+                out.iterations += 1;
+                df0 = load_force(c, &self.kdu);
+                c.mask(self.kdu.w());
+                for (r, (a, b)) in [
+                    (&mut self.pcg.r.x, (&self.r0.x, &self.kdu.x)),
+                    (&mut self.pcg.r.y, (&self.r0.y, &self.kdu.y)),
+                ] {
+                    for ((r, a), b) in r.iter_mut().zip(a).zip(b) {
+                        *r = a - b;
+                    }
+                }
+            }
             let target = LINEAR_SHARE * lim.tolerance;
             let budget = lim.max_iterations - out.iterations;
             let (n, stop) = self.pcg.solve(

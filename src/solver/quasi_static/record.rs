@@ -80,6 +80,15 @@ pub struct Increment {
 }
 
 impl Increment {
+    /// Whether every equilibrium of the increment converged (no [`Event::Unconverged`] or
+    /// [`Event::Singular`] kept).
+    pub fn converged(&self) -> bool {
+        !self
+            .events
+            .iter()
+            .any(|e| matches!(e, Event::Unconverged { .. } | Event::Singular))
+    }
+
     /// |W − (U + D + damped)| / W: the energy balance error, the damped energy kept apart.
     /// `None` for ADR, whose damped energy is the remainder W − U − D (its fictitious damping
     /// and its error cannot be told apart).

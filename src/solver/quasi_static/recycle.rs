@@ -1,12 +1,17 @@
-//! Recycled search space: the last few Newton corrections w and their products K w, kept
-//! exact as bonds break (K changes by the broken bonds' terms only, so K w is updated locally).
-//! Each solve starts from the Galerkin projection of the residual onto them,
-//! du₀ = W (WᵀKW)⁻¹ Wᵀ r.
+//! Recycled search space: the last few Newton corrections w and their products K w, updated
+//! locally as bonds break (the broken bonds' terms removed). Each solve starts from the
+//! Galerkin projection of the residual onto them, du₀ = W (WᵀKW)⁻¹ Wᵀ r; the products are of
+//! the stiffness when they were made (K follows the bonds' current directions, `kernel`), so
+//! the solver recomputes the start's residual with today's K (`newton`).
 //!
 //! Why: successive break rounds of a growing crack ask for similar corrections (the crack
 //! opening a little further and the beam's compliance rising), and the crack-opening mode is
 //! exactly what the coarse hats, which straddle the crack, cannot represent; PCG would
-//! otherwise rediscover it in every round.
+//! otherwise rediscover it in every round. Why it is off by default (`solver.recycled = 0`):
+//! on a lattice with loose points or fragments (pre-broken bonds, the crack faces) an old
+//! correction carries their swing, a direction of zero stiffness today, and the projection
+//! adds it back at any size; the 2 mm heterogeneous beams diverged that way. Off, the M = 0
+//! beam costs about 12 % more force evaluations.
 
 use crate::solver::PdSystem;
 use crate::solver::quasi_static::breaking::BrokenPair;
@@ -43,20 +48,31 @@ impl Recycle {
         self.pairs.push((a, b));
     }
 
-    /// K w −= ΔK w for the bonds that broke (ΔK = their terms kl ξξᵀ), masked by `free`.
+    /// Whether no correction is kept.
+    pub fn is_empty(&self) -> bool {
+        self.pairs.is_empty()
+    }
+
+    /// K w −= ΔK w for the bonds that broke (ΔK = their terms cfl ŷŷᵀ, ŷ the direction of
+    /// the force they carried), masked by `free`.
     pub fn bonds_broken(&mut self, sys: &PdSystem, free: &Field, broken: &[BrokenPair]) {
         let l = &sys.lattice;
         for (w, kw) in &mut self.pairs {
             for b in broken {
                 let c = &sys.pairs[b.k as usize];
-                let kl = c.cfl / (c.len * c.len);
+                let f = b.force.0.hypot(b.force.1);
+                let (ex, ey) = if f > 0.0 {
+                    (b.force.0 / f, b.force.1 / f)
+                } else {
+                    (c.ax / c.len, c.ay / c.len)
+                };
                 let p = l.index(b.i as usize, b.j as usize);
                 let q = (p as isize + (c.b * l.width()) as isize + c.a) as usize;
-                let proj = kl * (c.ax * (w.x[p] - w.x[q]) + c.ay * (w.y[p] - w.y[q]));
-                kw.x[p] -= proj * c.ax * free.x[p];
-                kw.y[p] -= proj * c.ay * free.y[p];
-                kw.x[q] += proj * c.ax * free.x[q];
-                kw.y[q] += proj * c.ay * free.y[q];
+                let proj = c.cfl * (ex * (w.x[p] - w.x[q]) + ey * (w.y[p] - w.y[q]));
+                kw.x[p] -= proj * ex * free.x[p];
+                kw.y[p] -= proj * ey * free.y[p];
+                kw.x[q] += proj * ex * free.x[q];
+                kw.y[q] += proj * ey * free.y[q];
             }
         }
     }
