@@ -508,3 +508,43 @@ fn a_point_held_by_one_bond_swings_to_zero_stretch() {
     );
     assert!(inc.force_evaluations <= 20, "{inc:?}");
 }
+
+// A correlated field (λ = 3 mm, M = 5 %) pre-breaks bonds in clusters, which leaves points held
+// by one bond beside the crack. Before the preconditioner kept its coarse correction off such
+// points, this beam (Δx = 2 mm, m = 3, the correlation-beam study's first run) stalled in PCG
+// solves of 20 000 iterations with one point swung by 1 mm, and the study hung. Now it reaches
+// complete fracture (the scene's stop: the crack at the region under the load patch) with no
+// step cut and no unconverged equilibrium, at a cost of the order of the homogeneous beam's
+// (≈ 10⁴ force evaluations; the bound 2·10⁴ is twice that: a stalled solve alone costs 2·10⁴).
+#[test]
+fn a_correlated_field_beam_reaches_complete_fracture_without_stalling() {
+    let mut p = ThreePointBending.defaults();
+    for (k, v) in [
+        ("scene.spacing", "2e-3"),
+        ("scene.horizon_factor", "3"),
+        ("heterogeneity", "0.05"),
+        ("heterogeneity.model", "\"correlated\""),
+        ("heterogeneity.correlation_length", "3e-3"),
+    ] {
+        p.set_text(k, v).unwrap();
+    }
+    let o = ThreePointBending
+        .run(RunRequest {
+            params: &p,
+            seed: HeterogeneitySeed {
+                base_seed: 2024,
+                seed_index: 0,
+            },
+            snapshots: vec![],
+            deadline: None,
+            observer: None,
+        })
+        .unwrap();
+    let message = o.message.clone().unwrap_or_default();
+    assert_eq!(o.stop_reason, "crack reached the boundary", "{message}");
+    assert!(
+        !message.contains("cut") && !message.contains("unconverged"),
+        "{message}"
+    );
+    assert!(o.steps <= 20_000, "{} force evaluations", o.steps);
+}

@@ -16,6 +16,10 @@ pub(crate) struct Pcg {
     z: Field,
     p: Field,
     q: Field,
+    /// Points whose block is singular (held by one bond, or by collinear ones: a mechanism).
+    loose: Vec<usize>,
+    /// Their preconditioned values before the coarse correction.
+    kept: Vec<(f64, f64)>,
     /// K products done (each costs about one force pass).
     pub products: u64,
     pub coarse: Option<Coarse>,
@@ -38,20 +42,37 @@ impl Pcg {
             z: Field::zeros(cells),
             p: Field::zeros(cells),
             q: Field::zeros(cells),
+            loose: Vec::new(),
+            kept: Vec::new(),
             products: 0,
             coarse: None,
         }
     }
 
     /// Recomputes the inverse diagonal blocks for the current bond set.
+    ///
+    /// A block with det ≤ 10⁻⁸ tr² is singular to round-off: its point is held by one bond or
+    /// by collinear ones, a mechanism free to swing across them. Its inverse is the
+    /// pseudo-inverse B⁺ = B/tr² (B = tr ŷŷᵀ), which acts only along the bonds, and the coarse
+    /// correction is kept off it: interpolated from coarse nodes, that correction has a part
+    /// across the bonds, where K has no stiffness, and PCG would grow the swing without bound
+    /// in the correction (seen on correlated-field beams: 20 000 iterations, a point swung by
+    /// 1 mm).
     pub fn update_diagonal(&mut self, sys: &PdSystem, sw: &mut Sweeps, c: &Constraints) {
         let [a, b, d] = &mut self.inv;
         sw.diagonal(sys, [a, b, d]);
+        self.loose.clear();
         for p in 0..a.len() {
             let (fx, fy) = (c.free.x[p], c.free.y[p]);
             let (xx, xy, yy) = (a[p] * fx, b[p] * fx * fy, d[p] * fy);
             let det = xx * yy - xy * xy;
-            let (ixx, ixy, iyy) = if fx > 0.0 && fy > 0.0 && det > 0.0 {
+            let tr = xx + yy;
+            let both = fx > 0.0 && fy > 0.0;
+            let (ixx, ixy, iyy) = if both && tr > 0.0 && det <= 1e-8 * tr * tr {
+                self.loose.push(p);
+                let t2 = tr * tr;
+                (xx / t2, xy / t2, yy / t2)
+            } else if both && det > 0.0 {
                 (yy / det, -xy / det, xx / det)
             } else {
                 (
@@ -74,7 +95,14 @@ impl Pcg {
             self.z.y[p] = b[p] * rx + d[p] * ry;
         }
         if let Some(co) = self.coarse.as_mut() {
+            self.kept.clear();
+            self.kept
+                .extend(self.loose.iter().map(|&p| (self.z.x[p], self.z.y[p])));
             co.correct(sys, c, self.r.r(), self.z.w());
+            for (&p, &(x, y)) in self.loose.iter().zip(&self.kept) {
+                self.z.x[p] = x;
+                self.z.y[p] = y;
+            }
         }
     }
 
