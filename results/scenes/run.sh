@@ -41,6 +41,5 @@ run plate-M0-1.5e6 notched-plate --set load=1.5e6 --snapshot 100us --snapshot fi
 run plate-M0-3e6 notched-plate --set load=3e6 "${snap_plate[@]}"
 run plate-M0-6e6 notched-plate --set load=6e6 "${snap_plate[@]}"
 # The beam runs to complete fracture by default now (issue 15); one heterogeneous seed of the
-# paper-beam-2mm study (M = 5 %, base seed 2024, seed 0) with its snapshots (seed 5 is one of
-# the runs the Newton driver does not finish in 15 min at m = 3, results/README.md).
+# paper-beam-2mm study (M = 5 %, base seed 2024, seed 0) with its snapshots.
 run beam-M0.05-s0 three-point-bending "${beam2[@]}" --set heterogeneity=0.05 --seed 0 --base-seed 2024 --snapshot 60 --snapshot 150 --snapshot 250 --snapshot final

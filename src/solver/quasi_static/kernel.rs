@@ -7,18 +7,21 @@
 //! right for dynamics but makes a quasi-static crack depend on the iteration path. Here bonds
 //! only break in [`super::breaking`], between converged states.
 //!
-//! The stiffness of a pair is K_b = c V/|ξ| ŷŷᵀ with ŷ the bond's direction in the current
-//! configuration, y = ξ + η: the tangent of eq 9 without its geometric term c s/|y| (I − ŷŷᵀ),
-//! which is of the order of the stretch (≈ 10⁻³ at the peak), so a Newton step on K_b reduces
-//! the residual by about that factor. Why the current direction and not ξ̂ (the small-strain
-//! stiffness, constant for a bond set): a point or fragment held by a single bond, or by
-//! collinear ones, is a mechanism, and its residual lies along its bonds' *current*
-//! directions. On K(ξ̂) that residual has a part outside the range of K, so CG grows the
-//! mechanism without bound and Newton swings the fragment back and forth (heterogeneous beams
-//! at m = 3 hung or diverged this way); on K(ŷ) the residual is in the range and the swing
-//! costs nothing. K_b is symmetric and positive semi-definite: CG on it does not break down on a
-//! consistent system. It depends on the displacements, so it is re-read at every product
-//! (one division per bond instead of none).
+//! The stiffness of a pair is the tangent of eq 9 at the current displacements, with its
+//! geometric term kept where the bond is stretched: K_b = cfl [ŷŷᵀ + g (I − ŷŷᵀ)], ŷ the bond's
+//! direction in the current configuration y = ξ + η, g = max(0, 1 − |ξ|/|y|) (≈ the stretch).
+//! Why the current direction and not ξ̂ (the small-strain stiffness, constant for a bond set):
+//! a point or fragment held by a single bond, or by collinear ones, is a mechanism, and its
+//! residual lies along its bonds' *current* directions; on K(ξ̂) that residual has a part
+//! outside the range of K, CG grows the mechanism without bound and Newton swings the fragment
+//! back and forth (heterogeneous beams at m = 3 hung or diverged this way). Why the geometric
+//! term: across a taut chain of collinear bonds the material term leaves a stiffness of the
+//! order of the chain's kink angle squared, far below the tension's f/|y|, and Newton on it
+//! overshoots by that ratio and oscillates (a cracked correlated-field beam crawled at 1/16 of
+//! its step this way). It is dropped for compressed bonds, where it is negative, so K stays
+//! symmetric positive semi-definite and CG does not break down on a consistent system. K
+//! depends on the displacements, so it is re-read at every product (a square root and a
+//! division per bond, as in the residual).
 //!
 //! Each pair is evaluated once and applied to both ends; a band writes its own rows and a halo
 //! for the `radius` rows above, added afterwards in band order: results are bit-identical on
@@ -108,7 +111,7 @@ impl RowOp<2> for Residual {
 }
 
 /// y = K x with the stiffness at the current displacements: the pair term
-/// (c V/|ξ|) (ŷ·(x_p − x_q)) ŷ = cfl/|y|² (y·(x_p − x_q)) y.
+/// cfl [(1 − g)(ŷ·Δ) ŷ + g Δ], Δ = x_p − x_q, g = max(0, 1 − |ξ|/|y|).
 struct Product;
 
 impl RowOp<2> for Product {
@@ -132,11 +135,13 @@ impl RowOp<2> for Product {
         for i in 0..n {
             let ex = c.ax + (uxq[i] - uxp[i]);
             let ey = c.ay + (uyq[i] - uyp[i]);
-            let k = c.cfl / (ex * ex + ey * ey);
-            let proj = k * (ex * (xxp[i] - xxq[i]) + ey * (xyp[i] - xyq[i]));
-            let proj = if st[i] != 0 { proj } else { 0.0 };
-            t0[i] = proj * ex;
-            t1[i] = proj * ey;
+            let r2 = ex * ex + ey * ey;
+            let g = (1.0 - c.len / r2.sqrt()).max(0.0);
+            let (dx, dy) = (xxp[i] - xxq[i], xyp[i] - xyq[i]);
+            let a = (1.0 - g) * (ex * dx + ey * dy) / r2;
+            let k = if st[i] != 0 { c.cfl } else { 0.0 };
+            t0[i] = k * (a * ex + g * dx);
+            t1[i] = k * (a * ey + g * dy);
         }
         false
     }
@@ -165,14 +170,13 @@ impl RowOp<3> for Diagonal {
         for i in 0..n {
             let ex = c.ax + (uxq[i] - uxp[i]);
             let ey = c.ay + (uyq[i] - uyp[i]);
-            let k = if st[i] != 0 {
-                c.cfl / (ex * ex + ey * ey)
-            } else {
-                0.0
-            };
-            t0[i] = k * ex * ex;
-            t1[i] = k * ex * ey;
-            t2[i] = k * ey * ey;
+            let r2 = ex * ex + ey * ey;
+            let g = (1.0 - c.len / r2.sqrt()).max(0.0);
+            let k = if st[i] != 0 { c.cfl } else { 0.0 };
+            let a = (1.0 - g) / r2;
+            t0[i] = k * (a * ex * ex + g);
+            t1[i] = k * a * ex * ey;
+            t2[i] = k * (a * ey * ey + g);
         }
         false
     }

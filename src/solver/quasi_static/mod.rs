@@ -33,8 +33,8 @@ pub(crate) mod vector;
 pub use driver::{Method, QsError, QuasiStatic, Schedule, Settings};
 pub use record::{Control, Event, Increment, Run, StopReason};
 
-/// The small-strain stiffness product of a system's intact bonds on the current displacement
-/// field, y = K u, with its own scratch: for benchmarks and checks (one product is the same
+/// The stiffness product of a system's intact bonds at the current displacement field,
+/// y = K(u) u, with its own scratch: for benchmarks and checks (one product is the same
 /// stencil as a force pass).
 pub struct Stiffness {
     sw: kernel::Sweeps,
@@ -50,7 +50,7 @@ impl Stiffness {
         }
     }
 
-    /// uᵀ K u (twice the small-strain elastic energy per unit thickness, J/m).
+    /// uᵀ K(u) u (at small strain twice the elastic energy per unit thickness, J/m).
     pub fn energy_norm(&mut self, sys: &crate::solver::PdSystem) -> f64 {
         self.sw.product(sys, [&sys.ux, &sys.uy], self.y.w());
         vector::dot([&sys.ux, &sys.uy], self.y.r())

@@ -21,7 +21,8 @@ use crate::solver::quasi_static::recycle::Recycle;
 use crate::solver::quasi_static::vector::{Field, sum_points};
 
 /// Share of the tolerance the linear solve aims at, leaving the rest to the O(strain)
-/// difference between the stiffness and the exact tangent (its geometric term).
+/// difference between the stiffness and the exact tangent (the geometric term of compressed
+/// bonds, left out).
 const LINEAR_SHARE: f64 = 0.5;
 
 /// What one equilibrium solve reached.
