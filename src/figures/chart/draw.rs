@@ -24,6 +24,9 @@ use super::plan::{Plan, band_color};
 use super::style::{Marker, Paint};
 use super::{Chart, check_size};
 
+/// Points above which a curve is drawn one pixel wide (see `Layer::Curves`).
+const DENSE_CURVE: usize = 400;
+
 /// Radius of point markers (px) and width of error-bar caps (px).
 const MARKER_R: i32 = 5;
 const CAP_W: u32 = 10;
@@ -265,6 +268,10 @@ impl Layers<'_> {
                     (c, 2)
                 };
                 for curve in &g.curves {
+                    // A wide line's joins overshoot at sharp reversals, far past the data on a
+                    // dense oscillating curve (an undamped explicit beam drew spikes outside the
+                    // frame): such curves are drawn one pixel wide.
+                    let width = if curve.len() > DENSE_CURVE { 1 } else { width };
                     for run in self.runs(curve.iter().copied()) {
                         self.polyline(chart, run, color.stroke_width(width), false)?;
                     }
