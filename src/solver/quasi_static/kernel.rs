@@ -1,6 +1,6 @@
 //! Bond sweeps of the quasi-static solver, on the same stencil and band layout as the force
 //! loop (`solver::force`): the internal force with a frozen bond set (no bond breaks while
-//! the solver iterates), the product with the small-strain stiffness, and its 2×2 diagonal
+//! the solver iterates), the product with the stiffness (the tangent below), and its 2×2 diagonal
 //! blocks.
 //!
 //! Why not the force loop: it drops a bond the moment its stretch reaches s0 (eq 6), which is
