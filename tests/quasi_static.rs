@@ -34,19 +34,23 @@ fn small_params(heterogeneity: f64) -> Params {
     p
 }
 
-fn small_beam(heterogeneity: f64) -> Beam {
-    let p = small_params(heterogeneity);
-    build(&RunRequest {
-        params: &p,
+/// A run of `params` with seed index 0 of `base_seed`, no snapshots, no deadline.
+fn request(params: &Params, base_seed: u64) -> RunRequest<'_> {
+    RunRequest {
+        params,
         seed: HeterogeneitySeed {
-            base_seed: 7,
+            base_seed,
             seed_index: 0,
         },
         snapshots: vec![],
         deadline: None,
         observer: None,
-    })
-    .unwrap()
+    }
+}
+
+fn small_beam(heterogeneity: f64) -> Beam {
+    let p = small_params(heterogeneity);
+    build(&request(&p, 7)).unwrap()
 }
 
 fn schedule(max: f64) -> Schedule {
@@ -191,18 +195,7 @@ fn fewer_force_evaluations_than_adr_to_complete_fracture() {
     let go = |method: &str| -> RunOutcome {
         let mut p = small_params(0.0);
         p.set_text("solver.method", method).unwrap();
-        ThreePointBending
-            .run(RunRequest {
-                params: &p,
-                seed: HeterogeneitySeed {
-                    base_seed: 7,
-                    seed_index: 0,
-                },
-                snapshots: vec![],
-                deadline: None,
-                observer: None,
-            })
-            .unwrap()
+        ThreePointBending.run(request(&p, 7)).unwrap()
     };
     let (newton, adr) = (go("newton"), go("adr"));
     // The first peak: the largest force before the first drop by 10 % (after it the cracked beam
@@ -515,7 +508,8 @@ fn a_point_held_by_one_bond_swings_to_zero_stretch() {
 // solves of 20 000 iterations with one point swung by 1 mm, and the study hung. Now it reaches
 // complete fracture (the scene's stop: the crack at the region under the load patch) with no
 // step cut and no unconverged equilibrium, at a cost of the order of the homogeneous beam's
-// (≈ 10⁴ force evaluations; the bound 2·10⁴ is twice that: a stalled solve alone costs 2·10⁴).
+// (≈ 10⁴ force evaluations; the bound 2·10⁴ is twice that: a stalled solve alone costs 2·10⁴),
+// and its energy balance closes.
 #[test]
 fn a_correlated_field_beam_reaches_complete_fracture_without_stalling() {
     let mut p = ThreePointBending.defaults();
@@ -528,18 +522,7 @@ fn a_correlated_field_beam_reaches_complete_fracture_without_stalling() {
     ] {
         p.set_text(k, v).unwrap();
     }
-    let o = ThreePointBending
-        .run(RunRequest {
-            params: &p,
-            seed: HeterogeneitySeed {
-                base_seed: 2024,
-                seed_index: 0,
-            },
-            snapshots: vec![],
-            deadline: None,
-            observer: None,
-        })
-        .unwrap();
+    let o = ThreePointBending.run(request(&p, 2024)).unwrap();
     let message = o.message.clone().unwrap_or_default();
     assert_eq!(o.stop_reason, "crack reached the boundary", "{message}");
     assert!(
@@ -547,4 +530,11 @@ fn a_correlated_field_beam_reaches_complete_fracture_without_stalling() {
         "{message}"
     );
     assert!(o.steps <= 20_000, "{} force evaluations", o.steps);
+    // The equilibria are equilibria: W = U + D + damped closes to the tolerance the homogeneous
+    // beam's balance test uses (measured here 1.1·10⁻⁶).
+    assert!(
+        o.energy_error < 1e-3,
+        "energy balance error {}",
+        o.energy_error
+    );
 }
