@@ -18,8 +18,9 @@ pub(crate) struct Pcg {
     q: Field,
     /// Points whose block is singular (held by one bond, or by collinear ones: a mechanism).
     loose: Vec<usize>,
-    /// Their preconditioned values before the coarse correction.
-    kept: Vec<(f64, f64)>,
+    /// Their preconditioned values before the coarse correction and their residuals, which
+    /// the coarse restriction does not see.
+    kept: Vec<(f64, f64, f64, f64)>,
     /// K products done (each costs about one force pass).
     pub products: u64,
     pub coarse: Option<Coarse>,
@@ -57,7 +58,10 @@ impl Pcg {
     /// correction is kept off it: interpolated from coarse nodes, that correction has a part
     /// across the bonds, where K has no stiffness, and PCG would grow the swing without bound
     /// in the correction (seen on correlated-field beams: 20 000 iterations, a point swung by
-    /// 1 mm).
+    /// 1 mm). Kept off on both sides, M⁻¹ = D⁻¹ + S Z A_c⁻¹ Zᵀ S with S zero on these points:
+    /// masking only the prolongation (the previous round's fix) left M⁻¹ unsymmetric, and on
+    /// beams with many such points (correlated fields at λ ≥ δ) PCG then stalled at its
+    /// iteration limit in the first increment; symmetric, it converges in ~10² iterations.
     pub fn update_diagonal(&mut self, sys: &PdSystem, sw: &mut Sweeps, c: &Constraints) {
         let [a, b, d] = &mut self.inv;
         sw.diagonal(sys, [a, b, d]);
@@ -96,12 +100,21 @@ impl Pcg {
         }
         if let Some(co) = self.coarse.as_mut() {
             self.kept.clear();
-            self.kept
-                .extend(self.loose.iter().map(|&p| (self.z.x[p], self.z.y[p])));
+            self.kept.extend(
+                self.loose
+                    .iter()
+                    .map(|&p| (self.z.x[p], self.z.y[p], self.r.x[p], self.r.y[p])),
+            );
+            for &p in &self.loose {
+                self.r.x[p] = 0.0;
+                self.r.y[p] = 0.0;
+            }
             co.correct(sys, c, self.r.r(), self.z.w());
-            for (&p, &(x, y)) in self.loose.iter().zip(&self.kept) {
+            for (&p, &(x, y, rx, ry)) in self.loose.iter().zip(&self.kept) {
                 self.z.x[p] = x;
                 self.z.y[p] = y;
+                self.r.x[p] = rx;
+                self.r.y[p] = ry;
             }
         }
     }
@@ -155,5 +168,80 @@ impl Pcg {
             rz = rz_new;
         }
         (max_iterations, Stop::MaxIterations)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{BondRules, HeterogeneitySeed, Lattice, Material};
+    use crate::solver::SystemSpec;
+    use crate::solver::adr::Prescribed;
+
+    /// PCG needs a symmetric preconditioner: aᵀ M⁻¹ b = bᵀ M⁻¹ a. On a lattice where 60 % of
+    /// the bonds are pre-broken (m = 1.5: 8 bonds a point, so about one point in ten is held
+    /// by a single bond), with the coarse correction on. Both sides are sums of ~10³ products
+    /// of O(1) numbers, so round-off puts them 10⁻¹³ apart at most; masking the coarse
+    /// correction on one side only (the previous round's preconditioner) puts them O(1) apart.
+    #[test]
+    fn the_preconditioner_is_symmetric_with_loose_points() {
+        let lattice = Lattice::new(30, 20, 1e-3, 2).unwrap();
+        let mut bonds = BondRules::homogeneous();
+        bonds.heterogeneity = 0.6;
+        bonds.seed = HeterogeneitySeed {
+            base_seed: 5,
+            seed_index: 0,
+        };
+        let sys = PdSystem::new(SystemSpec {
+            lattice,
+            horizon_factor: 1.5,
+            material: Material::paper_plate(),
+            bonds,
+            loads: vec![],
+            damping: 0.0,
+        })
+        .unwrap();
+        let fixed: Vec<Prescribed> = (0..20)
+            .map(|j| Prescribed {
+                i: 0,
+                j,
+                ux: Some(0.0),
+                uy: Some(0.0),
+            })
+            .collect();
+        let c = Constraints::new(&sys, &fixed, 0);
+        let mut sw = Sweeps::new(&sys);
+        let cells = sys.lattice.cells();
+        let mut pcg = Pcg::new(cells);
+        pcg.update_diagonal(&sys, &mut sw, &c);
+        pcg.coarse = Some(Coarse::new(&sys, &c, 3));
+        assert!(pcg.loose.len() >= 20, "{} loose points", pcg.loose.len());
+        // Two fixed pseudo-random vectors on the free set.
+        let vector = |seed: u64| {
+            let mut f = Field::zeros(cells);
+            let mut s = seed;
+            for v in f.x.iter_mut().chain(f.y.iter_mut()) {
+                s = s
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                *v = ((s >> 11) as f64 / (1u64 << 53) as f64) - 0.5;
+            }
+            c.mask(f.w());
+            f
+        };
+        let apply = |pcg: &mut Pcg, v: &Field| {
+            pcg.r = v.clone();
+            pcg.precondition(&sys, &c);
+            pcg.z.clone()
+        };
+        let (a, b) = (vector(1), vector(2));
+        let ma = apply(&mut pcg, &a);
+        let mb = apply(&mut pcg, &b);
+        let (ab, ba) = (dot(a.r(), mb.r()), dot(b.r(), ma.r()));
+        let scale = dot(a.r(), ma.r()).abs().max(dot(b.r(), mb.r()).abs());
+        assert!(
+            (ab - ba).abs() <= 1e-12 * scale,
+            "aᵀM⁻¹b = {ab:.6e}, bᵀM⁻¹a = {ba:.6e} (scale {scale:.3e})"
+        );
     }
 }
