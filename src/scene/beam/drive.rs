@@ -185,6 +185,12 @@ pub(super) fn drive_quasi_static(
             "{unconverged} equilibria kept unconverged at the smallest step"
         ));
     }
+    if run.held_points > 0 {
+        notes.push(format!(
+            "{} points on fragments held by nothing, held where they were",
+            run.held_points
+        ));
+    }
     let (status, stop_reason) = match &run.stop {
         _ if sampler.timed_out => (Status::Timeout, "timeout".to_string()),
         StopReason::Callback(r) => (Status::Ok, r.clone()),

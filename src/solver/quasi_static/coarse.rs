@@ -51,6 +51,11 @@ const MAX_NODES_ACROSS: usize = 48;
 const REFACTOR_BONDS: usize = 64;
 
 impl Coarse {
+    /// Its spacing in lattice cells (as used: at least the lattice's height / 48).
+    pub fn spacing(&self) -> usize {
+        self.h
+    }
+
     /// A coarse space of spacing `h` cells for the current bond set.
     pub fn new(sys: &PdSystem, c: &Constraints, h: usize) -> Coarse {
         let g = sys.grid;

@@ -2,6 +2,7 @@
 
 use crate::solver::PdSystem;
 use crate::solver::adr::Prescribed;
+use crate::solver::quasi_static::fragments::unheld;
 use crate::solver::quasi_static::vector::Field;
 
 /// The prescribed points, resolved to padded indices, and the free mask.
@@ -11,9 +12,12 @@ pub(crate) struct Constraints {
     pub fixed: Vec<(usize, Option<f64>, Option<f64>)>,
     /// The first `load_points` entries of `fixed` are the load patch.
     pub load_points: usize,
-    /// 1 where a component is free, 0 where it is prescribed, absent, or carries no stiffness
-    /// (a point whose bonds are all broken: no force acts on it, it stays where it is).
+    /// 1 where a component is free, 0 where it is prescribed, absent, or on a fragment held by
+    /// nothing (a point whose bonds are all broken is one; see [`super::fragments`]): no load
+    /// reaches it, it stays where it is.
     pub free: Field,
+    /// Present points on fragments held by nothing (points whose bonds all broke included).
+    pub held: usize,
 }
 
 impl Constraints {
@@ -23,14 +27,32 @@ impl Constraints {
             .iter()
             .map(|p| (l.index(p.i, p.j), p.ux, p.uy))
             .collect();
-        let mut free = Field::zeros(l.cells());
-        for (p, &present) in l.presence().iter().enumerate() {
-            if present {
+        let mut c = Constraints {
+            fixed,
+            load_points,
+            free: Field::zeros(l.cells()),
+            held: 0,
+        };
+        c.hold_fragments(sys);
+        c
+    }
+
+    /// Recomputes the free set for the current bond set: present points, less the prescribed
+    /// components and the points of fragments held by nothing; returns whether it changed.
+    pub fn hold_fragments(&mut self, sys: &PdSystem) -> bool {
+        self.held = 0;
+        let prescribed: Vec<usize> = self.fixed.iter().map(|f| f.0).collect();
+        let unheld = unheld(sys, &prescribed);
+        let mut free = Field::zeros(sys.lattice.cells());
+        for (p, &present) in sys.lattice.presence().iter().enumerate() {
+            if present && !unheld[p] {
                 free.x[p] = 1.0;
                 free.y[p] = 1.0;
+            } else if present {
+                self.held += 1;
             }
         }
-        for &(p, ux, uy) in &fixed {
+        for &(p, ux, uy) in &self.fixed {
             if ux.is_some() {
                 free.x[p] = 0.0;
             }
@@ -38,11 +60,9 @@ impl Constraints {
                 free.y[p] = 0.0;
             }
         }
-        Constraints {
-            fixed,
-            load_points,
-            free,
-        }
+        let changed = free.x != self.free.x || free.y != self.free.y;
+        self.free = free;
+        changed
     }
 
     /// New prescribed values for the same points and components.

@@ -10,7 +10,9 @@
 //! 3. bonds at or beyond s0 at that equilibrium break, all at once, and the state is
 //!    re-equilibrated at the same displacement; repeated until an equilibrium has no
 //!    over-stretched bond. Bonds therefore break only between converged states, and the crack
-//!    path does not depend on the starting guess or on the iteration path;
+//!    path does not depend on the starting guess or on the iteration path. A piece that the
+//!    breaking (or the initial bond set) leaves connected to no support and not to the load
+//!    patch is held where it is ([`super::fragments`], [`Event::Fragments`]);
 //! 4. the callback sees the converged state and may stop the run.
 //!
 //! Where no equilibrium with the shorter crack exists at the prescribed displacement (a
@@ -329,6 +331,7 @@ impl QuasiStatic {
             force_evaluations: 0,
             iterations: 0,
             peak: None,
+            held_points: 0,
         };
         let mut index = 0;
         loop {
@@ -390,6 +393,7 @@ impl QuasiStatic {
                 break;
             }
         }
+        run.held_points = st.c.held;
         Ok(run)
     }
 
@@ -463,7 +467,12 @@ impl QuasiStatic {
             }
             inc.bonds_broken += broken.len() as u64;
             inc.rounds += 1;
-            newton.bonds_changed(sys, &st.c, &broken, eq.elastic, energy);
+            let held = st.c.held;
+            let free_changed = st.c.hold_fragments(sys);
+            if st.c.held > held {
+                inc.events.push(Event::Fragments { points: st.c.held });
+            }
+            newton.bonds_changed(sys, &st.c, &broken, (eq.elastic, energy), free_changed);
             broken_here.extend_from_slice(&broken);
             eq = newton.solve(sys, &st.c, &lim);
             self.account(&mut inc, &eq);
@@ -500,6 +509,7 @@ impl QuasiStatic {
     /// dropped, the preconditioner rebuilt.
     fn undo(&self, sys: &mut PdSystem, st: &mut NewtonState, f: &Failed) {
         restore_bonds(sys, &f.broken);
+        st.c.hold_fragments(sys);
         st.predictor.restore(sys);
         let s = &self.settings;
         st.newton = Some(Newton::new(sys, &st.c, s.coarse_spacing, s.recycled));
@@ -534,6 +544,7 @@ impl QuasiStatic {
             force_evaluations: 0,
             iterations: 0,
             peak: None,
+            held_points: 0,
         };
         let (mut d_prev, mut f_prev, mut work) = (0.0, 0.0, 0.0);
         let mut rising = true;

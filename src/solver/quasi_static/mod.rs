@@ -13,7 +13,8 @@
 //! `newton` (one equilibrium, its convergence test), `pcg` (the linear solver), `coarse` and
 //! `recycle` (its preconditioner and starting space), `predictor` (the starting guess),
 //! `breaking` (bonds broken at equilibrium), `kernel` (the bond sweeps: frozen residual,
-//! stiffness product, diagonal), `constraints` (prescribed points), `vector` (reductions).
+//! stiffness product, diagonal), `constraints` (prescribed points and the free set),
+//! `fragments` (pieces held by nothing, taken out of the free set), `vector` (reductions).
 //!
 //! Cost unit: a force evaluation is one residual sweep or one stiffness product; both are one
 //! pass of the stencil over all bonds (the product has no square root and costs a little less).
@@ -22,6 +23,7 @@ pub(crate) mod breaking;
 pub(crate) mod coarse;
 pub(crate) mod constraints;
 pub mod driver;
+pub(crate) mod fragments;
 pub(crate) mod kernel;
 pub(crate) mod newton;
 pub(crate) mod pcg;

@@ -106,14 +106,15 @@ impl Newton {
 
     /// After bonds broke at the last converged state (elastic energy `elastic` there, the
     /// broken bonds' share `energy`): the residual without them, and the preconditioner and
-    /// recycled products of the new bond set.
+    /// recycled products of the new bond set. `free_changed`: the breaking cut off a fragment,
+    /// so the free set shrank and the coarse space and recycled products are rebuilt on it.
     pub fn bonds_changed(
         &mut self,
         sys: &PdSystem,
         c: &Constraints,
         broken: &[BrokenPair],
-        elastic: f64,
-        energy: f64,
+        (elastic, energy): (f64, f64),
+        free_changed: bool,
     ) {
         let l = &sys.lattice;
         for b in broken {
@@ -127,6 +128,13 @@ impl Newton {
         }
         self.current = Some(elastic - energy);
         self.pcg.update_diagonal(sys, &mut self.sw, c);
+        if free_changed {
+            if let Some(co) = self.pcg.coarse.as_mut() {
+                *co = Coarse::new(sys, c, co.spacing());
+            }
+            self.recycle.clear();
+            return;
+        }
         if let Some(co) = self.pcg.coarse.as_mut() {
             co.remove(sys, c, broken);
         }

@@ -32,8 +32,16 @@ pub enum Event {
         /// The residual reached.
         residual: f64,
     },
-    /// The stiffness was singular on a search direction (a fragment held by nothing).
+    /// The stiffness was singular on a search direction (a mechanism: a point or piece held
+    /// by one bond, or by collinear ones).
     Singular,
+    /// Breaking cut pieces off the body: `points` points now lie on fragments that no chain
+    /// of intact bonds connects to a support or the load patch (in all, this increment's
+    /// included), and are held where they are ([`super::fragments`]).
+    Fragments {
+        /// Points held, in all.
+        points: usize,
+    },
 }
 
 /// One load increment, at its final equilibrium.
@@ -140,4 +148,7 @@ pub struct Run {
     pub iterations: u64,
     /// Peak force (N) and its displacement (m).
     pub peak: Option<(f64, f64)>,
+    /// Points held where they were at the end because they lie on fragments held by nothing
+    /// ([`super::fragments`]; Newton only, ADR relaxes them with the rest).
+    pub held_points: usize,
 }

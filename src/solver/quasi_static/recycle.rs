@@ -49,6 +49,11 @@ impl Recycle {
     }
 
     /// Whether no correction is kept.
+    /// Forgets every kept pair (the free set changed under them).
+    pub fn clear(&mut self) {
+        self.pairs.clear();
+    }
+
     pub fn is_empty(&self) -> bool {
         self.pairs.is_empty()
     }
