@@ -502,39 +502,163 @@ fn a_point_held_by_one_bond_swings_to_zero_stretch() {
     assert!(inc.force_evaluations <= 20, "{inc:?}");
 }
 
-// A correlated field (λ = 3 mm, M = 5 %) pre-breaks bonds in clusters, which leaves points held
-// by one bond beside the crack. Before the preconditioner kept its coarse correction off such
-// points, this beam (Δx = 2 mm, m = 3, the correlation-beam study's first run) stalled in PCG
-// solves of 20 000 iterations with one point swung by 1 mm, and the study hung. Now it reaches
-// complete fracture (the scene's stop: the crack at the region under the load patch) with no
-// step cut and no unconverged equilibrium, at a cost of the order of the homogeneous beam's
-// (≈ 10⁴ force evaluations; the bound 2·10⁴ is twice that: a stalled solve alone costs 2·10⁴),
-// and its energy balance closes.
+// A correlated field (M = 5 %) pre-breaks bonds in clusters, which leaves points held by one
+// bond beside the crack, and at λ = 2δ cuts small fragments off the beam. Two beams (Δx = 2 mm,
+// m = 3, seed 0 of the correlation-beam study) that stalled before a fix:
+// - λ = 3 mm, before the preconditioner kept its coarse correction off such points: PCG solves
+//   of 20 000 iterations with one point swung by 1 mm, and the study hung;
+// - λ = 12 mm, while that correction was kept off them on one side only (an unsymmetric
+//   preconditioner): PCG at its 20 000-iteration limit in the first increment, 23 step cuts,
+//   a `timeout` after 15 min and 15 increments.
+// Now both reach complete fracture (the scene's stop: the crack at the region under the load
+// patch) with no step cut and no unconverged equilibrium, at a cost of the order of the
+// homogeneous beam's (≈ 10⁴ force evaluations, measured 9 099 and 19 667; the bound 4·10⁴ is
+// twice the larger: a stalled solve alone costs 2·10⁴), and their energy balance closes.
 #[test]
-fn a_correlated_field_beam_reaches_complete_fracture_without_stalling() {
-    let mut p = ThreePointBending.defaults();
-    for (k, v) in [
-        ("scene.spacing", "2e-3"),
-        ("scene.horizon_factor", "3"),
-        ("heterogeneity", "0.05"),
-        ("heterogeneity.model", "\"correlated\""),
-        ("heterogeneity.correlation_length", "3e-3"),
-    ] {
-        p.set_text(k, v).unwrap();
+fn correlated_field_beams_reach_complete_fracture_without_stalling() {
+    for lambda in ["3e-3", "12e-3"] {
+        let mut p = ThreePointBending.defaults();
+        for (k, v) in [
+            ("scene.spacing", "2e-3"),
+            ("scene.horizon_factor", "3"),
+            ("heterogeneity", "0.05"),
+            ("heterogeneity.model", "\"correlated\""),
+            ("heterogeneity.correlation_length", lambda),
+        ] {
+            p.set_text(k, v).unwrap();
+        }
+        let o = ThreePointBending.run(request(&p, 2024)).unwrap();
+        let message = o.message.clone().unwrap_or_default();
+        assert_eq!(
+            o.stop_reason, "crack reached the boundary",
+            "λ = {lambda}: {message}"
+        );
+        assert!(
+            !message.contains("cut") && !message.contains("unconverged"),
+            "λ = {lambda}: {message}"
+        );
+        assert!(
+            o.steps <= 40_000,
+            "λ = {lambda}: {} force evaluations",
+            o.steps
+        );
+        // The equilibria are equilibria: W = U + D + damped closes to the tolerance the
+        // homogeneous beam's balance test uses (measured 1.1·10⁻⁶ and 6.0·10⁻⁷).
+        assert!(
+            o.energy_error < 1e-3,
+            "λ = {lambda}: energy balance error {}",
+            o.energy_error
+        );
     }
-    let o = ThreePointBending.run(request(&p, 2024)).unwrap();
-    let message = o.message.clone().unwrap_or_default();
-    assert_eq!(o.stop_reason, "crack reached the boundary", "{message}");
+}
+
+/// A bar 24 × 12 points (Δx = 1 mm, m = 3) clamped on its left column and pulled on its right
+/// one, with a block of 6 × 4 points inside it cut off by notches on the four sides of a square
+/// (every bond from the block to the rest crosses one), or that block deleted.
+fn bar_with_island(delete_block: bool) -> (PdSystem, Vec<pdstudy::solver::adr::Prescribed>) {
+    use pdstudy::model::{BondRules, Lattice, Material, Segment};
+    use pdstudy::solver::SystemSpec;
+    use pdstudy::solver::adr::Prescribed;
+    let dx = 1e-3;
+    let (nx, ny) = (24, 12);
+    let mut lattice = Lattice::new(nx, ny, dx, 3).unwrap();
+    // Point (i, j) is at ((i + ½)Δx, (j + ½)Δx): the block is i = 9..=14, j = 4..=7.
+    let (x0, x1, y0, y1) = (9.0 * dx, 15.0 * dx, 4.0 * dx, 8.0 * dx);
+    if delete_block {
+        lattice.delete_where(|x, y| x > x0 && x < x1 && y > y0 && y < y1);
+    }
+    let mut bonds = BondRules::homogeneous();
+    // Each side runs 0.3 Δx past the corners, so that a diagonal bond through a corner
+    // crosses a side inside it.
+    let e = 0.3 * dx;
+    bonds.cuts = vec![
+        Segment {
+            a: (x0 - e, y0),
+            b: (x1 + e, y0),
+        },
+        Segment {
+            a: (x1, y0 - e),
+            b: (x1, y1 + e),
+        },
+        Segment {
+            a: (x1 + e, y1),
+            b: (x0 - e, y1),
+        },
+        Segment {
+            a: (x0, y1 + e),
+            b: (x0, y0 - e),
+        },
+    ];
+    let sys = PdSystem::new(SystemSpec {
+        lattice,
+        horizon_factor: 3.0,
+        material: Material::paper_plate(),
+        bonds,
+        loads: vec![],
+        damping: 0.0,
+    })
+    .unwrap();
+    // The load patch first (the right column, moved along +x), then the clamp.
+    let column = |i: usize| {
+        (0..ny).map(move |j| Prescribed {
+            i,
+            j,
+            ux: Some(0.0),
+            uy: Some(0.0),
+        })
+    };
+    (sys, column(nx - 1).chain(column(0)).collect())
+}
+
+// A piece of the body that no chain of intact bonds connects to a support or the load patch
+// has the rigid motions of the piece in the stiffness's null space. The driver holds such
+// pieces where they are (solver::quasi_static::fragments): the block inside the bar does not
+// move, the increment converges at the first try (no step cut, no singular direction), and
+// the bar's force is that of the same bar with the block deleted — the same bonds carry the
+// load — to within the two solves' tolerances (each bounds the force's relative error by its
+// tolerance 10⁻⁸: the difference by 2·10⁻⁸).
+#[test]
+fn a_piece_cut_off_the_body_is_held_and_carries_no_load() {
+    let d = 1e-7; // a strain of 4·10⁻⁶, far below the critical stretch: no bond breaks
+    let schedule = Schedule {
+        step: d,
+        max_displacement: d,
+        stop_force_fraction: 0.0,
+        direction: (1.0, 0.0),
+    };
+    let mut settings = Settings::new(1e-3);
+    settings.tolerance = 1e-8;
+    let mut force = Vec::new();
+    for delete in [false, true] {
+        let (mut sys, fixed) = bar_with_island(delete);
+        let qs = QuasiStatic::new(&sys, &fixed, 12, settings.clone()).unwrap();
+        let run = qs
+            .run(&mut sys, &schedule, |_, _| Control::Continue)
+            .unwrap();
+        let inc = &run.increments[0];
+        assert!(inc.converged(), "{inc:?}");
+        assert!(
+            !inc.events
+                .iter()
+                .any(|e| matches!(e, Event::StepCut { .. } | Event::Singular)),
+            "{inc:?}"
+        );
+        if !delete {
+            assert_eq!(run.held_points, 24, "the 6 × 4 block");
+            for j in 4..8 {
+                for i in 9..15 {
+                    assert_eq!(sys.displacement(i, j), (0.0, 0.0), "block point ({i}, {j})");
+                }
+            }
+        } else {
+            assert_eq!(run.held_points, 0);
+        }
+        force.push(inc.force);
+    }
+    let rel = (force[0] - force[1]).abs() / force[1].abs();
+    assert!(force[1] > 0.0, "the bar pulls back: {force:?}");
     assert!(
-        !message.contains("cut") && !message.contains("unconverged"),
-        "{message}"
-    );
-    assert!(o.steps <= 20_000, "{} force evaluations", o.steps);
-    // The equilibria are equilibria: W = U + D + damped closes to the tolerance the homogeneous
-    // beam's balance test uses (measured here 1.1·10⁻⁶).
-    assert!(
-        o.energy_error < 1e-3,
-        "energy balance error {}",
-        o.energy_error
+        rel <= 2e-8,
+        "force with the block cut off {force:?}: {rel:.2e} apart"
     );
 }
