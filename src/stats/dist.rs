@@ -111,8 +111,34 @@ fn z_upper(alpha: f64) -> Option<f64> {
     finite(std::f64::consts::SQRT_2 * erfc_inv(2.0 * alpha))
 }
 
-/// x ≥ 0 with P(T ≥ x) = alpha, alpha ∈ (0, ½].
+thread_local! {
+    /// The t quantiles computed on this thread, by (alpha, df) bits.
+    static T_QUANTILES: std::cell::RefCell<std::collections::HashMap<(u64, u64), Option<f64>>> =
+        std::cell::RefCell::new(std::collections::HashMap::new());
+}
+
+/// x ≥ 0 with P(T ≥ x) = alpha, alpha ∈ (0, ½]. Memoised (a pure function, so the values
+/// are the same bits): the report of a study of 10⁴ grid points asks for the same few
+/// quantiles (one confidence level, n − 1 degrees of freedom) 10⁵ times, and each costs a
+/// root search over the incomplete beta function.
 fn t_upper_quantile(alpha: f64, df: f64) -> Option<f64> {
+    let key = (alpha.to_bits(), df.to_bits());
+    if let Some(q) = T_QUANTILES.with(|m| m.borrow().get(&key).copied()) {
+        return q;
+    }
+    let q = t_upper_quantile_uncached(alpha, df);
+    T_QUANTILES.with(|m| {
+        let mut m = m.borrow_mut();
+        // Bounded: a pathological caller (every df distinct) cannot grow it without end.
+        if m.len() >= 4096 {
+            m.clear();
+        }
+        m.insert(key, q);
+    });
+    q
+}
+
+fn t_upper_quantile_uncached(alpha: f64, df: f64) -> Option<f64> {
     if alpha >= 0.5 {
         return Some(0.0);
     }
