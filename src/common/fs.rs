@@ -3,7 +3,7 @@
 //! crash, Ctrl-C or `kill -9` never leaves half a file under the final name.
 
 use std::fs::{self, File};
-use std::io::Write;
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 
@@ -40,6 +40,18 @@ static COUNTER: AtomicU64 = AtomicU64::new(0);
 /// (`.<name>.<pid>.<n>.tmp`), synced, then renamed over `path`; the folder is synced after
 /// the rename where the file system allows it. On failure the temporary file is removed.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
+    write_atomic_with(path, |f| {
+        f.write_all(bytes)
+            .map_err(|e| IoError::new("write", path, e))
+    })
+}
+
+/// [`write_atomic`] of bytes that `fill` writes, as it makes them, into the temporary file
+/// (buffered): a large file (`runs.parquet` of 10⁶ runs) never has to be whole in memory.
+pub fn write_atomic_with<E: From<IoError>>(
+    path: &Path,
+    fill: impl FnOnce(&mut dyn Write) -> Result<(), E>,
+) -> Result<(), E> {
     let name = path
         .file_name()
         .map(|n| n.to_string_lossy().into_owned())
@@ -51,12 +63,16 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), IoError> {
     let n = COUNTER.fetch_add(1, Ordering::Relaxed);
     let tmp = dir.join(format!(".{name}.{}.{n}.tmp", std::process::id()));
     // Errors name the file the caller asked for, not the temporary one.
-    let write = || -> Result<(), IoError> {
-        let mut f = File::create(&tmp).map_err(|e| IoError::new("write", path, e))?;
-        f.write_all(bytes)
-            .map_err(|e| IoError::new("write", path, e))?;
+    let write = || -> Result<(), E> {
+        let f = File::create(&tmp).map_err(|e| IoError::new("write", path, e))?;
+        let mut w = BufWriter::new(f);
+        fill(&mut w)?;
+        let f = w
+            .into_inner()
+            .map_err(|e| IoError::new("write", path, e.into_error()))?;
         f.sync_all().map_err(|e| IoError::new("sync", path, e))?;
-        fs::rename(&tmp, path).map_err(|e| IoError::new("rename into place", path, e))
+        fs::rename(&tmp, path).map_err(|e| IoError::new("rename into place", path, e))?;
+        Ok(())
     };
     if let Err(e) = write() {
         // Best effort: the temporary file may not exist, or its folder may be unwritable.

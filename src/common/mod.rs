@@ -10,6 +10,6 @@ mod hash;
 mod value;
 
 pub use field::Field2D;
-pub use fs::{IoError, write_atomic};
+pub use fs::{IoError, write_atomic, write_atomic_with};
 pub use hash::sha256_hex;
 pub use value::Value;

@@ -3,7 +3,8 @@
 //!
 //! A [`Table`] is a list of named, equally long, typed columns with nulls. Non-finite floats
 //! (NaN, ±inf) are stored as null: no NaN reaches any table. [`write_parquet`] writes a table
-//! atomically with file-level key–value metadata; strings are written as plain UTF-8
+//! atomically with file-level key–value metadata ([`write_parquet_rows`]: a long table one
+//! row group at a time); strings are written as plain UTF-8
 //! (`LargeUtf8`), never as Arrow `string_view`, so that old readers (pyarrow < 15, Spark) accept
 //! the files. No function of this module panics on bad input.
 
@@ -11,7 +12,7 @@ mod parquet;
 
 use std::path::PathBuf;
 
-pub use parquet::{read_parquet, write_parquet};
+pub use parquet::{ROW_GROUP, read_parquet, write_parquet, write_parquet_rows};
 
 /// One typed column; `None` is null.
 #[derive(Debug, Clone, PartialEq)]
@@ -140,6 +141,13 @@ pub enum TableError {
         /// The table's rows.
         rows: usize,
     },
+    /// A row group of [`write_parquet_rows`] has other columns than the first (or there is
+    /// no first).
+    #[error("a row group of {rows} rows has other columns than the first")]
+    OtherColumns {
+        /// Its rows.
+        rows: usize,
+    },
     /// The table given to [`write_parquet`] is invalid (nothing was written).
     #[error("cannot write {path:?}: {source}")]
     InvalidTable {
@@ -184,4 +192,14 @@ pub enum TableError {
         /// Its type.
         dtype: String,
     },
+}
+
+impl From<crate::common::IoError> for TableError {
+    fn from(e: crate::common::IoError) -> Self {
+        TableError::Io {
+            action: e.action,
+            path: e.path,
+            source: e.source,
+        }
+    }
 }

@@ -7,8 +7,10 @@
 //! into the Parquet footer and into the Arrow schema's metadata (`schema_key`), where pyarrow
 //! and polars look for it.
 
+use std::borrow::Cow;
 use std::fs::File;
 use std::io::Write;
+use std::ops::Range;
 use std::path::Path;
 
 use polars::error::PolarsError;
@@ -33,20 +35,64 @@ use super::{Column, Table, TableError};
 /// Footer key under which Arrow writers keep the Arrow schema; not a user key.
 const ARROW_SCHEMA_KEY: &str = "ARROW:schema";
 
+/// Rows per row group of a long table ([`write_parquet_rows`]): a table is encoded one row
+/// group at a time, so a table of 10⁶ rows is never whole in memory, in any of its forms.
+pub const ROW_GROUP: usize = 1 << 16;
+
 /// Write `table` to `path` as Parquet, with `metadata` as file-level key–value metadata.
 ///
-/// The file is encoded in memory and written through the one atomic writer
-/// (`crate::common::write_atomic`), so a reader sees the old file or the whole new one.
-/// Non-finite floats become null.
+/// The file is written through the one atomic writer (`crate::common::write_atomic_with`),
+/// so a reader sees the old file or the whole new one. Non-finite floats become null.
 pub fn write_parquet(
     table: &Table,
     metadata: &[(String, String)],
     path: &Path,
 ) -> Result<(), TableError> {
-    table.validate().map_err(|e| TableError::InvalidTable {
+    write_groups(
+        &mut std::iter::once(Ok(Cow::Borrowed(table))),
+        metadata,
+        path,
+    )
+}
+
+/// Write a table of `rows` rows to `path` as [`write_parquet`] does, built and encoded
+/// [`ROW_GROUP`] rows at a time: `build(range)` gives the rows `range` (the same columns
+/// every time). A table of at most [`ROW_GROUP`] rows is one row group, the file
+/// [`write_parquet`] writes of the whole table, byte for byte.
+pub fn write_parquet_rows(
+    rows: usize,
+    build: &dyn Fn(Range<usize>) -> Result<Table, TableError>,
+    metadata: &[(String, String)],
+    path: &Path,
+) -> Result<(), TableError> {
+    let starts = (0..rows.max(1)).step_by(ROW_GROUP);
+    write_groups(
+        &mut starts.map(|s| build(s..(s + ROW_GROUP).min(rows)).map(Cow::Owned)),
+        metadata,
+        path,
+    )
+}
+
+/// Writes the tables of `groups` (at least one; the first sets the columns) as the row
+/// groups of one file.
+fn write_groups<'t>(
+    groups: &mut dyn Iterator<Item = Result<Cow<'t, Table>, TableError>>,
+    metadata: &[(String, String)],
+    path: &Path,
+) -> Result<(), TableError> {
+    let invalid = |e| TableError::InvalidTable {
         path: path.to_path_buf(),
         source: Box::new(e),
-    })?;
+    };
+    let parquet_err = |source: PolarsError| TableError::Parquet {
+        path: path.to_path_buf(),
+        source,
+    };
+    let Some(first) = groups.next() else {
+        return Err(invalid(TableError::OtherColumns { rows: 0 }));
+    };
+    let first = first?;
+    first.validate().map_err(invalid)?;
     for (i, (key, _)) in metadata.iter().enumerate() {
         if key.is_empty() || key == ARROW_SCHEMA_KEY || metadata[..i].iter().any(|(k, _)| k == key)
         {
@@ -56,11 +102,43 @@ pub fn write_parquet(
             });
         }
     }
-    let bytes = encode(table, metadata, path)?;
-    crate::common::write_atomic(path, &bytes).map_err(|e| TableError::Io {
-        action: e.action,
-        path: e.path,
-        source: e.source,
+    let first_df = to_dataframe(&first).map_err(parquet_err)?;
+    let schema: ArrowSchema = first_df.schema().to_arrow(CompatLevel::oldest());
+    let names: Vec<String> = first.columns.iter().map(|(n, _)| n.clone()).collect();
+    let dtypes = first_df.dtypes();
+    let options = WriteOptions {
+        statistics: StatisticsOptions::default(),
+        version: Version::V1,
+        compression: CompressionOptions::Snappy,
+        data_page_size: None,
+    };
+    crate::common::write_atomic_with(path, |out| {
+        let mut writer = FileWriter::try_new(out, schema, options).map_err(parquet_err)?;
+        let mut next = Some((first_df, first.rows()));
+        drop(first);
+        while let Some((df, rows)) = next.take() {
+            if rows > 0 {
+                let row_group = row_group(&df, &writer, options).map_err(parquet_err)?;
+                writer.write(rows as u64, row_group).map_err(parquet_err)?;
+            }
+            drop(df);
+            if let Some(t) = groups.next() {
+                let t = t?;
+                t.validate().map_err(invalid)?;
+                let df = to_dataframe(&t).map_err(parquet_err)?;
+                if df.dtypes() != dtypes || !t.columns.iter().map(|(n, _)| n).eq(&names) {
+                    return Err(invalid(TableError::OtherColumns { rows: t.rows() }));
+                }
+                next = Some((df, t.rows()));
+            }
+        }
+        let mut kv = vec![schema_key(writer.schema(), metadata)];
+        kv.extend(metadata.iter().map(|(key, value)| KeyValue {
+            key: key.clone(),
+            value: Some(value.clone()),
+        }));
+        writer.end(Some(kv)).map_err(parquet_err)?;
+        Ok(())
     })
 }
 
@@ -126,41 +204,6 @@ pub fn read_parquet(path: &Path) -> Result<(Table, Vec<(String, String)>), Table
 
 fn finite(v: Option<f64>) -> Option<f64> {
     v.filter(|x| x.is_finite())
-}
-
-/// Encodes the whole table as a Parquet file in memory (the tables are small: a million runs
-/// make a few hundred MB at most); errors name `path`, the file it is meant for.
-fn encode(
-    table: &Table,
-    metadata: &[(String, String)],
-    path: &Path,
-) -> Result<Vec<u8>, TableError> {
-    let parquet_err = |source: PolarsError| TableError::Parquet {
-        path: path.to_path_buf(),
-        source,
-    };
-    let df = to_dataframe(table).map_err(parquet_err)?;
-    let schema: ArrowSchema = df.schema().to_arrow(CompatLevel::oldest());
-    let options = WriteOptions {
-        statistics: StatisticsOptions::default(),
-        version: Version::V1,
-        compression: CompressionOptions::Snappy,
-        data_page_size: None,
-    };
-    let mut writer = FileWriter::try_new(Vec::new(), schema, options).map_err(parquet_err)?;
-    if table.rows() > 0 {
-        let row_group = row_group(&df, &writer, options).map_err(parquet_err)?;
-        writer
-            .write(table.rows() as u64, row_group)
-            .map_err(parquet_err)?;
-    }
-    let mut kv = vec![schema_key(writer.schema(), metadata)];
-    kv.extend(metadata.iter().map(|(key, value)| KeyValue {
-        key: key.clone(),
-        value: Some(value.clone()),
-    }));
-    writer.end(Some(kv)).map_err(parquet_err)?;
-    Ok(writer.into_inner())
 }
 
 /// The `ARROW:schema` footer entry with the file's key–value metadata also in the Arrow
