@@ -10,7 +10,7 @@ use designs_support::*;
 use pdstudy::common::sha256_hex;
 use pdstudy::stats::{sobol_point, to_ranges};
 use pdstudy::study::{Plan, SeedStage, StudyFile, Wait};
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 
 const SOBOL: &str = r#"
 [study]
@@ -391,7 +391,7 @@ load = [1e6, 6e6]
     let s = parse(text);
     let p = Plan::expand(&s).unwrap();
     assert_eq!((p.points.len(), p.runs.len()), (1000, 100_000));
-    let d = pdstudy::pipeline::dry_run(&s, &p, &HashMap::new());
+    let d = pdstudy::pipeline::dry_run(&s, &p, &pdstudy::record::StoredRuns::default());
     assert_eq!(d.estimates.len(), 1);
     assert_eq!(
         (d.estimates[0].points, d.estimates[0].runs),

@@ -86,11 +86,7 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
 /// Axis values printed in full up to this many; longer lists are elided in the middle.
 const AXIS_VALUES: usize = 12;
 
-fn print_dry_run(
-    study: &StudyFile,
-    plan: &Plan,
-    stored: &std::collections::HashMap<String, pdstudy::record::RunRecord>,
-) {
+fn print_dry_run(study: &StudyFile, plan: &Plan, stored: &pdstudy::record::StoredRuns) {
     let d = pipeline::dry_run(study, plan, stored);
     println!(
         "study {}: scene {}, {} grid point(s), {} runs planned now ({} distinct, {} stored), output {}",

@@ -11,7 +11,7 @@
 
 use crate::pipeline::Error;
 use crate::pipeline::study::{kept, waiting_text};
-use crate::record::{RunRecord, Store};
+use crate::record::{Store, StoredRuns};
 use crate::scene::Status as RunStatus;
 use crate::study::{Plan, shard_of};
 use std::collections::{HashMap, HashSet};
@@ -56,7 +56,7 @@ pub struct StudyStatus {
 }
 
 /// The most common shard count among stored records (`shard = "i/N"`).
-fn shard_count(stored: &HashMap<String, RunRecord>) -> Option<u64> {
+fn shard_count(stored: &StoredRuns) -> Option<u64> {
     let mut counts: HashMap<u64, usize> = HashMap::new();
     for r in stored.values() {
         if let Some(n) = r
@@ -127,13 +127,16 @@ pub fn status(folder: &Path, shards: Option<u64>) -> Result<StudyStatus, Error> 
         })
         .collect();
     let mut seen = HashSet::new();
+    let mut found = 0;
     for r in &plan.runs {
         if !seen.insert(r.key.as_str()) {
             continue;
         }
         let c = &mut per[(shard_of(&r.key, n_shards) - 1) as usize];
         c.planned += 1;
-        match stored.get(&r.key).map(|x| x.status) {
+        let status = stored.get(&r.key).map(|x| x.status);
+        found += usize::from(status.is_some());
+        match status {
             Some(RunStatus::Ok) => c.ok += 1,
             Some(RunStatus::Timeout) | None => {
                 c.remaining += 1;
@@ -145,8 +148,8 @@ pub fn status(folder: &Path, shards: Option<u64>) -> Result<StudyStatus, Error> 
     for c in &mut per {
         c.eta_s = c.eta_s.map(|s| s / threads as f64);
     }
-    let keys: HashSet<&str> = plan.runs.iter().map(|r| r.key.as_str()).collect();
-    let stale = stored.keys().filter(|k| !keys.contains(k.as_str())).count();
+    // Stored keys are distinct: the stale records are those no planned key found.
+    let stale = stored.len() - found;
     let sum = |f: &dyn Fn(&Counts) -> usize| per.iter().map(f).sum::<usize>();
     let total = Counts {
         shard: None,

@@ -4,7 +4,7 @@
 use crate::common::Value;
 use crate::pipeline::keep::{keep_file, kept_study};
 use crate::pipeline::{Error, Notice};
-use crate::record::{RunRecord, Store};
+use crate::record::{Store, StoredRuns};
 use crate::report::Collected;
 use crate::scene::{Estimate, Params};
 use crate::study::{
@@ -111,7 +111,7 @@ fn distinct_per_point(plan: &Plan) -> Vec<usize> {
 
 /// The plan of a study and its estimated cost, without running anything. The estimate of a
 /// class of grid points (same lattice and steps, see [`class_key`]) is made once.
-pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &HashMap<String, RunRecord>) -> DryRun {
+pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &StoredRuns) -> DryRun {
     let threads = rayon::current_num_threads();
     let per_point = distinct_per_point(plan);
     let mut order: Vec<String> = Vec::new();
@@ -403,7 +403,7 @@ pub fn run_study(
 
 /// The runs stored in a study's output folder, by key (none when the folder does not exist;
 /// nothing is created).
-pub fn stored_runs(output: &Path) -> HashMap<String, RunRecord> {
+pub fn stored_runs(output: &Path) -> StoredRuns {
     Store::existing(output)
         .map(|s| s.all().0)
         .unwrap_or_default()
@@ -424,13 +424,15 @@ pub(crate) fn kept(folder: &Path) -> Result<StudyFile, Error> {
 /// `pdstudy collect FOLDER` of a study: its tables, figures and report from the stored runs,
 /// with the study file kept in the folder telling which runs belong to it (and, for Stein's
 /// seeds and bisection, which runs the stored ones decided).
+///
+/// The records are read once, compact ([`StoredRuns`]), and placed in plan order without
+/// being copied: 10⁶ runs are collected in well under a GB (README, "Scale").
 pub fn collect(folder: &Path, command: &str) -> Result<Collected, Error> {
     let study = kept(folder)?;
     let store = Store::open(folder)?;
     let (all, _) = store.all();
     let plan = Plan::resolve(&study, &all)?;
     let (recs, stale) = records_of(&plan, &all);
-    drop(all);
     let for_report = study.with_axes(plan.axes(&study));
     Ok(crate::report::write_study(
         folder,

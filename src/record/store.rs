@@ -6,12 +6,12 @@
 //! The 256 subfolders keep a study of 10⁶ runs at about 4 000 files per folder (file systems
 //! and `ls` slow down on millions of entries in one). Records of the earlier flat layout,
 //! `<output>/runs/<key>.json`, are read as well, so old results resume without moving.
-//! Reading parses the files in parallel.
+//! Reading parses the files of a folder in parallel and keeps the records compact
+//! ([`StoredRuns`]).
 
 use crate::common::{IoError, write_atomic};
-use crate::record::RunRecord;
+use crate::record::{RunRecord, StoredRuns};
 use rayon::prelude::*;
-use std::collections::HashMap;
 use std::fs;
 use std::path::{Path, PathBuf};
 
@@ -73,62 +73,64 @@ impl Store {
         Ok(write_atomic(&path, &text)?)
     }
 
-    /// The record files: the subfolders' and, from the earlier flat layout, the folder's own.
-    pub fn files(&self) -> Vec<PathBuf> {
+    /// The record folders: the folder itself (the earlier flat layout) first, then the
+    /// subfolders in order; a record in both is read from its subfolder (the later one).
+    fn folders(&self) -> Vec<PathBuf> {
         let Ok(entries) = fs::read_dir(&self.dir) else {
             return Vec::new();
         };
-        let mut subdirs = Vec::new();
-        let mut files = Vec::new();
-        for e in entries.flatten() {
-            let p = e.path();
-            let name = e.file_name();
-            let name = name.to_string_lossy();
-            if name.len() == 2 && is_hex(&name) && p.is_dir() {
-                subdirs.push(p);
-            } else if is_record(&p) {
-                files.push(p);
-            }
-        }
-        subdirs.sort();
-        let nested: Vec<Vec<PathBuf>> = subdirs
-            .par_iter()
-            .map(|d| {
-                fs::read_dir(d)
-                    .map(|r| {
-                        r.flatten()
-                            .map(|e| e.path())
-                            .filter(|p| is_record(p))
-                            .collect()
-                    })
-                    .unwrap_or_default()
+        let mut subdirs: Vec<PathBuf> = entries
+            .flatten()
+            .filter(|e| {
+                let name = e.file_name();
+                let name = name.to_string_lossy();
+                name.len() == 2 && is_hex(&name)
             })
+            .map(|e| e.path())
+            .filter(|p| p.is_dir())
             .collect();
-        files.extend(nested.into_iter().flatten());
-        files
+        subdirs.sort();
+        let mut out = vec![self.dir.clone()];
+        out.extend(subdirs);
+        out
+    }
+
+    /// The record files of one folder (not its subfolders).
+    fn files_in(dir: &Path) -> Vec<PathBuf> {
+        fs::read_dir(dir)
+            .map(|r| {
+                r.flatten()
+                    .map(|e| e.path())
+                    .filter(|p| is_record(p))
+                    .collect()
+            })
+            .unwrap_or_default()
     }
 
     /// Every readable record, by key. Unreadable files (none are expected: writes are atomic)
     /// are reported in the second value.
-    pub fn all(&self) -> (HashMap<String, RunRecord>, Vec<String>) {
-        let parsed: Vec<Result<RunRecord, String>> = self
-            .files()
-            .par_iter()
-            .map(|p| {
-                fs::read(p)
-                    .ok()
-                    .and_then(|b| serde_json::from_slice::<RunRecord>(&b).ok())
-                    .ok_or_else(|| p.display().to_string())
-            })
-            .collect();
-        let mut out = HashMap::with_capacity(parsed.len());
+    ///
+    /// One folder at a time (about 4 000 files at 10⁶ runs): its files are read and parsed in
+    /// parallel, then made compact ([`StoredRuns`]) before the next folder is read, so only
+    /// one folder's full records are ever in memory.
+    pub fn all(&self) -> (StoredRuns, Vec<String>) {
+        let mut out = StoredRuns::default();
         let mut bad = Vec::new();
-        for r in parsed {
-            match r {
-                Ok(r) => {
-                    out.insert(r.key.clone(), r);
+        for dir in self.folders() {
+            let parsed: Vec<Result<RunRecord, String>> = Self::files_in(&dir)
+                .par_iter()
+                .map(|p| {
+                    fs::read(p)
+                        .ok()
+                        .and_then(|b| serde_json::from_slice::<RunRecord>(&b).ok())
+                        .ok_or_else(|| p.display().to_string())
+                })
+                .collect();
+            for r in parsed {
+                match r {
+                    Ok(r) => out.insert(r),
+                    Err(p) => bad.push(p),
                 }
-                Err(p) => bad.push(p),
             }
         }
         bad.sort();

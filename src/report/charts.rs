@@ -19,6 +19,7 @@ use crate::report::present::{self, grid_label};
 use crate::report::summary::Row;
 use crate::stats::half_width_series;
 use crate::study::StudyFile;
+use std::collections::HashMap;
 use std::path::Path;
 
 const M: &str = "heterogeneity";
@@ -110,15 +111,18 @@ fn series_against(groups: &[Group], rows: &[Row], metric: &str, xi: usize) -> Ve
             .first()
             .map_or(String::new(), |g| g.grid[xi].0.clone()),
     );
+    // The metric's row of each grid point, found once (a search per point is quadratic in
+    // the grid points: 10⁴ of them in a large design).
+    let mut of_point: HashMap<usize, &Row> = HashMap::new();
+    for r in rows.iter().filter(|r| r.metric == metric) {
+        of_point.entry(r.point).or_insert(r);
+    }
     let mut out: Vec<Series> = Vec::new();
     for g in groups {
         let Some(xv) = g.grid[xi].1.as_f64() else {
             continue;
         };
-        let Some(r) = rows
-            .iter()
-            .find(|r| r.point == g.point && r.metric == metric)
-        else {
+        let Some(r) = of_point.get(&g.point) else {
             continue;
         };
         let Some(p) = point(g, r, xv * xs) else {
@@ -268,7 +272,7 @@ pub fn write(
             let k = scale(metric, g);
             let runs: Vec<(f64, f64)> = g
                 .distinct()
-                .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
+                .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost().wall_s))
                 .collect();
             let pts: Vec<Point> = half_width_series(&runs, study.output_options.confidence_level)
                 .iter()
@@ -298,8 +302,8 @@ pub fn write(
             let k = 1e-3 / g.thickness;
             let c: Vec<Vec<(f64, f64)>> = g
                 .distinct()
-                .filter(|r| r.is_ok() && !r.curve.is_empty())
-                .map(|r| r.curve.iter().map(|(d, f)| (d * 1e3, f * k)).collect())
+                .filter(|r| r.is_ok() && !r.curve().is_empty())
+                .map(|r| r.curve().iter().map(|(d, f)| (d * 1e3, f * k)).collect())
                 .collect();
             (!c.is_empty()).then(|| CurveGroup {
                 label: grid_label(&g.grid),

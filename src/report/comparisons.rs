@@ -264,7 +264,9 @@ fn pair_row(
             let pairs: Vec<(f64, f64)> = ga
                 .distinct()
                 .filter_map(|ra| {
-                    let rb = gb.distinct().find(|rb| rb.seed_index == ra.seed_index)?;
+                    let rb = gb
+                        .distinct()
+                        .find(|rb| rb.seed_index() == ra.seed_index())?;
                     Some((ra.value(metric)?, rb.value(metric)?))
                 })
                 .collect();
@@ -360,8 +362,10 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::record::{Cost, MetricValue, RunRecord};
+    use crate::model::HeterogeneitySeed;
+    use crate::record::{CompactRecord, Cost, MetricValue, RunRecord, Texts};
     use crate::scene::Status;
+    use crate::study::{PlacedRecord, PlannedRun};
 
     fn rec(seed: u64, value: f64, copy_of: Option<u64>) -> RunRecord {
         RunRecord {
@@ -384,7 +388,34 @@ mod tests {
         }
     }
 
-    fn group<'a>(m: f64, runs: Vec<&'a RunRecord>, deterministic: bool) -> Group<'a> {
+    /// The planned runs and compact records of `recs`, for [`placed`].
+    fn compact(recs: &[RunRecord]) -> (Vec<PlannedRun>, Vec<CompactRecord>) {
+        let mut texts = Texts::default();
+        recs.iter()
+            .map(|r| {
+                let run = PlannedRun {
+                    index: r.index as usize,
+                    point: 0,
+                    seed_index: r.seed_index,
+                    seed: HeterogeneitySeed {
+                        base_seed: r.base_seed,
+                        seed_index: r.seed_index,
+                    },
+                    key: r.key.clone(),
+                };
+                (run, CompactRecord::new(r.clone(), &mut texts))
+            })
+            .unzip()
+    }
+
+    fn placed<'a>(c: &'a (Vec<PlannedRun>, Vec<CompactRecord>)) -> Vec<PlacedRecord<'a>> {
+        c.0.iter()
+            .zip(&c.1)
+            .map(|(run, rec)| PlacedRecord::new(run, rec, rec.copy_of))
+            .collect()
+    }
+
+    fn group<'a>(m: f64, runs: Vec<PlacedRecord<'a>>, deterministic: bool) -> Group<'a> {
         Group {
             point: 0,
             grid: vec![("heterogeneity".into(), Value::Float(m))],
@@ -415,8 +446,9 @@ mod tests {
             .enumerate()
             .map(|(k, &v)| rec(k as u64, v, None))
             .collect();
-        let ga = group(0.0, zero.iter().collect(), true);
-        let gb = group(0.05, random.iter().collect(), false);
+        let (zero, random) = (compact(&zero), compact(&random));
+        let ga = group(0.0, placed(&zero), true);
+        let gb = group(0.05, placed(&random), false);
         let r = pair_row("crack_length", &[], (0.0, &ga), (0.05, &gb), 0.95);
         assert_eq!(r.test, "one-sample t");
         assert_eq!((r.n_a, r.n_b), (1, 5));
@@ -435,8 +467,8 @@ mod tests {
         // Resolution Δx = 1 mm against a difference of 0.26 (m): resolved.
         assert_eq!(r.below_resolution, Some(false));
         // Two deterministic levels: the exact difference, no test.
-        let other = [rec(0, 1.5, None)];
-        let gc = group(0.1, other.iter().collect(), true);
+        let other = compact(&[rec(0, 1.5, None)]);
+        let gc = group(0.1, placed(&other), true);
         let e = pair_row("crack_length", &[], (0.0, &ga), (0.1, &gc), 0.95);
         assert_eq!((e.test, e.diff, e.p), ("exact", Some(0.5), None));
     }

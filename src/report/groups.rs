@@ -1,8 +1,8 @@
 //! Runs grouped by grid point, in seed order: what every table and figure of a study reads.
 
 use crate::common::Value;
-use crate::record::{MetricKind, RunRecord, metric_kind};
-use crate::study::{Plan, StudyFile};
+use crate::record::{MetricKind, metric_kind};
+use crate::study::{PlacedRecord, Plan, StudyFile};
 
 /// The runs of one grid point.
 pub struct Group<'a> {
@@ -11,7 +11,7 @@ pub struct Group<'a> {
     /// (axis key, value) of the grid point.
     pub grid: Vec<(String, Value)>,
     /// Stored records of this grid point in seed order (missing runs left out).
-    pub runs: Vec<&'a RunRecord>,
+    pub runs: Vec<PlacedRecord<'a>>,
     /// Planned runs of this grid point.
     pub planned: usize,
     /// Whether its runs cannot depend on the seed: one run, the other seeds' records copies
@@ -29,7 +29,7 @@ pub struct Group<'a> {
 impl<'a> Group<'a> {
     /// The distinct runs: every stored record that is not a copy of another (a deterministic
     /// point has one). Statistics count these, never the copies.
-    pub fn distinct(&self) -> impl Iterator<Item = &'a RunRecord> + '_ {
+    pub fn distinct(&self) -> impl Iterator<Item = PlacedRecord<'a>> + '_ {
         self.runs.iter().copied().filter(|r| r.copy_of.is_none())
     }
 
@@ -65,7 +65,7 @@ pub fn label(grid: &[(String, Value)]) -> String {
 }
 
 /// The records of a plan (in plan order, None where missing) grouped by grid point.
-pub fn groups<'a>(plan: &Plan, recs: &'a [Option<RunRecord>]) -> Vec<Group<'a>> {
+pub fn groups<'a>(plan: &Plan, recs: &[Option<PlacedRecord<'a>>]) -> Vec<Group<'a>> {
     let mut out: Vec<Group> = plan
         .points
         .iter()
@@ -87,7 +87,7 @@ pub fn groups<'a>(plan: &Plan, recs: &'a [Option<RunRecord>]) -> Vec<Group<'a>> 
         let g = &mut out[run.point];
         g.planned += 1;
         if let Some(r) = rec {
-            g.runs.push(r);
+            g.runs.push(*r);
         }
     }
     out

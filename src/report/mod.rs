@@ -27,9 +27,8 @@ pub use metadata::{metadata, table_metadata};
 
 use crate::common::{IoError, write_atomic};
 use crate::figures::FigureError;
-use crate::record::RunRecord;
-use crate::study::{Plan, StudyFile};
-use crate::table::{TableError, write_parquet};
+use crate::study::{PlacedRecord, Plan, StudyFile};
+use crate::table::{TableError, write_parquet, write_parquet_rows};
 use std::path::{Path, PathBuf};
 
 /// A report that could not be written: an I/O or encoding failure, never a user error.
@@ -92,14 +91,19 @@ pub fn write_study(
     folder: &Path,
     study: &StudyFile,
     plan: &Plan,
-    recs: &[Option<RunRecord>],
+    recs: &[Option<PlacedRecord>],
     stale: usize,
     command: &str,
 ) -> Result<Collected, ReportError> {
-    let present: Vec<&RunRecord> = recs.iter().flatten().collect();
+    let present: Vec<PlacedRecord> = recs.iter().flatten().copied().collect();
     let meta = metadata(study, command, None);
     let path = folder.join("runs.parquet");
-    write_parquet(&runs_table::table(study, &present)?, &meta, &path)?;
+    write_parquet_rows(
+        present.len(),
+        &|rows| runs_table::table(study, plan, &present[rows]),
+        &meta,
+        &path,
+    )?;
     let c = Collected {
         planned: plan.runs.len(),
         stored: present.len(),
@@ -117,13 +121,13 @@ pub fn write_study(
     write_parquet(&ct, &meta, &folder.join("comparisons.parquet"))?;
     let mut statuses: Vec<(String, usize)> = Vec::new();
     for r in &present {
-        let name = r.status.name();
+        let name = r.status().name();
         match statuses.iter_mut().find(|(s, _)| s == name) {
             Some(x) => x.1 += 1,
             None => statuses.push((name.to_string(), 1)),
         }
     }
-    let wall_total = present.iter().map(|r| r.cost.wall_s).sum();
+    let wall_total = present.iter().map(|r| r.cost().wall_s).sum();
     let figures = if study.output_options.figures {
         charts::write(folder, study, &groups, &srows)?
     } else {

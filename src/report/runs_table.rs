@@ -2,39 +2,44 @@
 //! the requested metrics (null where undefined) and the cost.
 
 use crate::common::Value;
-use crate::record::{MetricKind, MetricValue, RunRecord, metric_kind};
-use crate::study::StudyFile;
+use crate::record::{Cost, MetricKind, MetricValue, metric_kind};
+use crate::study::{PlacedRecord, Plan, StudyFile};
 use crate::table::{Column, Table, TableError};
 
-fn float(v: Option<&MetricValue>) -> Option<f64> {
+fn float(v: Option<MetricValue>) -> Option<f64> {
     match v? {
-        MetricValue::Float(x) => Some(*x),
-        MetricValue::Int(i) => Some(*i as f64),
+        MetricValue::Float(x) => Some(x),
+        MetricValue::Int(i) => Some(i as f64),
         MetricValue::Bool(_) => None,
     }
 }
 
-/// The runs table (SPEC §4): one row per stored run of the plan.
-pub fn table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, TableError> {
+/// The runs table (SPEC §4): one row per stored run of the plan, for the stored runs `recs`
+/// (`write_parquet_rows` asks for it a row group at a time).
+pub fn table(study: &StudyFile, plan: &Plan, recs: &[PlacedRecord]) -> Result<Table, TableError> {
     let mut t = Table::new();
-    let strs =
-        |f: &dyn Fn(&RunRecord) -> Option<String>| Column::Str(recs.iter().map(|r| f(r)).collect());
-    t.push("study", strs(&|r| Some(r.study.clone())))?;
-    t.push("run_key", strs(&|r| Some(r.key.clone())))?;
+    let strs = |f: &dyn Fn(&PlacedRecord) -> Option<String>| {
+        Column::Str(recs.iter().map(|r| f(r)).collect())
+    };
+    let text =
+        |f: &dyn for<'r> Fn(&'r PlacedRecord<'r>) -> &'r str| strs(&|r| Some(f(r).to_string()));
+    let grid = |r: &PlacedRecord, gi: usize| &plan.points[r.point()].values[gi].1;
+    t.push("study", text(&|r| r.study()))?;
+    t.push("run_key", text(&|r| r.key()))?;
     t.push(
         "grid_point",
-        Column::I64(recs.iter().map(|r| Some(r.point as i64)).collect()),
+        Column::I64(recs.iter().map(|r| Some(r.point() as i64)).collect()),
     )?;
     for (gi, (key, values)) in study.grid.iter().enumerate() {
         let col = match values.first() {
-            Some(Value::Text(_)) => strs(&|r| match &r.grid[gi].1 {
+            Some(Value::Text(_)) => strs(&|r| match grid(r, gi) {
                 Value::Text(s) => Some(s.clone()),
                 _ => None,
             }),
             Some(Value::Bool(_)) => Column::Bool(
                 recs.iter()
-                    .map(|r| match r.grid[gi].1 {
-                        Value::Bool(b) => Some(b),
+                    .map(|r| match grid(r, gi) {
+                        Value::Bool(b) => Some(*b),
                         _ => None,
                     })
                     .collect(),
@@ -42,9 +47,9 @@ pub fn table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, TableError
             // Numbers are parameters in SI units: one float column.
             _ => Column::F64(
                 recs.iter()
-                    .map(|r| match r.grid[gi].1 {
-                        Value::Float(x) => Some(x),
-                        Value::Int(i) => Some(i as f64),
+                    .map(|r| match grid(r, gi) {
+                        Value::Float(x) => Some(*x),
+                        Value::Int(i) => Some(*i as f64),
                         _ => None,
                     })
                     .collect(),
@@ -54,21 +59,25 @@ pub fn table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, TableError
     }
     t.push(
         "seed_index",
-        Column::I64(recs.iter().map(|r| Some(r.seed_index as i64)).collect()),
+        Column::I64(recs.iter().map(|r| Some(r.seed_index() as i64)).collect()),
     )?;
     t.push(
         "seed",
-        Column::I64(recs.iter().map(|r| Some(r.base_seed as i64)).collect()),
+        Column::I64(
+            recs.iter()
+                .map(|r| Some(r.record.base_seed as i64))
+                .collect(),
+        ),
     )?;
-    t.push("status", strs(&|r| Some(r.status.name().to_string())))?;
-    t.push("message", strs(&|r| r.message.clone()))?;
-    t.push("stop_reason", strs(&|r| Some(r.stop_reason.clone())))?;
+    t.push("status", text(&|r| r.status().name()))?;
+    t.push("message", strs(&|r| r.message().map(str::to_string)))?;
+    t.push("stop_reason", text(&|r| r.stop_reason()))?;
     for name in study.metrics.names() {
         let col = match metric_kind(name) {
             MetricKind::Int => Column::I64(
                 recs.iter()
                     .map(|r| match r.metric(name) {
-                        Some(MetricValue::Int(i)) => Some(*i),
+                        Some(MetricValue::Int(i)) => Some(i),
                         _ => None,
                     })
                     .collect(),
@@ -76,7 +85,7 @@ pub fn table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, TableError
             MetricKind::Bool => Column::Bool(
                 recs.iter()
                     .map(|r| match r.metric(name) {
-                        Some(MetricValue::Bool(b)) => Some(*b),
+                        Some(MetricValue::Bool(b)) => Some(b),
                         _ => None,
                     })
                     .collect(),
@@ -85,26 +94,26 @@ pub fn table(study: &StudyFile, recs: &[&RunRecord]) -> Result<Table, TableError
         };
         t.push(name, col)?;
     }
-    let fl = |f: &dyn Fn(&RunRecord) -> f64| Column::F64(recs.iter().map(|r| Some(f(r))).collect());
-    let int = |f: &dyn Fn(&RunRecord) -> u64| {
-        Column::I64(recs.iter().map(|r| Some(f(r) as i64)).collect())
-    };
-    t.push("wall_s", fl(&|r| r.cost.wall_s))?;
-    t.push("setup_s", fl(&|r| r.cost.setup_s))?;
-    t.push("solver_s", fl(&|r| r.cost.solver_s))?;
-    t.push("sampling_s", fl(&|r| r.cost.sampling_s))?;
-    t.push("snapshot_s", fl(&|r| r.cost.snapshot_s))?;
-    t.push("steps", int(&|r| r.cost.steps))?;
-    t.push("increments", int(&|r| r.cost.increments))?;
-    t.push("points", int(&|r| r.cost.points))?;
-    t.push("bonds", int(&|r| r.cost.bonds))?;
-    t.push("dt", fl(&|r| r.cost.dt))?;
-    t.push("dt_critical", fl(&|r| r.cost.dt_critical))?;
-    t.push("dt_wave", fl(&|r| r.cost.dt_wave))?;
-    t.push("bond_updates_per_s", fl(&|r| r.cost.bond_updates_per_s))?;
-    t.push("threads", int(&|r| r.cost.threads))?;
-    t.push("version", strs(&|r| Some(r.version.clone())))?;
-    t.push("shard", strs(&|r| r.shard.clone()))?;
+    let costs: Vec<Cost> = recs.iter().map(PlacedRecord::cost).collect();
+    let fl = |f: &dyn Fn(&Cost) -> f64| Column::F64(costs.iter().map(|c| Some(f(c))).collect());
+    let int =
+        |f: &dyn Fn(&Cost) -> u64| Column::I64(costs.iter().map(|c| Some(f(c) as i64)).collect());
+    t.push("wall_s", fl(&|c| c.wall_s))?;
+    t.push("setup_s", fl(&|c| c.setup_s))?;
+    t.push("solver_s", fl(&|c| c.solver_s))?;
+    t.push("sampling_s", fl(&|c| c.sampling_s))?;
+    t.push("snapshot_s", fl(&|c| c.snapshot_s))?;
+    t.push("steps", int(&|c| c.steps))?;
+    t.push("increments", int(&|c| c.increments))?;
+    t.push("points", int(&|c| c.points))?;
+    t.push("bonds", int(&|c| c.bonds))?;
+    t.push("dt", fl(&|c| c.dt))?;
+    t.push("dt_critical", fl(&|c| c.dt_critical))?;
+    t.push("dt_wave", fl(&|c| c.dt_wave))?;
+    t.push("bond_updates_per_s", fl(&|c| c.bond_updates_per_s))?;
+    t.push("threads", int(&|c| c.threads))?;
+    t.push("version", text(&|r| r.version()))?;
+    t.push("shard", strs(&|r| r.shard().map(str::to_string)))?;
     t.push(
         "copy_of",
         Column::I64(recs.iter().map(|r| r.copy_of.map(|i| i as i64)).collect()),

@@ -50,7 +50,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     let level = study.output_options.confidence_level;
     let mut out = Vec::new();
     for g in groups {
-        let wall: f64 = g.distinct().map(|r| r.cost.wall_s).sum();
+        let wall: f64 = g.distinct().map(|r| r.cost().wall_s).sum();
         let n = g.distinct().count();
         for (metric, is_flag) in summarised(study) {
             let target = study
@@ -100,7 +100,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
             let d = describe_at(&vals, level);
             let runs: Vec<(f64, f64)> = g
                 .distinct()
-                .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost.wall_s))
+                .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost().wall_s))
                 .collect();
             // More seeds cannot narrow the interval of a deterministic point: it has none.
             let mc = (!g.deterministic).then(|| mc_error(&runs, target, level));

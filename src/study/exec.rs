@@ -8,13 +8,13 @@
 //! What happens to a run's fields (snapshot figures) is the caller's business: [`run_plan`]
 //! hands every outcome to a callback, so this layer writes records and nothing else.
 
-use crate::record::{Cost, CrackHistory, RunMetrics, RunRecord, Store, StoreError};
+use crate::record::{Cost, CrackHistory, RunMetrics, RunRecord, Store, StoreError, StoredRuns};
 use crate::scene::{Observer, RunOutcome, RunRequest, Status};
 use crate::study::plan::{GridPoint, Plan, PlannedRun};
 use crate::study::progress::Progress;
 use crate::study::{Shard, StudyError, StudyFile};
 use rayon::prelude::*;
-use std::collections::{HashMap, HashSet};
+use std::collections::HashSet;
 use std::time::{Duration, Instant};
 
 /// Called with every run that produced an outcome and its grid point (e.g. to draw its
@@ -177,7 +177,7 @@ pub struct Executed {
 /// per key (the seeds of a deterministic point share theirs).
 pub fn to_do<'a>(
     runs: impl IntoIterator<Item = &'a PlannedRun>,
-    stored: &HashMap<String, RunRecord>,
+    stored: &StoredRuns,
 ) -> Vec<&'a PlannedRun> {
     let mut keys = HashSet::new();
     runs.into_iter()
@@ -245,7 +245,7 @@ pub fn run_plan(
     })
 }
 
-fn stored_count(runs: &[&PlannedRun], done: &HashMap<String, RunRecord>) -> usize {
+fn stored_count(runs: &[&PlannedRun], done: &StoredRuns) -> usize {
     runs.iter()
         .filter(|r| {
             done.get(&r.key)
@@ -261,7 +261,7 @@ pub struct StudyRuns {
     /// The plan after the last run (what `pdstudy collect` would read).
     pub plan: Plan,
     /// Every stored record, by key (this shard's and whatever other shards stored).
-    pub stored: HashMap<String, RunRecord>,
+    pub stored: StoredRuns,
 }
 
 /// Runs a study to the end of what this process can decide: the runs of its plan (of its
@@ -282,7 +282,7 @@ pub fn run_study(
     let before: HashSet<String> = stored
         .iter()
         .filter(|(_, r)| r.status != Status::Timeout)
-        .map(|(k, _)| k.clone())
+        .map(|(k, _)| k)
         .collect();
     let mut tried: HashSet<String> = HashSet::new();
     let mut ran = 0;
@@ -316,7 +316,7 @@ pub fn run_study(
             stored = store.all().0;
         }
         for r in recs {
-            stored.insert(r.key.clone(), r);
+            stored.insert(r);
         }
     }
 }

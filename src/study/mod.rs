@@ -27,6 +27,6 @@ pub use exec::{Executed, OnOutcome, RunError, StudyRuns, run_plan, run_study};
 pub use file::{OutputOptions, StudyFile};
 pub use keys::StudyError;
 pub use plan::{GridPoint, Plan, PlannedRun, SeedStage, Wait, shard_of};
-pub use records::{records, records_of};
+pub use records::{PlacedRecord, records, records_of};
 pub use seeds::{MetricStage, SeedDecision, SeedRule};
 pub use shard::Shard;

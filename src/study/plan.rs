@@ -29,7 +29,7 @@
 
 use crate::common::{Value, sha256_hex};
 use crate::model::HeterogeneitySeed;
-use crate::record::RunRecord;
+use crate::record::{CompactRecord, StoredRuns};
 use crate::scene::{Params, Status};
 use crate::study::bisect::bracket;
 use crate::study::design::BisectGroups;
@@ -145,14 +145,11 @@ impl Plan {
     /// (all of them, or Stein's pilot). Bisection and second stages need stored runs
     /// ([`Plan::resolve`]).
     pub fn expand(study: &StudyFile) -> Result<Plan, StudyError> {
-        Plan::resolve(study, &HashMap::new())
+        Plan::resolve(study, &StoredRuns::default())
     }
 
     /// The plan as far as the `stored` runs (by key) decide it.
-    pub fn resolve(
-        study: &StudyFile,
-        stored: &HashMap<String, RunRecord>,
-    ) -> Result<Plan, StudyError> {
+    pub fn resolve(study: &StudyFile, stored: &StoredRuns) -> Result<Plan, StudyError> {
         let mut drafts = base_points(study)?;
         // A timed-out run is run again, so it decides nothing yet.
         let done = |key: &str| stored.get(key).filter(|r| r.status != Status::Timeout);
@@ -165,7 +162,7 @@ impl Plan {
                     if !matches!(d.point.stage, SeedStage::Pilot) {
                         continue;
                     }
-                    let recs: Option<Vec<&RunRecord>> =
+                    let recs: Option<Vec<&CompactRecord>> =
                         distinct(&d.keys[..pilot as usize]).map(&done).collect();
                     let Some(recs) = recs else { continue };
                     let targets = &study.output_options.target_ci;
@@ -426,7 +423,7 @@ fn outcomes<'a>(
     drafts: &[Draft],
     members: &[usize],
     kb: usize,
-    done: &impl Fn(&str) -> Option<&'a RunRecord>,
+    done: &impl Fn(&str) -> Option<&'a CompactRecord>,
 ) -> Result<Vec<(f64, bool)>, usize> {
     let Some(b) = &study.design.bisection else {
         return Ok(Vec::new());
@@ -459,7 +456,7 @@ fn eligible(study: &StudyFile, drafts: &[Draft], members: &[usize]) -> bool {
 fn bisection_points<'a>(
     study: &StudyFile,
     drafts: &[Draft],
-    done: &impl Fn(&str) -> Option<&'a RunRecord>,
+    done: &impl Fn(&str) -> Option<&'a CompactRecord>,
 ) -> Result<Option<Vec<Draft>>, StudyError> {
     let Some(b) = &study.design.bisection else {
         return Ok(None);
@@ -499,7 +496,7 @@ fn bisection_points<'a>(
 fn waits<'a>(
     study: &StudyFile,
     drafts: &[Draft],
-    done: &impl Fn(&str) -> Option<&'a RunRecord>,
+    done: &impl Fn(&str) -> Option<&'a CompactRecord>,
 ) -> Vec<Wait> {
     let mut out = Vec::new();
     if let SeedRule::ToTarget { pilot, .. } = study.seed_rule {

@@ -4,10 +4,9 @@
 
 #![allow(dead_code)]
 
-use pdstudy::record::{Cost, MetricValue, RunRecord, Store};
+use pdstudy::record::{Cost, MetricValue, RunRecord, Store, StoredRuns};
 use pdstudy::scene::Status;
 use pdstudy::study::{GridPoint, Plan, StudyFile};
-use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 
 /// A fresh temporary folder.
@@ -100,7 +99,7 @@ pub fn fill(study: &StudyFile, outcome: &Outcome) -> (Plan, usize) {
 }
 
 /// The stored records of a study folder, by key.
-pub fn stored(study: &StudyFile) -> HashMap<String, RunRecord> {
+pub fn stored(study: &StudyFile) -> StoredRuns {
     Store::open(&study.output).unwrap().all().0
 }
 
