@@ -213,7 +213,7 @@ fn status_counts_runs_per_shard_with_an_eta() {
             .collect();
         let c = &st.per_shard[(shard - 1) as usize];
         assert_eq!(c.planned, mine.len());
-        let done = mine.iter().filter(|k| stored.contains_key(***k)).count();
+        let done = mine.iter().filter(|k| stored.contains_key(k)).count();
         assert_eq!((c.ok + c.failed, c.remaining), (done, mine.len() - done));
         if shard == 1 {
             assert_eq!(c.remaining, 0);

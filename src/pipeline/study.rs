@@ -182,7 +182,7 @@ pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &StoredRuns) -> DryRun {
         points: plan.points.len(),
         runs: plan.runs.len(),
         distinct: keys.len(),
-        stored: keys.iter().filter(|k| stored.contains_key(**k)).count(),
+        stored: keys.iter().filter(|k| stored.contains_key(k)).count(),
         axes,
         seeds: seeds_text(study),
         design: design_text(study),

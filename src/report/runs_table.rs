@@ -18,9 +18,8 @@ fn float(v: Option<MetricValue>) -> Option<f64> {
 /// (`write_parquet_rows` asks for it a row group at a time).
 pub fn table(study: &StudyFile, plan: &Plan, recs: &[PlacedRecord]) -> Result<Table, TableError> {
     let mut t = Table::new();
-    let strs = |f: &dyn Fn(&PlacedRecord) -> Option<String>| {
-        Column::Str(recs.iter().map(|r| f(r)).collect())
-    };
+    let strs =
+        |f: &dyn Fn(&PlacedRecord) -> Option<String>| Column::Str(recs.iter().map(f).collect());
     let text =
         |f: &dyn for<'r> Fn(&'r PlacedRecord<'r>) -> &'r str| strs(&|r| Some(f(r).to_string()));
     let grid = |r: &PlacedRecord, gi: usize| &plan.points[r.point()].values[gi].1;
