@@ -210,6 +210,12 @@ fn figures(a: &PaperFigureArgs) -> Vec<(Figure, Vec<Spec>, bool)> {
                     )],
                     "correlated, M = 5 %, λ = 4δ".into(),
                 ),
+                initial(
+                    0.05,
+                    "weibull",
+                    vec![("heterogeneity.weibull_shape".into(), "3".into())],
+                    "weibull, M = 5 %, k = 3".into(),
+                ),
             ],
             true,
         ),

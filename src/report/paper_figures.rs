@@ -3,7 +3,7 @@
 //! length, trunk deflection with its resolution, branching, asymmetry) and whether that matches.
 //!
 //! Layout, as the paper's: Fig 6 a row of initial-damage panels (a 10 mm window away from the
-//! notch, so that single pre-broken bonds show); Figs 9–11 and 13–15 a row of damage snapshots
+//! notch, so that single pre-broken bonds show; 6λ for a correlated field); Figs 9–11 and 13–15 a row of damage snapshots
 //! over a row of uₓ snapshots of one run; Figs 16–17 one row of damage snapshots per M.
 
 use crate::common::write_atomic;
@@ -129,12 +129,24 @@ fn snapshot_panels(r: &PanelRun, tag: &str, ux: bool) -> Vec<Panel> {
         .collect()
 }
 
-/// The 10 mm window of Fig 6: the plate's middle height, three quarters along.
-fn initial_window(o: &RunOutcome) -> Window {
+/// The window of Fig 6, centred three quarters along the plate at its middle height: 10 mm
+/// (single pre-broken bonds show), or 6λ for a correlated field (several of its patches show;
+/// a 10 mm window at λ = 4δ = 6 mm can fall between two patches and show none), clipped to the
+/// plate.
+fn initial_window(r: &PanelRun) -> Window {
+    let o = &r.outcome;
     let (l, h) = (o.nx as f64 * o.dx, o.ny as f64 * o.dx);
+    let lambda = r
+        .sets
+        .iter()
+        .find(|(k, _)| k == "heterogeneity.correlation_length")
+        .and_then(|(_, v)| v.parse::<f64>().ok())
+        .unwrap_or(0.0);
+    let half = (0.5 * 10e-3f64).max(3.0 * lambda).min(0.5 * h);
+    let cx = (0.75 * l).min(l - half);
     Window {
-        x: (0.75 * l - 5e-3, 0.75 * l + 5e-3),
-        y: (0.5 * h - 5e-3, 0.5 * h + 5e-3),
+        x: (cx - half, cx + half),
+        y: (0.5 * h - half, 0.5 * h + half),
     }
 }
 
@@ -162,7 +174,7 @@ fn grid_of(fig: &Figure, runs: &[PanelRun]) -> PanelGrid {
                     let s = r.outcome.snapshots.first()?;
                     let mut p =
                         Panel::new(field(&r.outcome, &s.damage, &s.present), r.label.clone());
-                    p.crop = Some(initial_window(&r.outcome));
+                    p.crop = Some(initial_window(r));
                     Some(p)
                 })
                 .collect(),
@@ -187,7 +199,7 @@ fn grid_of(fig: &Figure, runs: &[PanelRun]) -> PanelGrid {
     });
     let mut g = PanelGrid::new(format!("Fig {}: {}", fig.number, fig.title), rows);
     g.subtitle = match fig.number {
-        6 => "damage φ at t = 0 in a 10 mm window of the plate (each pixel one point)".into(),
+        6 => "damage φ at t = 0 in a window of the plate: 10 mm (each pixel one point), 6λ for a correlated field".into(),
         16 | 17 => runs
             .iter()
             .zip(["(a)", "(b)"])
@@ -230,13 +242,13 @@ fn verdict(fig: &Figure, runs: &[PanelRun], all: &[(Figure, Vec<PanelRun>)]) -> 
                 .iter()
                 .filter_map(|r| {
                     let s = r.outcome.snapshots.first()?;
-                    let w = initial_window(&r.outcome);
+                    let w = initial_window(r);
                     let d = window_mean(&r.outcome, &s.damage, &s.present, &w);
                     Some(format!("{}: mean damage {:.4}", r.label, d))
                 })
                 .collect();
             format!(
-                "matches: the mean initial damage in the window is the fraction of pre-broken bonds, M ({}); a correlated field gathers the same fraction into patches of size λ",
+                "matches: the mean initial damage in the window is the fraction of pre-broken bonds, M ({}); a correlated field gathers the same fraction into patches of size λ; the Weibull model pre-breaks the same independent bonds (its strengths, not shown, are what differs)",
                 lines.join("; ")
             )
         }
