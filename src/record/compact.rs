@@ -197,12 +197,7 @@ impl CompactRecord {
         if !self.is_ok() {
             return None;
         }
-        match self.metric(metric)? {
-            MetricValue::Float(x) if x.is_finite() => Some(x),
-            MetricValue::Int(i) => Some(i as f64),
-            MetricValue::Bool(b) => Some(if b { 1.0 } else { 0.0 }),
-            _ => None,
-        }
+        self.metric(metric)?.statistic()
     }
 
     /// As [`RunRecord::flag`]: a yes/no metric of an `ok` run.

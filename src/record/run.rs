@@ -17,6 +17,19 @@ pub enum MetricValue {
     Float(f64),
 }
 
+impl MetricValue {
+    /// The value as a number for statistics: finite numbers as they are, counts as numbers,
+    /// yes/no as 1/0; a non-finite number is none.
+    pub fn statistic(&self) -> Option<f64> {
+        match *self {
+            MetricValue::Float(x) if x.is_finite() => Some(x),
+            MetricValue::Int(i) => Some(i as f64),
+            MetricValue::Bool(b) => Some(if b { 1.0 } else { 0.0 }),
+            MetricValue::Float(_) => None,
+        }
+    }
+}
+
 /// What a run cost and how big it was (SPEC §3 "Cost").
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Cost {
@@ -145,12 +158,7 @@ impl RunRecord {
         if !self.is_ok() {
             return None;
         }
-        match self.metric(metric)? {
-            MetricValue::Float(x) if x.is_finite() => Some(*x),
-            MetricValue::Int(i) => Some(*i as f64),
-            MetricValue::Bool(b) => Some(if *b { 1.0 } else { 0.0 }),
-            _ => None,
-        }
+        self.metric(metric)?.statistic()
     }
 
     /// A yes/no metric of an `ok` run.
