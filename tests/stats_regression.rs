@@ -319,6 +319,45 @@ fn logistic_two_predictors_matches_statsmodels() {
     close_opt(t.ci_high, 3.2270490929744193, REL_LOGIT, "high 90 %");
 }
 
+/// A design study's threshold fit (`pdstudy collect` of 10⁶ synthetic records): 2.5·10⁵
+/// runs at 2 500 loads in [1, 6] MPa, 100 seeds each, P(branched) = σ((load − 3.5 MPa)/0.2 MPa).
+/// The fit must converge (it did not: round-off noise in ℓ and its gradient, summed over
+/// 2.5·10⁵ terms, kept the Newton decrement at 8·10⁻¹⁴, far above the old stop at
+/// 10⁻²⁴·|ℓ|), in Newton's few steps, and recover the true slope 1/(0.2 MPa) and the true
+/// x₅₀ = 3.5 MPa within 4 of its standard errors (a 6·10⁻⁵ chance of a false alarm for a
+/// correct fit; the data are fixed by the seed).
+#[test]
+fn a_large_design_fit_converges_to_the_truth() {
+    use rand_chacha::ChaCha8Rng;
+    use rand_chacha::rand_core::{Rng, SeedableRng};
+    let mut r = ChaCha8Rng::seed_from_u64(1);
+    let mut u = || (r.next_u64() >> 11) as f64 / (1u64 << 53) as f64;
+    let loads: Vec<f64> = (0..2500).map(|_| 1e6 + 5e6 * u()).collect();
+    let x: Vec<f64> = (0..250_000).map(|i| loads[i / 100]).collect();
+    let y: Vec<bool> = x
+        .iter()
+        .map(|&l| u() < 1.0 / (1.0 + (-(l - 3.5e6) / 2e5).exp()))
+        .collect();
+    let Ok(Logistic::Fit(f)) = logistic(&y, &[&x], 0.95) else {
+        panic!("no fit")
+    };
+    assert!(f.iterations <= 20, "{} Newton iterations", f.iterations);
+    let b1 = &f.coefficients[1];
+    assert!(
+        (b1.estimate - 5e-6).abs() < 4.0 * b1.se,
+        "slope {:e} ± {:e}, true 5e-6",
+        b1.estimate,
+        b1.se
+    );
+    let t = f.threshold(0.5, &[]).unwrap();
+    assert!(
+        (t.x - 3.5e6).abs() < 4.0 * t.se,
+        "x50 {:e} ± {:e}",
+        t.x,
+        t.se
+    );
+}
+
 fn separated(y: &[bool], xs: &[&[f64]]) -> Separation {
     match logistic(y, xs, 0.95) {
         Ok(Logistic::Separated(s)) => s,

@@ -185,7 +185,7 @@ fn fisher(z: &DMatrix<f64>, g: &DVector<f64>) -> DMatrix<f64> {
         let w = (p * (1.0 - p)).sqrt();
         zw.row_mut(i).scale_mut(w);
     }
-    zw.transpose() * zw
+    zw.tr_mul(&zw)
 }
 
 /// Newton–Raphson with step halving from γ = (logit ȳ, 0, …); returns γ, the
@@ -196,15 +196,17 @@ fn newton(z: &DMatrix<f64>, y: &[bool]) -> Result<(DVector<f64>, f64, usize), Fi
     let mut g = DVector::<f64>::zeros(k);
     g[0] = (ybar / (1.0 - ybar)).ln();
     let mut ll = log_likelihood(z, y, &g);
+    let mut previous = f64::INFINITY;
     for it in 1..=MAX_ITER {
         let eta = z * &g;
         let resid = DVector::from_iterator(
             y.len(),
             eta.iter()
                 .zip(y)
-                .map(|(&e, &b)| if b { 1.0 } else { 0.0 } - sigmoid(e)),
+                // y − π without cancellation: 1 − σ(η) = σ(−η)
+                .map(|(&e, &b)| if b { sigmoid(-e) } else { -sigmoid(e) }),
         );
-        let grad = z.transpose() * resid;
+        let grad = z.tr_mul(&resid);
         let chol = fisher(z, &g)
             .cholesky()
             .ok_or(FitError::NotConverged("logistic Newton iteration"))?;
@@ -213,10 +215,15 @@ fn newton(z: &DMatrix<f64>, y: &[bool]) -> Result<(DVector<f64>, f64, usize), Fi
         if !decrement.is_finite() {
             return Err(FitError::NotConverged("logistic Newton iteration"));
         }
-        // quadratic convergence: once λ² is at round-off level the MLE is reached
-        if decrement <= 1e-24 * (1.0 + ll.abs()) {
+        // Quadratic convergence: once λ² is at round-off level the MLE is reached. Near the
+        // MLE λ² falls as its square each step; when it stops falling (by half) it is the
+        // round-off floor of the gradient, a sum of n terms (8·10⁻¹⁴ at n = 2.5·10⁵, far
+        // above 10⁻²⁴|ℓ|): the step is then ~10⁻⁷ of a standard error and the fit is done.
+        if decrement <= 1e-24 * (1.0 + ll.abs()) || (decrement < 1e-8 && decrement > 0.5 * previous)
+        {
             return Ok((g, ll, it));
         }
+        previous = decrement;
         let mut t = 1.0;
         loop {
             let cand = &g + &step * t;
