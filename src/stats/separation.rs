@@ -96,16 +96,26 @@ fn signed_rows(outcome: &[bool], z: &DMatrix<f64>) -> Vec<Vec<f64>> {
         .collect()
 }
 
+/// The distinct rows, in first-seen order. A design study has many observations per design
+/// point (10⁶ runs over 10⁴ points): a repeated row is the same constraint, and the simplex
+/// works on the distinct ones (it slowed to a minute on 10⁶ rows).
+fn distinct(rows: &[Vec<f64>]) -> Vec<&Vec<f64>> {
+    let mut seen = std::collections::HashSet::new();
+    rows.iter()
+        .filter(|r| seen.insert(r.iter().map(|v| v.to_bits()).collect::<Vec<u64>>()))
+        .collect()
+}
+
 fn by_programme(outcome: &[bool], z: &DMatrix<f64>) -> Option<SeparationKind> {
-    let rows = signed_rows(outcome, z);
+    let all = signed_rows(outcome, z);
+    let rows = distinct(&all);
     let k = z.ncols();
-    let n = rows.len() as f64;
-    // programme 1: maximise Σ_i s_i z_iᵀγ, s_i z_iᵀγ ≥ 0, |γ_j| ≤ 1
+    let n = all.len() as f64;
+    // programme 1: maximise Σ_i s_i z_iᵀγ (over every observation), s_i z_iᵀγ ≥ 0, |γ_j| ≤ 1
+    let sums: Vec<f64> = (0..k).map(|j| all.iter().map(|r| r[j]).sum()).collect();
     let mut lp = Problem::new(OptimizationDirection::Maximize);
-    let vars: Vec<_> = (0..k)
-        .map(|j| lp.add_var(rows.iter().map(|r| r[j]).sum(), (-1.0, 1.0)))
-        .collect();
-    for r in &rows {
+    let vars: Vec<_> = sums.iter().map(|&c| lp.add_var(c, (-1.0, 1.0))).collect();
+    for &r in &rows {
         let expr: Vec<_> = vars
             .iter()
             .zip(r)
@@ -118,15 +128,11 @@ fn by_programme(outcome: &[bool], z: &DMatrix<f64>) -> Option<SeparationKind> {
     }
     let sol = lp.solve().ok()?.into_solution().ok()?;
     let gamma: Vec<f64> = vars.iter().map(|v| sol.var_value(*v)).collect();
-    let margins: Vec<f64> = rows
-        .iter()
-        .map(|r| r.iter().zip(&gamma).map(|(a, b)| a * b).sum())
-        .collect();
-    let total: f64 = margins.iter().sum();
+    let margin = |r: &[f64]| -> f64 { r.iter().zip(&gamma).map(|(a, b)| a * b).sum() };
+    let total: f64 = sums.iter().zip(&gamma).map(|(a, b)| a * b).sum();
     let feasible = rows
         .iter()
-        .zip(&margins)
-        .all(|(r, m)| *m >= -CHECK_TOL * (1.0 + r.iter().map(|v| v.abs()).sum::<f64>()));
+        .all(|r| margin(r) >= -CHECK_TOL * (1.0 + r.iter().map(|v| v.abs()).sum::<f64>()));
     if !(feasible && total > MIN_OBJECTIVE * n) {
         return None;
     }
@@ -134,7 +140,7 @@ fn by_programme(outcome: &[bool], z: &DMatrix<f64>) -> Option<SeparationKind> {
     let mut lp = Problem::new(OptimizationDirection::Maximize);
     let vars: Vec<_> = (0..k).map(|_| lp.add_var(0.0, (-1.0, 1.0))).collect();
     let tau = lp.add_var(1.0, (0.0, 1.0));
-    for r in &rows {
+    for &r in &rows {
         let mut expr: Vec<_> = vars
             .iter()
             .zip(r)
