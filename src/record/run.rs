@@ -5,8 +5,9 @@ use crate::common::Value;
 use crate::scene::Status;
 use serde::{Deserialize, Serialize};
 
-/// A metric value as stored: typed, null where undefined.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+/// A metric value as stored: typed, null where undefined. Written as the bare JSON value
+/// (`true`, `3`, `0.25`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(untagged)]
 pub enum MetricValue {
     /// A yes/no.
@@ -15,6 +16,35 @@ pub enum MetricValue {
     Int(i64),
     /// A number.
     Float(f64),
+}
+
+/// Read as serde's untagged enum read it (a bool, then an integer that fits i64, then any
+/// number), without its cost: the untagged reader buffers every value and builds an error
+/// message for each variant it rejects, which was most of `pdstudy collect`'s parsing time
+/// at 10⁶ records of 16 metrics.
+impl<'de> Deserialize<'de> for MetricValue {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl serde::de::Visitor<'_> for V {
+            type Value = MetricValue;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a yes/no, a count or a number")
+            }
+            fn visit_bool<E>(self, b: bool) -> Result<MetricValue, E> {
+                Ok(MetricValue::Bool(b))
+            }
+            fn visit_i64<E>(self, i: i64) -> Result<MetricValue, E> {
+                Ok(MetricValue::Int(i))
+            }
+            fn visit_u64<E>(self, u: u64) -> Result<MetricValue, E> {
+                Ok(i64::try_from(u).map_or(MetricValue::Float(u as f64), MetricValue::Int))
+            }
+            fn visit_f64<E>(self, x: f64) -> Result<MetricValue, E> {
+                Ok(MetricValue::Float(x))
+            }
+        }
+        d.deserialize_any(V)
+    }
 }
 
 impl MetricValue {
@@ -169,6 +199,44 @@ impl RunRecord {
         match self.metric(metric)? {
             MetricValue::Bool(b) => Some(*b),
             _ => None,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::MetricValue::{self, *};
+
+    /// The values the untagged reader gave, kind and bits, and its refusals.
+    #[test]
+    fn metric_values_read_as_the_untagged_enum_did() {
+        let read = |s: &str| serde_json::from_str::<Option<MetricValue>>(s).ok();
+        assert_eq!(read("true"), Some(Some(Bool(true))));
+        assert_eq!(read("3"), Some(Some(Int(3))));
+        assert_eq!(read("-9223372036854775808"), Some(Some(Int(i64::MIN))));
+        assert_eq!(
+            read("9223372036854775808"),
+            Some(Some(Float(2f64.powi(63))))
+        );
+        assert_eq!(read("3.0"), Some(Some(Float(3.0))));
+        assert_eq!(
+            read("-0.0").map(|v| v.map(|v| match v {
+                Float(x) => x.to_bits(),
+                _ => 0,
+            })),
+            Some(Some((-0.0f64).to_bits()))
+        );
+        assert_eq!(read("1e-310"), Some(Some(Float(1e-310))));
+        assert_eq!(read("null"), Some(None));
+        assert_eq!(read("\"3\""), None);
+        assert_eq!(read("[1]"), None);
+        for v in [Bool(false), Int(-7), Float(0.1), Float(1e300)] {
+            let text = serde_json::to_string(&v).unwrap();
+            assert_eq!(
+                serde_json::from_str::<MetricValue>(&text).unwrap(),
+                v,
+                "{text}"
+            );
         }
     }
 }
