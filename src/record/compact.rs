@@ -183,8 +183,28 @@ impl CompactRecord {
 
     /// The stored value of a metric, if defined.
     pub fn metric(&self, name: &str) -> Option<MetricValue> {
-        let i = self.names.iter().position(|n| &**n == name)?;
+        let i = self.position(name)?;
         self.values.get(i, self.names.len())
+    }
+
+    /// The position of a metric among the record's names. The tables read one metric of
+    /// every record in turn, and the records of a study share one list of names: the last
+    /// answer is kept per thread (by the list's and the name's addresses) and checked
+    /// against the name before it is used, so a stale guess costs one comparison, never a
+    /// wrong value. This was a sixth of `pdstudy collect`'s time at 10⁶ records.
+    fn position(&self, name: &str) -> Option<usize> {
+        thread_local! {
+            static LAST: std::cell::Cell<(usize, usize, usize)> =
+                const { std::cell::Cell::new((0, 0, usize::MAX)) };
+        }
+        let key = (self.names.as_ptr() as usize, name.as_ptr() as usize);
+        let (list, text, i) = LAST.get();
+        if (list, text) == key && self.names.get(i).is_some_and(|n| &**n == name) {
+            return Some(i);
+        }
+        let i = self.names.iter().position(|n| &**n == name)?;
+        LAST.set((key.0, key.1, i));
+        Some(i)
     }
 
     /// Whether the run ended `ok`.

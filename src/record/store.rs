@@ -116,8 +116,20 @@ impl Store {
     pub fn all(&self) -> (StoredRuns, Vec<String>) {
         let mut out = StoredRuns::default();
         let mut bad = Vec::new();
-        for dir in self.folders() {
-            let parsed: Vec<Result<RunRecord, String>> = Self::files_in(&dir)
+        let folders = self.folders();
+        // Room for every record at once: growing a map of 10⁶ records rehashes it into
+        // fresh pages twenty times (a tenth of collect's time). Entries, not only records,
+        // are counted: an upper bound is enough.
+        out.reserve(
+            folders
+                .iter()
+                .map(|d| fs::read_dir(d).map_or(0, |r| r.count()))
+                .sum(),
+        );
+        // Parse a folder's files in parallel while the previous folder's records are made
+        // compact (which shares texts, so it is serial).
+        let parse = |dir: &Path| -> Vec<Result<RunRecord, String>> {
+            Self::files_in(dir)
                 .par_iter()
                 .map(|p| {
                     fs::read(p)
@@ -125,14 +137,22 @@ impl Store {
                         .and_then(|b| serde_json::from_slice::<RunRecord>(&b).ok())
                         .ok_or_else(|| p.display().to_string())
                 })
-                .collect();
+                .collect()
+        };
+        let mut keep = |parsed: Vec<Result<RunRecord, String>>| {
             for r in parsed {
                 match r {
                     Ok(r) => out.insert(r),
                     Err(p) => bad.push(p),
                 }
             }
+        };
+        let mut pending = Vec::new();
+        for dir in &folders {
+            let previous = std::mem::take(&mut pending);
+            pending = rayon::join(|| parse(dir), || keep(previous)).0;
         }
+        keep(pending);
         bad.sort();
         (out, bad)
     }

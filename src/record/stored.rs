@@ -68,6 +68,11 @@ impl StoredRuns {
         self.get(key).is_some()
     }
 
+    /// Makes room for `n` more records with digest keys.
+    pub fn reserve(&mut self, n: usize) {
+        self.digests.reserve(n);
+    }
+
     /// Records stored.
     pub fn len(&self) -> usize {
         self.digests.len() + self.others.len()
