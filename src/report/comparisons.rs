@@ -20,13 +20,15 @@
 
 use crate::common::Value;
 use crate::report::groups::{Group, label, summarised};
-use crate::report::resolution::pair_resolution;
+use crate::report::resolution::{coarser, resolution};
 use crate::stats::{
     SignedRankOptions, hedges_g, hedges_j, holm, mann_whitney, one_sample_t, paired, spearman,
     welch, wilcoxon_signed_rank,
 };
 use crate::study::StudyFile;
 use crate::table::{Column, Table, TableError};
+use rayon::prelude::*;
+use std::collections::HashMap;
 
 /// One comparison row.
 #[derive(Debug, Clone, PartialEq)]
@@ -141,6 +143,9 @@ impl Row {
 
 const M: &str = "heterogeneity";
 
+/// A context (the other axes' values) and its levels: (M, grid point), sorted by M.
+type Context<'g, 'a> = (Vec<(String, Value)>, Vec<(f64, &'g Group<'a>)>);
+
 /// The grid values of a group without axis `skip`.
 fn context_of(g: &Group, skip: usize) -> Vec<(String, Value)> {
     g.grid
@@ -175,68 +180,109 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
         return Vec::new();
     };
     let level = study.output_options.confidence_level;
-    // Contexts: the other axes' values, in first-seen order.
-    let mut contexts: Vec<Vec<(String, Value)>> = Vec::new();
+    // Contexts: the other axes' values, in first-seen order, each with its levels sorted by
+    // M. Each group's context is found once, by its Debug text (exact for floats): a design
+    // has up to 10⁴ grid points.
+    let mut contexts: Vec<Context> = Vec::new();
+    let mut index: HashMap<String, usize> = HashMap::new();
     for g in groups {
         let c = context_of(g, mi);
-        if !contexts.contains(&c) {
-            contexts.push(c);
+        let i = *index.entry(format!("{c:?}")).or_insert_with(|| {
+            contexts.push((c, Vec::new()));
+            contexts.len() - 1
+        });
+        if let Some(m) = g.grid[mi].1.as_f64() {
+            contexts[i].1.push((m, g));
         }
     }
+    for (_, levels) in &mut contexts {
+        levels.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    // One metric's family of rows per task (Holm is per metric), in metric order.
+    summarised(study)
+        .par_iter()
+        .map(|(metric, _)| metric_rows(metric, &contexts, level))
+        .collect::<Vec<Vec<Row>>>()
+        .concat()
+}
+
+/// One level of one context for one metric: its values read once (a level takes part in
+/// every pair of its context and in the trend).
+struct Level<'g, 'a> {
+    /// Its M.
+    m: f64,
+    group: &'g Group<'a>,
+    /// Usable values of the distinct runs, in seed order.
+    values: Vec<f64>,
+    /// (seed index, value) of the distinct runs, in seed order.
+    by_seed: Vec<(u64, Option<f64>)>,
+    /// The metric's resolution at this grid point.
+    resolution: Option<f64>,
+}
+
+/// A metric's level at grid point `g` of heterogeneity `m`.
+fn level_of<'g, 'a>(metric: &str, m: f64, g: &'g Group<'a>) -> Level<'g, 'a> {
+    let by_seed: Vec<(u64, Option<f64>)> = g
+        .distinct()
+        .map(|r| (r.seed_index(), r.value(metric)))
+        .collect();
+    Level {
+        m,
+        group: g,
+        values: by_seed.iter().filter_map(|x| x.1).collect(),
+        by_seed,
+        resolution: resolution(metric, g),
+    }
+}
+
+/// The pair and trend rows of one metric over every context, with Holm's adjustment over
+/// the metric's pairs.
+fn metric_rows(metric: &str, contexts: &[Context], level: f64) -> Vec<Row> {
     let mut out = Vec::new();
-    for (metric, _) in summarised(study) {
-        let first = out.len();
-        for ctx in &contexts {
-            let mut levels: Vec<(f64, &Group)> = groups
-                .iter()
-                .filter(|g| context_of(g, mi) == *ctx)
-                .filter_map(|g| g.grid[mi].1.as_f64().map(|m| (m, g)))
-                .collect();
-            levels.sort_by(|a, b| a.0.total_cmp(&b.0));
-            for i in 0..levels.len() {
-                for j in i + 1..levels.len() {
-                    out.push(pair_row(metric, ctx, levels[i], levels[j], level));
-                }
-            }
-            // Spearman over the distinct runs: a deterministic level contributes one value.
-            let xy: Vec<(f64, f64)> = levels
-                .iter()
-                .flat_map(|(m, g)| g.values(metric).into_iter().map(move |v| (*m, v)))
-                .collect();
-            let s = spearman(&xy);
-            let mut row = Row::empty(metric, "trend", "spearman");
-            row.context = label(ctx);
-            row.context_values = ctx.clone();
-            row.m_a = levels.first().map(|l| l.0);
-            row.m_b = levels.last().map(|l| l.0);
-            row.n_a = xy.len();
-            row.spearman_rho = s.rho;
-            row.spearman_p = s.p;
-            row.p = s.p;
-            out.push(row);
-        }
-        // Holm over the family of this metric's pair comparisons.
-        let idx: Vec<usize> = (first..out.len())
-            .filter(|&k| out[k].comparison == "pair")
+    for (ctx, groups) in contexts {
+        let levels: Vec<Level> = groups
+            .iter()
+            .map(|&(m, g)| level_of(metric, m, g))
             .collect();
-        let pp = holm(&idx.iter().map(|&k| out[k].p).collect::<Vec<_>>());
-        let pd = holm(&idx.iter().map(|&k| out[k].paired_p).collect::<Vec<_>>());
-        for (n, &k) in idx.iter().enumerate() {
-            out[k].p_holm = pp[n];
-            out[k].paired_p_holm = pd[n];
+        for i in 0..levels.len() {
+            for j in i + 1..levels.len() {
+                out.push(pair_row(metric, ctx, &levels[i], &levels[j], level));
+            }
         }
+        // Spearman over the distinct runs: a deterministic level contributes one value.
+        let xy: Vec<(f64, f64)> = levels
+            .iter()
+            .flat_map(|l| l.values.iter().map(move |&v| (l.m, v)))
+            .collect();
+        let s = spearman(&xy);
+        let mut row = Row::empty(metric, "trend", "spearman");
+        row.context = label(ctx);
+        row.context_values = ctx.clone();
+        row.m_a = levels.first().map(|l| l.m);
+        row.m_b = levels.last().map(|l| l.m);
+        row.n_a = xy.len();
+        row.spearman_rho = s.rho;
+        row.spearman_p = s.p;
+        row.p = s.p;
+        out.push(row);
+    }
+    // Holm over the family of this metric's pair comparisons.
+    let idx: Vec<usize> = (0..out.len())
+        .filter(|&k| out[k].comparison == "pair")
+        .collect();
+    let pp = holm(&idx.iter().map(|&k| out[k].p).collect::<Vec<_>>());
+    let pd = holm(&idx.iter().map(|&k| out[k].paired_p).collect::<Vec<_>>());
+    for (n, &k) in idx.iter().enumerate() {
+        out[k].p_holm = pp[n];
+        out[k].paired_p_holm = pd[n];
     }
     out
 }
 
-fn pair_row(
-    metric: &str,
-    ctx: &[(String, Value)],
-    (ma, ga): (f64, &Group),
-    (mb, gb): (f64, &Group),
-    level: f64,
-) -> Row {
-    let (a, b) = (ga.values(metric), gb.values(metric));
+fn pair_row(metric: &str, ctx: &[(String, Value)], la: &Level, lb: &Level, level: f64) -> Row {
+    let (ga, gb) = (la.group, lb.group);
+    let (ma, mb) = (la.m, lb.m);
+    let (a, b) = (&la.values, &lb.values);
     let test = match (ga.deterministic, gb.deterministic) {
         (false, false) => "welch",
         (true, true) => "exact",
@@ -253,7 +299,7 @@ fn pair_row(
     row.deterministic_b = gb.deterministic;
     match (ga.deterministic, gb.deterministic) {
         (false, false) => {
-            let w = welch(&a, &b, level);
+            let w = welch(a, b, level);
             row.diff = w.diff;
             row.diff_ci_low = w.ci_low;
             row.diff_ci_high = w.ci_high;
@@ -261,33 +307,34 @@ fn pair_row(
             row.welch_df = w.df;
             row.welch_p = w.p;
             row.p = w.p;
-            let pairs: Vec<(f64, f64)> = ga
-                .distinct()
-                .filter_map(|ra| {
-                    let rb = gb
-                        .distinct()
-                        .find(|rb| rb.seed_index() == ra.seed_index())?;
-                    Some((ra.value(metric)?, rb.value(metric)?))
-                })
+            // b's run of each seed (the first, as a seed has one distinct run per point).
+            let mut of_seed: HashMap<u64, Option<f64>> = HashMap::new();
+            for &(seed, v) in &lb.by_seed {
+                of_seed.entry(seed).or_insert(v);
+            }
+            let pairs: Vec<(f64, f64)> = la
+                .by_seed
+                .iter()
+                .filter_map(|&(seed, va)| Some((va?, (*of_seed.get(&seed)?)?)))
                 .collect();
             let p = paired(&pairs, level);
             row.paired_n = p.n_pairs;
             row.paired_diff = p.mean_diff;
             row.paired_t = p.t;
             row.paired_p = p.p;
-            let u = mann_whitney(&a, &b);
+            let u = mann_whitney(a, b);
             row.mwu_u = u.u_a;
             row.mwu_p = u.p;
-            row.hedges_g = hedges_g(&a, &b).g;
+            row.hedges_g = hedges_g(a, b).g;
         }
         (true, false) => {
             if let Some(&exact) = a.first() {
-                one_sample(&mut row, &b, exact, 1.0, level);
+                one_sample(&mut row, b, exact, 1.0, level);
             }
         }
         (false, true) => {
             if let Some(&exact) = b.first() {
-                one_sample(&mut row, &a, exact, -1.0, level);
+                one_sample(&mut row, a, exact, -1.0, level);
             }
         }
         (true, true) => {
@@ -296,7 +343,7 @@ fn pair_row(
             }
         }
     }
-    row.resolution = pair_resolution(metric, ga, gb);
+    row.resolution = coarser(la.resolution, lb.resolution);
     row.below_resolution = row.diff.zip(row.resolution).map(|(d, r)| d.abs() < r);
     row
 }
@@ -449,7 +496,13 @@ mod tests {
         let (zero, random) = (compact(&zero), compact(&random));
         let ga = group(0.0, placed(&zero), true);
         let gb = group(0.05, placed(&random), false);
-        let r = pair_row("crack_length", &[], (0.0, &ga), (0.05, &gb), 0.95);
+        let r = pair_row(
+            "crack_length",
+            &[],
+            &level_of("crack_length", 0.0, &ga),
+            &level_of("crack_length", 0.05, &gb),
+            0.95,
+        );
         assert_eq!(r.test, "one-sample t");
         assert_eq!((r.n_a, r.n_b), (1, 5));
         assert!((r.diff.unwrap() - 0.26).abs() < 1e-12);
@@ -460,7 +513,13 @@ mod tests {
         assert!((r.wilcoxon_p.unwrap() - 0.125).abs() < 1e-12);
         assert!(r.welch_p.is_none() && r.mwu_p.is_none() && r.paired_p.is_none());
         // The same pair the other way round: b − a changes sign, the p does not.
-        let s = pair_row("crack_length", &[], (0.0, &gb), (0.05, &ga), 0.95);
+        let s = pair_row(
+            "crack_length",
+            &[],
+            &level_of("crack_length", 0.0, &gb),
+            &level_of("crack_length", 0.05, &ga),
+            0.95,
+        );
         assert!((s.diff.unwrap() + 0.26).abs() < 1e-12);
         assert!((s.diff_ci_low.unwrap() + 0.5458525190987022).abs() < 1e-9);
         assert!((s.p.unwrap() - r.p.unwrap()).abs() < 1e-15);
@@ -469,7 +528,13 @@ mod tests {
         // Two deterministic levels: the exact difference, no test.
         let other = compact(&[rec(0, 1.5, None)]);
         let gc = group(0.1, placed(&other), true);
-        let e = pair_row("crack_length", &[], (0.0, &ga), (0.1, &gc), 0.95);
+        let e = pair_row(
+            "crack_length",
+            &[],
+            &level_of("crack_length", 0.0, &ga),
+            &level_of("crack_length", 0.1, &gc),
+            0.95,
+        );
         assert_eq!((e.test, e.diff, e.p), ("exact", Some(0.5), None));
     }
 }

@@ -7,6 +7,7 @@ use crate::report::comparisons;
 use crate::report::groups::{Group, label};
 use crate::report::summary;
 use crate::study::StudyFile;
+use std::collections::HashMap;
 use std::fmt::Write;
 
 fn num(v: Option<f64>) -> String {
@@ -25,6 +26,18 @@ fn p(v: Option<f64>) -> String {
         Some(x) => format!("{x:.4}"),
     }
 }
+
+/// Rows of one metric's summary table shown in the report; the rest are in
+/// `summary.parquet`. A design of 10⁴ grid points would otherwise write 10⁵ table lines
+/// (a 24 MB report nobody reads); the committed studies have at most 66 points.
+const SHOWN_POINTS: usize = 100;
+
+/// Trend lines of one metric shown in the findings (one per context of the other axes);
+/// the rest are tallied in one line.
+const SHOWN_TRENDS: usize = 40;
+
+/// Rows of the table of significant pairs shown; the rest are in `comparisons.parquet`.
+const SHOWN_PAIRS: usize = 200;
 
 pub struct ReportInput<'a> {
     pub study: &'a StudyFile,
@@ -161,6 +174,9 @@ pub fn render(r: &ReportInput) -> String {
             metrics.push(&row.metric);
         }
     }
+    // One label per grid point, looked up by index (10⁴ grid points × 16 metrics of rows).
+    let labels: HashMap<usize, String> =
+        r.groups.iter().map(|g| (g.point, label(&g.grid))).collect();
     for m in metrics {
         let _ = writeln!(o, "### `{m}`\n");
         let _ = writeln!(
@@ -168,13 +184,9 @@ pub fn render(r: &ReportInput) -> String {
             "| grid point | n valid / n | mean | CI | half-width | resolution | median | wall s | seeds to halve |"
         );
         let _ = writeln!(o, "| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
-        for row in r.summary.iter().filter(|x| x.metric == m) {
-            let g = r
-                .groups
-                .iter()
-                .find(|g| g.point == row.point)
-                .map(|g| label(&g.grid))
-                .unwrap_or_default();
+        let rows: Vec<&summary::Row> = r.summary.iter().filter(|x| x.metric == m).collect();
+        for row in rows.iter().take(SHOWN_POINTS) {
+            let g = labels.get(&row.point).map_or("", String::as_str);
             let ci = if row.deterministic {
                 "exact (one deterministic run)".to_string()
             } else {
@@ -191,6 +203,13 @@ pub fn render(r: &ReportInput) -> String {
                 num(row.median),
                 row.wall_s,
                 row.seeds_to_halve.map_or("–".into(), |x| x.to_string())
+            );
+        }
+        if rows.len() > SHOWN_POINTS {
+            let _ = writeln!(
+                o,
+                "\n({} more grid points in `summary.parquet`)",
+                rows.len() - SHOWN_POINTS
             );
         }
         let _ = writeln!(o);
@@ -250,47 +269,83 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
             "No trend against M could be tested (the study has no `heterogeneity` axis, or too few valid runs).\n"
         );
     }
-    for t in &trends {
-        let rho = t.spearman_rho.unwrap_or(0.0);
-        let sig = t.spearman_p.is_some_and(|q| q < 0.05);
-        // The largest difference between the level means against the resolution.
-        let pairs: Vec<&comparisons::Row> = r
-            .comparisons
-            .iter()
-            .filter(|x| x.comparison == "pair" && x.metric == t.metric && x.context == t.context)
-            .collect();
-        let spread = pairs
-            .iter()
-            .filter_map(|x| x.diff.map(f64::abs))
-            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
-        let res = pairs
-            .iter()
-            .filter_map(|x| x.resolution)
-            .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
-        let below = matches!((spread, res), (Some(d), Some(q)) if d < q);
-        let verb = match (sig, rho > 0.0, below) {
-            (true, _, true) => "changes with M by less than its resolution",
-            (true, true, false) => "rises with M",
-            (true, false, false) => "falls with M",
-            (false, _, _) => "shows no significant monotone trend with M",
-        };
-        let tail = match (below, res) {
-            (true, Some(q)) => format!(
-                " (largest difference between levels {}, resolution {}: below the lattice resolution)",
-                num(spread),
-                num(Some(q))
-            ),
-            _ => String::new(),
-        };
-        let _ = writeln!(
-            o,
-            "- `{}` {verb} ({}): Spearman ρ = {:.3}, p = {}, n = {} distinct runs{tail}",
-            t.metric,
-            t.context,
-            rho,
-            p(t.spearman_p),
-            t.n_a
-        );
+    // The pair rows of each (metric, context), indexed once (a design has 10⁴ contexts).
+    let mut pairs_of: HashMap<(&str, &str), Vec<&comparisons::Row>> = HashMap::new();
+    for x in r.comparisons.iter().filter(|x| x.comparison == "pair") {
+        pairs_of
+            .entry((x.metric.as_str(), x.context.as_str()))
+            .or_default()
+            .push(x);
+    }
+    const VERBS: [&str; 4] = [
+        "changes with M by less than its resolution",
+        "rises with M",
+        "falls with M",
+        "shows no significant monotone trend with M",
+    ];
+    // Rows are metric-major: one block of trend lines per metric, the excess tallied.
+    for block in trends.chunk_by(|a, b| a.metric == b.metric) {
+        let mut more = [0usize; 4];
+        for (shown, t) in block.iter().enumerate() {
+            let rho = t.spearman_rho.unwrap_or(0.0);
+            let sig = t.spearman_p.is_some_and(|q| q < 0.05);
+            // The largest difference between the level means against the resolution.
+            let pairs = pairs_of
+                .get(&(t.metric.as_str(), t.context.as_str()))
+                .map_or(&[][..], Vec::as_slice);
+            let spread = pairs
+                .iter()
+                .filter_map(|x| x.diff.map(f64::abs))
+                .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
+            let res = pairs
+                .iter()
+                .filter_map(|x| x.resolution)
+                .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
+            let below = matches!((spread, res), (Some(d), Some(q)) if d < q);
+            let verb = match (sig, rho > 0.0, below) {
+                (true, _, true) => 0,
+                (true, true, false) => 1,
+                (true, false, false) => 2,
+                (false, _, _) => 3,
+            };
+            if shown >= SHOWN_TRENDS {
+                more[verb] += 1;
+                continue;
+            }
+            let tail = match (below, res) {
+                (true, Some(q)) => format!(
+                    " (largest difference between levels {}, resolution {}: below the lattice resolution)",
+                    num(spread),
+                    num(Some(q))
+                ),
+                _ => String::new(),
+            };
+            let _ = writeln!(
+                o,
+                "- `{}` {} ({}): Spearman ρ = {:.3}, p = {}, n = {} distinct runs{tail}",
+                t.metric,
+                VERBS[verb],
+                t.context,
+                rho,
+                p(t.spearman_p),
+                t.n_a
+            );
+        }
+        let n_more: usize = more.iter().sum();
+        if n_more > 0 {
+            let parts: Vec<String> = VERBS
+                .iter()
+                .zip(more)
+                .filter(|(_, n)| *n > 0)
+                .map(|(v, n)| format!("{v} in {n}"))
+                .collect();
+            let _ = writeln!(
+                o,
+                "- `{}`, {n_more} more contexts (all in `comparisons.parquet`): {}",
+                block[0].metric,
+                parts.join("; ")
+            );
+        }
     }
     let sig: Vec<&comparisons::Row> = r
         .comparisons
@@ -319,7 +374,7 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
         o,
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
-    for x in sig {
+    for x in sig.iter().take(SHOWN_PAIRS) {
         let na = if x.deterministic_a {
             "1 (exact)".to_string()
         } else {
@@ -351,6 +406,13 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
             p(x.wilcoxon_p),
             num(x.hedges_g),
             num(x.resolution),
+        );
+    }
+    if sig.len() > SHOWN_PAIRS {
+        let _ = writeln!(
+            o,
+            "\n({} more pairs at Holm-adjusted p < 0.05 in `comparisons.parquet`)",
+            sig.len() - SHOWN_PAIRS
         );
     }
     let _ = writeln!(o);

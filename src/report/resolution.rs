@@ -39,10 +39,10 @@ pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
     None
 }
 
-/// The resolution of a comparison of two grid points: the coarser of the two (an effect must
-/// exceed both to be resolved).
-pub fn pair_resolution(metric: &str, a: &Group, b: &Group) -> Option<f64> {
-    match (resolution(metric, a), resolution(metric, b)) {
+/// The resolution of a comparison of two grid points, from theirs: the coarser of the two
+/// (an effect must exceed both to be resolved).
+pub fn coarser(a: Option<f64>, b: Option<f64>) -> Option<f64> {
+    match (a, b) {
         (Some(x), Some(y)) => Some(x.max(y)),
         (x, y) => x.or(y),
     }
