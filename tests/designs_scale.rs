@@ -169,3 +169,20 @@ fn collect_reads_every_synthetic_record() {
     assert_eq!((st.total.ok, st.total.remaining), (10_000, 0));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A Sobol design of 12 loads × 4 M levels: one series per load would be 12 lines on the
+/// metric-against-M figure, more than `MAX_SERIES` (8), so each metric is drawn against the
+/// load instead, one series per M; a yes/no metric keeps only its `_vs_load` figure.
+#[test]
+fn a_crowded_design_is_drawn_against_its_range() {
+    let dir = std::env::temp_dir().join(format!("pdstudy-designs-figs-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    synthesize(&dir, 12, 3, true);
+    pdstudy::pipeline::collect(&dir, "test").unwrap();
+    let fig = |n: &str| dir.join("figures").join(n).exists();
+    assert!(fig("crack_length_vs_load.png") && !fig("crack_length_vs_M.png"));
+    assert!(fig("branched_vs_load.png") && !fig("branched_vs_M.png"));
+    // 48 grid points (≤ 100): the runs of each are still drawn.
+    assert!(fig("crack_length_strip.png"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

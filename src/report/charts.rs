@@ -11,7 +11,7 @@
 
 use crate::figures::FigureError;
 use crate::figures::chart::{
-    Axis, Chart, CurveGroup, Layer, Point, RefLine, Series, StripChart, StripGroup,
+    Axis, Chart, CurveGroup, Interval, Layer, Point, RefLine, Series, StripChart, StripGroup,
 };
 use crate::report::ReportError;
 use crate::report::groups::{Group, summarised};
@@ -137,6 +137,92 @@ fn series_against(groups: &[Group], rows: &[Row], metric: &str, xi: usize) -> Ve
     out
 }
 
+/// Most grid points drawn one by one, as a strip of runs each (the strip chart) or a line
+/// each (the Monte-Carlo error against run time): a design of 10⁴ grid points would make
+/// 10⁴ unreadable strips and lines (and a minute of drawing); its runs are in runs.parquet.
+pub const MAX_GRID_POINTS_DRAWN: usize = 100;
+
+/// Most points of a series drawn with their error bars: past this (a Sobol design of 2 500
+/// loads) the bars cover the means; the intervals stay in summary.parquet.
+const MAX_BARS: usize = 40;
+
+/// Draws a chart whose longest series has more than [`MAX_BARS`] points as a scatter of its
+/// means, without error bars or joining lines (a line through 2 500 noisy means is a
+/// smear); returns that length when it did.
+fn without_bars_if_crowded(chart: &mut Chart) -> Option<usize> {
+    let series = chart.layers.iter_mut().filter_map(|l| match l {
+        Layer::Series(s) => Some(s),
+        _ => None,
+    });
+    let mut series: Vec<&mut Series> = series.collect();
+    let most = series.iter().map(|s| s.points.len()).max()?;
+    if most <= MAX_BARS {
+        return None;
+    }
+    for s in series.iter_mut() {
+        s.join = false;
+    }
+    for p in series.iter_mut().flat_map(|s| s.points.iter_mut()) {
+        if matches!(p.interval, Interval::Ci { .. }) {
+            p.interval = Interval::None;
+        }
+    }
+    Some(most)
+}
+
+/// Most series a metric figure draws: past this the colours and markers repeat and the lines
+/// cannot be told apart.
+const MAX_SERIES: usize = 8;
+
+/// The numeric axis other than `skip` with the most distinct values over the grid points,
+/// if it has more than one.
+fn crowding_axis<'s>(
+    study: &'s StudyFile,
+    groups: &[Group],
+    skip: usize,
+) -> Option<(usize, &'s str)> {
+    (0..study.grid.len())
+        .filter(|&i| i != skip)
+        .filter_map(|i| {
+            let mut v: Vec<f64> = groups.iter().filter_map(|g| g.grid[i].1.as_f64()).collect();
+            v.sort_by(f64::total_cmp);
+            v.dedup();
+            (v.len() > 1).then_some((v.len(), i))
+        })
+        .max()
+        .map(|(_, i)| (i, study.grid[i].0.as_str()))
+}
+
+/// The series of a metric's main figure and the axis they are drawn against: the metric
+/// against M (or the study's first numeric axis), one series per value of the other axes.
+/// A design over a continuous range (a Sobol load) makes one series per design value, more
+/// than anyone can tell apart: the metric is then drawn against that range, one series per
+/// level of the others (per M). A yes/no metric has that figure already (`_vs_load`), so
+/// it gets none here.
+fn metric_series<'s>(
+    study: &'s StudyFile,
+    groups: &[Group],
+    rows: &[Row],
+    metric: &str,
+    is_flag: bool,
+) -> Option<(Vec<Series>, &'s str)> {
+    let (mi, key) = x_axis(study)?;
+    let s = series_against(groups, rows, metric, mi);
+    if s.len() <= MAX_SERIES {
+        return Some((s, key));
+    }
+    let (ai, akey) = crowding_axis(study, groups, mi)?;
+    if is_flag && akey == LOAD {
+        return None;
+    }
+    let t = series_against(groups, rows, metric, ai);
+    Some(if t.len() <= MAX_SERIES {
+        (t, akey)
+    } else {
+        (s, key)
+    })
+}
+
 /// Whether a metric takes more than one value over the study (a constant gets no figure).
 fn varies(groups: &[Group], metric: &str) -> bool {
     let mut first: Option<f64> = None;
@@ -190,8 +276,7 @@ pub fn write(
         if !varies(groups, metric) {
             continue;
         }
-        if let Some((mi, key)) = x_axis(study) {
-            let s = series_against(groups, rows, metric, mi);
+        if let Some((s, key)) = metric_series(study, groups, rows, metric, is_flag) {
             let (xl, _, symbol, _) = present::axis(key);
             let title = format!("{} against {symbol} ({pct:.0} % CI)", shown.label);
             let mut chart = s.into_iter().fold(
@@ -199,7 +284,10 @@ pub fn write(
                     .subtitled(subtitle.clone()),
                 |c, s| c.with(Layer::Series(s)),
             );
-            if !is_flag {
+            if let Some(most) = without_bars_if_crowded(&mut chart) {
+                chart.note =
+                    format!("means of {most} design points a series (CIs in summary.parquet)");
+            } else if !is_flag {
                 chart.note = format!("bars: {pct:.0} % t CI, none where n < {MIN_N_FOR_BAR}");
             }
             let suffix = if key == M {
@@ -219,7 +307,7 @@ pub fn write(
                 let s = series_against(groups, rows, metric, li);
                 let (xl, _, _, _) = present::axis(LOAD);
                 let title = format!("{} against load (Wilson {pct:.0} % CI)", shown.label);
-                let chart = s.into_iter().fold(
+                let mut chart = s.into_iter().fold(
                     Chart::new(
                         title.clone(),
                         Axis::linear(xl),
@@ -228,6 +316,10 @@ pub fn write(
                     .subtitled(subtitle.clone()),
                     |c, s| c.with(Layer::Series(s)),
                 );
+                if let Some(most) = without_bars_if_crowded(&mut chart) {
+                    chart.note =
+                        format!("no bars: CIs in summary.parquet ({most} points a series)");
+                }
                 put(
                     title,
                     format!("{metric}_vs_load.{ext}"),
@@ -235,6 +327,9 @@ pub fn write(
                     &|p| chart.write(p),
                 )?;
             }
+            continue;
+        }
+        if groups.len() > MAX_GRID_POINTS_DRAWN {
             continue;
         }
         let strips: Vec<StripGroup> = groups
