@@ -19,31 +19,20 @@ pub enum MetricValue {
 }
 
 /// Read as serde's untagged enum read it (a bool, then an integer that fits i64, then any
-/// number), without its cost: the untagged reader buffers every value and builds an error
-/// message for each variant it rejects, which was most of `pdstudy collect`'s parsing time
-/// at 10⁶ records of 16 metrics.
+/// number), through [`Value`]'s reader: serde's untagged reader buffers every value and
+/// builds an error message for each variant it rejects, which was most of `pdstudy
+/// collect`'s parsing time at 10⁶ records of 16 metrics.
 impl<'de> Deserialize<'de> for MetricValue {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
-        struct V;
-        impl serde::de::Visitor<'_> for V {
-            type Value = MetricValue;
-            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
-                f.write_str("a yes/no, a count or a number")
-            }
-            fn visit_bool<E>(self, b: bool) -> Result<MetricValue, E> {
-                Ok(MetricValue::Bool(b))
-            }
-            fn visit_i64<E>(self, i: i64) -> Result<MetricValue, E> {
-                Ok(MetricValue::Int(i))
-            }
-            fn visit_u64<E>(self, u: u64) -> Result<MetricValue, E> {
-                Ok(i64::try_from(u).map_or(MetricValue::Float(u as f64), MetricValue::Int))
-            }
-            fn visit_f64<E>(self, x: f64) -> Result<MetricValue, E> {
-                Ok(MetricValue::Float(x))
-            }
+        match Value::deserialize(d)? {
+            Value::Bool(b) => Ok(MetricValue::Bool(b)),
+            Value::Int(i) => Ok(MetricValue::Int(i)),
+            Value::Float(x) => Ok(MetricValue::Float(x)),
+            Value::Text(t) => Err(serde::de::Error::invalid_type(
+                serde::de::Unexpected::Str(&t),
+                &"a yes/no, a count or a number",
+            )),
         }
-        d.deserialize_any(V)
     }
 }
 
