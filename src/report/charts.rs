@@ -278,7 +278,12 @@ pub fn write(
         }
         if let Some((s, key)) = metric_series(study, groups, rows, metric, is_flag) {
             let (xl, _, symbol, _) = present::axis(key);
-            let title = format!("{} against {symbol} ({pct:.0} % CI)", shown.label);
+            let against = if key == LOAD {
+                format!("load {symbol}")
+            } else {
+                symbol.to_string()
+            };
+            let title = format!("{} against {against} ({pct:.0} % CI)", shown.label);
             let mut chart = s.into_iter().fold(
                 Chart::new(title.clone(), Axis::linear(xl), Axis::linear(shown.label))
                     .subtitled(subtitle.clone()),
