@@ -184,5 +184,11 @@ fn a_crowded_design_is_drawn_against_its_range() {
     assert!(fig("branched_vs_load.png") && !fig("branched_vs_M.png"));
     // 48 grid points (≤ 100): the runs of each are still drawn.
     assert!(fig("crack_length_strip.png"));
+    // The report shows the main figures.
+    let report = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(
+        report.contains("](figures/crack_length_vs_load.png)"),
+        "not in report.md"
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -147,6 +147,19 @@ pub fn render(r: &ReportInput) -> String {
          reported as below resolution, not as an effect.\n"
     );
     findings(&mut o, r, &physical);
+    let main: Vec<&crate::report::charts::Written> = r.figures.iter().filter(|f| f.main).collect();
+    if !main.is_empty() {
+        let _ = writeln!(o, "## Figures\n");
+        let _ = writeln!(
+            o,
+            "The physical metrics against the study's axes (means with their intervals, n in \
+             the legends), the runs of each grid point and, for a beam, the force against the \
+             load-point displacement; the numerical health is under \"More figures\" below.\n"
+        );
+        for f in main {
+            let _ = writeln!(o, "![{}]({})\n", f.title, f.path);
+        }
+    }
     let _ = writeln!(o, "## Numerical health and controls\n");
     let _ = writeln!(
         o,
