@@ -496,13 +496,11 @@ mod tests {
         let (zero, random) = (compact(&zero), compact(&random));
         let ga = group(0.0, placed(&zero), true);
         let gb = group(0.05, placed(&random), false);
-        let r = pair_row(
-            "crack_length",
-            &[],
-            &level_of("crack_length", 0.0, &ga),
-            &level_of("crack_length", 0.05, &gb),
-            0.95,
-        );
+        let pair = |(ma, a): (f64, &Group), (mb, b): (f64, &Group)| {
+            let m = "crack_length";
+            pair_row(m, &[], &level_of(m, ma, a), &level_of(m, mb, b), 0.95)
+        };
+        let r = pair((0.0, &ga), (0.05, &gb));
         assert_eq!(r.test, "one-sample t");
         assert_eq!((r.n_a, r.n_b), (1, 5));
         assert!((r.diff.unwrap() - 0.26).abs() < 1e-12);
@@ -513,13 +511,7 @@ mod tests {
         assert!((r.wilcoxon_p.unwrap() - 0.125).abs() < 1e-12);
         assert!(r.welch_p.is_none() && r.mwu_p.is_none() && r.paired_p.is_none());
         // The same pair the other way round: b − a changes sign, the p does not.
-        let s = pair_row(
-            "crack_length",
-            &[],
-            &level_of("crack_length", 0.0, &gb),
-            &level_of("crack_length", 0.05, &ga),
-            0.95,
-        );
+        let s = pair((0.0, &gb), (0.05, &ga));
         assert!((s.diff.unwrap() + 0.26).abs() < 1e-12);
         assert!((s.diff_ci_low.unwrap() + 0.5458525190987022).abs() < 1e-9);
         assert!((s.p.unwrap() - r.p.unwrap()).abs() < 1e-15);
@@ -528,13 +520,7 @@ mod tests {
         // Two deterministic levels: the exact difference, no test.
         let other = compact(&[rec(0, 1.5, None)]);
         let gc = group(0.1, placed(&other), true);
-        let e = pair_row(
-            "crack_length",
-            &[],
-            &level_of("crack_length", 0.0, &ga),
-            &level_of("crack_length", 0.1, &gc),
-            0.95,
-        );
+        let e = pair((0.0, &ga), (0.1, &gc));
         assert_eq!((e.test, e.diff, e.p), ("exact", Some(0.5), None));
     }
 }

@@ -352,11 +352,16 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
                 .filter(|(_, n)| *n > 0)
                 .map(|(v, n)| format!("{v} in {n}"))
                 .collect();
+            // Each line is its own test at p < 0.05, not adjusted over the contexts: among
+            // many contexts about one in twenty shows a "trend" by chance alone.
             let _ = writeln!(
                 o,
-                "- `{}`, {n_more} more contexts (all in `comparisons.parquet`): {}",
+                "- `{}`, {n_more} more contexts (all in `comparisons.parquet`): {}; each at \
+                 p < 0.05 unadjusted, so about {:.0} of these {n_more} would show a trend by \
+                 chance alone",
                 block[0].metric,
-                parts.join("; ")
+                parts.join("; "),
+                0.05 * n_more as f64
             );
         }
     }
