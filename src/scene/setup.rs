@@ -6,7 +6,7 @@ use crate::model::{
     Kernel, Lattice, Material, PlaneMode, Quantile, StrengthSupport, WeibullStrength,
 };
 use crate::scene::{ParamError, Params, RunRequest, SetupError};
-use crate::solver::{BodyLoad, PdSystem, SystemSpec};
+use crate::solver::{BodyLoad, ForceLoop, PdSystem, SystemSpec};
 
 pub(crate) fn material(p: &Params) -> Result<Material, SetupError> {
     let m = Material {
@@ -56,8 +56,12 @@ pub(crate) fn lattice(p: &Params, nx: usize, ny: usize, dx: f64) -> Result<Latti
     Ok(Lattice::new(nx, ny, dx, m.floor() as usize)?)
 }
 
-/// Sets Δt from solver.dt or solver.dt_factor (SPEC §1.7).
+/// Sets Δt from solver.dt or solver.dt_factor (SPEC §1.7), and the force loop
+/// (`solver.force_loop`, checked against its choices when the study was read).
 pub(crate) fn time_step(sys: &mut PdSystem, p: &Params) -> Result<(), SetupError> {
+    if let Some(l) = ForceLoop::parse(p.text("solver.force_loop")) {
+        sys.set_force_loop(l);
+    }
     let allow = p.bool("solver.allow_unstable_dt");
     let dt = match p.opt_f64("solver.dt") {
         Some(dt) => dt,

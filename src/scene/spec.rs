@@ -4,6 +4,7 @@
 use crate::model::weibull::SHAPE_RANGE;
 use crate::model::{BondSampling, Covariance, HeterogeneityModel, Quantile, StrengthSupport};
 use crate::scene::params::{Kind, NON_NEGATIVE, POSITIVE, ParamSpec, Value};
+use crate::solver::ForceLoop;
 
 /// A parameter spec (a `const fn`, so that scenes can list theirs in constants).
 pub(crate) const fn spec(
@@ -172,6 +173,12 @@ const COMMON: &[ParamSpec] = &[
         "accept Δt above Δt_c (stability checks only)",
         Kind::Bool,
     ),
+    spec(
+        "solver.force_loop",
+        "",
+        "force loop: exact (correctly rounded √ and ÷; every committed result) or fast (1/|ξ+η| by Newton, equal to round-off, ~1.5× faster)",
+        Kind::Choice(&ForceLoop::NAMES),
+    ),
 ];
 
 /// The crack-point threshold of scenes with a crack (scaled with m: `crack_threshold`).
@@ -215,6 +222,7 @@ pub(crate) fn common_defaults(rho: f64, e: f64, g: f64) -> Vec<(&'static str, Va
         f("scene.horizon_factor", 6.0),
         f("solver.dt_factor", 0.7),
         ("solver.allow_unstable_dt", Value::Bool(false)),
+        ("solver.force_loop", Value::Text("exact".into())),
     ]
 }
 

@@ -32,6 +32,8 @@
 //! monomorphised per band, so the per-offset path compiles to the code it was and stays
 //! bit-identical, with no per-step cost.
 
+use super::pair_arith::{Arith, Exact, Fast};
+
 /// Constants of one half-stencil offset (a, b).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct PairCoef {
@@ -187,6 +189,40 @@ impl Band {
     }
 }
 
+/// Which force loop a run uses (`solver.force_loop`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum ForceLoop {
+    /// [`super::pair_arith::Exact`]: correctly rounded √ and division; the loop every
+    /// committed result was computed with.
+    #[default]
+    Exact,
+    /// [`super::pair_arith::Fast`]: 1/|ξ+η| by Newton from an f32 seed, fused multiply-adds;
+    /// equal to the exact loop to round-off, about 1.5 times as fast.
+    Fast,
+}
+
+impl ForceLoop {
+    /// The study-file names, in the order of [`ForceLoop::parse`].
+    pub const NAMES: [&'static str; 2] = ["exact", "fast"];
+
+    /// From its study-file name.
+    pub fn parse(s: &str) -> Option<ForceLoop> {
+        match s {
+            "exact" => Some(ForceLoop::Exact),
+            "fast" => Some(ForceLoop::Fast),
+            _ => None,
+        }
+    }
+
+    /// Its study-file name.
+    pub fn name(self) -> &'static str {
+        match self {
+            ForceLoop::Exact => "exact",
+            ForceLoop::Fast => "fast",
+        }
+    }
+}
+
 /// Instruction set chosen once at start-up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Isa {
@@ -227,7 +263,7 @@ impl Isa {
 /// Pair force of one row of pairs; returns whether any breakable bond reached s0.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_row<R: Critical>(
+fn pair_row<R: Critical, A: Arith>(
     ux_p: &[f64],
     uy_p: &[f64],
     ux_q: &[f64],
@@ -253,18 +289,18 @@ fn pair_row<R: Critical>(
     for i in 0..n {
         let ex = c.ax + (ux_q[i] - ux_p[i]);
         let ey = c.ay + (uy_q[i] - uy_p[i]);
-        let r = (ex * ex + ey * ey).sqrt();
+        let r = A::measure(ex, ey);
         let s = st[i];
-        let over = r >= rc.at(i);
+        let over = r >= A::critical(rc.at(i));
         let live = (s == 2) | ((s == 1) & !over);
         broke |= (s == 1) & over;
         // c s V_j (ξ+η)/|ξ+η| with s = (r − |ξ|)/|ξ| (eq 7, 9).
-        let g = c.cfl * (r - c.len) / r;
+        let g = A::factor(r, c);
         let g = if live { g } else { 0.0 };
-        fx_p[i] += g * ex;
-        fy_p[i] += g * ey;
-        fx_q[i] -= g * ex;
-        fy_q[i] -= g * ey;
+        fx_p[i] = A::add(fx_p[i], g, ex);
+        fy_p[i] = A::add(fy_p[i], g, ey);
+        fx_q[i] = A::sub(fx_q[i], g, ex);
+        fy_q[i] = A::sub(fy_q[i], g, ey);
     }
     broke
 }
@@ -274,7 +310,7 @@ fn pair_row<R: Critical>(
 /// index of the row in `fx, fy`.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
-fn pair_row_same<R: Critical>(
+fn pair_row_same<R: Critical, A: Arith>(
     ux: &[f64],
     uy: &[f64],
     gp: usize,
@@ -301,12 +337,12 @@ fn pair_row_same<R: Critical>(
     for i in 0..n {
         let ex = c.ax + (ux_q[i] - ux_p[i]);
         let ey = c.ay + (uy_q[i] - uy_p[i]);
-        let r = (ex * ex + ey * ey).sqrt();
+        let r = A::measure(ex, ey);
         let s = st[i];
-        let over = r >= rc.at(i);
+        let over = r >= A::critical(rc.at(i));
         let live = (s == 2) | ((s == 1) & !over);
         broke |= (s == 1) & over;
-        let g = c.cfl * (r - c.len) / r;
+        let g = A::factor(r, c);
         let g = if live { g } else { 0.0 };
         tx[i] = g * ex;
         ty[i] = g * ey;
@@ -328,7 +364,7 @@ fn pair_row_same<R: Critical>(
 /// Forces of one band: `fx, fy` are the band's rows of the padded force arrays (`rows·width`),
 /// `ux, uy` the whole padded displacement arrays.
 #[inline(always)]
-fn band_forces_impl<C: CritRows>(
+fn band_forces_impl<C: CritRows, A: Arith>(
     grid: &Grid,
     pairs: &[PairCoef],
     ux: &[f64],
@@ -361,7 +397,7 @@ fn band_forces_impl<C: CritRows>(
             let lp = l * w + grid.pad;
             let rc = C::row(rcrit, c, s0, nx);
             let broke = if c.b == 0 {
-                pair_row_same(ux, uy, gp, st, fx, fy, lp, tx, ty, c, rc)
+                pair_row_same::<_, A>(ux, uy, gp, st, fx, fy, lp, tx, ty, c, rc)
             } else {
                 let gq = (gp as isize + (c.b * w) as isize + c.a) as usize;
                 let (uxp, uyp) = (&ux[gp..gp + nx], &uy[gp..gp + nx]);
@@ -371,7 +407,7 @@ fn band_forces_impl<C: CritRows>(
                 if lq < rows {
                     let (fxl, fxh) = fx.split_at_mut(lq * w);
                     let (fyl, fyh) = fy.split_at_mut(lq * w);
-                    pair_row(
+                    pair_row::<_, A>(
                         uxp,
                         uyp,
                         uxq,
@@ -386,7 +422,7 @@ fn band_forces_impl<C: CritRows>(
                     )
                 } else {
                     let h = (lq - rows) * w + cq;
-                    pair_row(
+                    pair_row::<_, A>(
                         uxp,
                         uyp,
                         uxq,
@@ -410,7 +446,7 @@ fn band_forces_impl<C: CritRows>(
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi2")]
-fn band_forces_avx512<C: CritRows>(
+fn band_forces_avx512<C: CritRows, A: Arith>(
     grid: &Grid,
     pairs: &[PairCoef],
     ux: &[f64],
@@ -419,12 +455,12 @@ fn band_forces_avx512<C: CritRows>(
     fx: &mut [f64],
     fy: &mut [f64],
 ) {
-    band_forces_impl::<C>(grid, pairs, ux, uy, band, fx, fy)
+    band_forces_impl::<C, A>(grid, pairs, ux, uy, band, fx, fy)
 }
 
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi2")]
-fn band_forces_avx2<C: CritRows>(
+fn band_forces_avx2<C: CritRows, A: Arith>(
     grid: &Grid,
     pairs: &[PairCoef],
     ux: &[f64],
@@ -433,13 +469,14 @@ fn band_forces_avx2<C: CritRows>(
     fx: &mut [f64],
     fy: &mut [f64],
 ) {
-    band_forces_impl::<C>(grid, pairs, ux, uy, band, fx, fy)
+    band_forces_impl::<C, A>(grid, pairs, ux, uy, band, fx, fy)
 }
 
 /// Forces of one band, then the state flips and dissipated energy of the bonds that broke.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn band_forces(
     isa: Isa,
+    floop: ForceLoop,
     grid: &Grid,
     pairs: &[PairCoef],
     ux: &[f64],
@@ -448,18 +485,26 @@ pub(crate) fn band_forces(
     fx: &mut [f64],
     fy: &mut [f64],
 ) {
-    if band.rcrit.is_empty() {
-        dispatch::<Offsets>(isa, grid, pairs, ux, uy, band, fx, fy);
-    } else {
-        dispatch::<Pairs>(isa, grid, pairs, ux, uy, band, fx, fy);
+    let per_offset = band.rcrit.is_empty();
+    match (floop, per_offset) {
+        (ForceLoop::Exact, true) => {
+            dispatch::<Offsets, Exact>(isa, grid, pairs, ux, uy, band, fx, fy)
+        }
+        (ForceLoop::Exact, false) => {
+            dispatch::<Pairs, Exact>(isa, grid, pairs, ux, uy, band, fx, fy)
+        }
+        (ForceLoop::Fast, true) => {
+            dispatch::<Offsets, Fast>(isa, grid, pairs, ux, uy, band, fx, fy)
+        }
+        (ForceLoop::Fast, false) => dispatch::<Pairs, Fast>(isa, grid, pairs, ux, uy, band, fx, fy),
     }
-    settle_breaks(grid, pairs, ux, uy, band);
+    settle_breaks(floop, grid, pairs, ux, uy, band);
 }
 
 /// The band's force pass on the chosen instruction set.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn dispatch<C: CritRows>(
+fn dispatch<C: CritRows, A: Arith>(
     isa: Isa,
     grid: &Grid,
     pairs: &[PairCoef],
@@ -472,17 +517,24 @@ fn dispatch<C: CritRows>(
     match isa {
         // SAFETY: `Isa::detect` saw these features on this CPU.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { band_forces_avx512::<C>(grid, pairs, ux, uy, band, fx, fy) },
+        Isa::Avx512 => unsafe { band_forces_avx512::<C, A>(grid, pairs, ux, uy, band, fx, fy) },
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { band_forces_avx2::<C>(grid, pairs, ux, uy, band, fx, fy) },
-        _ => band_forces_impl::<C>(grid, pairs, ux, uy, band, fx, fy),
+        Isa::Avx2 => unsafe { band_forces_avx2::<C, A>(grid, pairs, ux, uy, band, fx, fy) },
+        _ => band_forces_impl::<C, A>(grid, pairs, ux, uy, band, fx, fy),
     }
 }
 
 /// Flips to broken the bonds that reached s_c in the rows the force pass flagged, and books
 /// their energy at the moment of breaking as dissipated (SPEC §1.8). Same arithmetic as
-/// [`pair_row`], so it finds exactly the bonds the force pass dropped.
-fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: &mut Band) {
+/// [`pair_row`] (or the tiled loop's), so it finds exactly the bonds the force pass dropped.
+fn settle_breaks(
+    floop: ForceLoop,
+    grid: &Grid,
+    pairs: &[PairCoef],
+    ux: &[f64],
+    uy: &[f64],
+    band: &mut Band,
+) {
     band.dissipated = 0.0;
     band.broken = 0;
     band.broken_pairs.clear();
@@ -514,8 +566,12 @@ fn settle_breaks(grid: &Grid, pairs: &[PairCoef], ux: &[f64], uy: &[f64], band: 
             }
             let ex = c.ax + (ux[gq + i] - ux[gp + i]);
             let ey = c.ay + (uy[gq + i] - uy[gp + i]);
-            let r = (ex * ex + ey * ey).sqrt();
-            if r >= rc(i) {
+            let over = match floop {
+                ForceLoop::Exact => Exact::measure(ex, ey) >= Exact::critical(rc(i)),
+                ForceLoop::Fast => Fast::measure(ex, ey) >= Fast::critical(rc(i)),
+            };
+            if over {
+                let r = (ex * ex + ey * ey).sqrt();
                 *s = 0;
                 broken_pairs.push((k as u32, l as u32, i as u32));
                 let st = (r - c.len) / c.len;

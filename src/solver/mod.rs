@@ -1,4 +1,5 @@
-//! Time integration of the discretised model: forces ([`force`]), velocity Verlet
+//! Time integration of the discretised model: forces ([`force`], their arithmetic
+//! [`pair_arith`]), velocity Verlet
 //! ([`system::PdSystem::step`], eq 19), energies ([`energy`]), damage ([`damage`]) and the
 //! stable time step ([`timestep`]).
 //!
@@ -9,11 +10,12 @@ pub mod damage;
 pub mod energy;
 pub mod explicit;
 pub mod force;
+pub mod pair_arith;
 pub mod quasi_static;
 pub mod system;
 pub mod timestep;
 
 pub use damage::DamageField;
 pub use energy::Energies;
-pub use force::Isa;
+pub use force::{ForceLoop, Isa};
 pub use system::{BodyLoad, Instability, PdSystem, SystemSpec};

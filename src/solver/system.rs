@@ -3,7 +3,7 @@
 //! loads, energies, the band split — belong together; the force loop is `force.rs`.)
 
 use crate::model::{BondLaw, BondRules, BondState, Horizon, Lattice, Material, ModelError};
-use crate::solver::force::{self, Band, Grid, Isa, PairCoef};
+use crate::solver::force::{self, Band, ForceLoop, Grid, Isa, PairCoef};
 use rayon::prelude::*;
 
 /// A body force density (N/m³ per unit thickness) on interior cell (i, j), constant in time
@@ -102,6 +102,7 @@ pub struct PdSystem {
     pub(crate) pairs: Vec<PairCoef>,
     pub(crate) bands: Vec<Band>,
     isa: Isa,
+    force_loop: ForceLoop,
     pub(crate) ux: Vec<f64>,
     pub(crate) uy: Vec<f64>,
     pub(crate) vx: Vec<f64>,
@@ -243,6 +244,7 @@ impl PdSystem {
         let cells = lattice.cells();
         let mut sys = PdSystem {
             isa: Isa::detect(),
+            force_loop: ForceLoop::Exact,
             grid,
             pairs,
             bands,
@@ -283,6 +285,17 @@ impl PdSystem {
     pub fn force_isa(&mut self, isa: Isa) {
         self.isa = isa;
         self.forces_current = false;
+    }
+
+    /// Chooses the force loop (`solver.force_loop`; exact by default).
+    pub fn set_force_loop(&mut self, floop: ForceLoop) {
+        self.force_loop = floop;
+        self.forces_current = false;
+    }
+
+    /// The force loop in use.
+    pub fn force_loop(&self) -> ForceLoop {
+        self.force_loop
     }
 
     /// K₀ + U₀ of the run (0 before the first step).
@@ -438,7 +451,8 @@ impl PdSystem {
     fn pair_forces(&mut self) {
         let g = self.grid;
         let chunk = g.band_rows * g.width;
-        let (isa, pairs, ux, uy) = (self.isa, &self.pairs, &self.ux, &self.uy);
+        let (isa, floop, pairs) = (self.isa, self.force_loop, &self.pairs);
+        let (ux, uy) = (&self.ux, &self.uy);
         let fx = &mut self.fx[g.pad * g.width..(g.pad + g.ny) * g.width];
         let fy = &mut self.fy[g.pad * g.width..(g.pad + g.ny) * g.width];
         (
@@ -448,7 +462,7 @@ impl PdSystem {
         )
             .into_par_iter()
             .for_each(|(band, fx, fy)| {
-                force::band_forces(isa, &g, pairs, ux, uy, band, fx, fy);
+                force::band_forces(isa, floop, &g, pairs, ux, uy, band, fx, fy);
             });
         let nx = g.nx;
         for band in &self.bands {

@@ -363,11 +363,17 @@ fn set_keys(study: &StudyFile, d: &mut Draft) {
     d.keys.truncate(n);
 }
 
-/// The part of a run's key text that depends on the grid point: its parameters, the metrics,
+/// The part of a run's key text that depends on the grid point: its parameters (but the
+/// default force loop), the metrics,
 /// the time limit (not the snapshots: a figure run reruns a stored run, pipeline::snapshot_runs).
 fn key_body(study: &StudyFile, params: &Params) -> String {
     let mut text = String::new();
     for (k, v) in params.iter() {
+        // The exact force loop is the one every stored run was made with before the key
+        // existed: leaving it out keeps their keys (a fast-loop run gets its own).
+        if k == "solver.force_loop" && matches!(v, Value::Text(t) if t == "exact") {
+            continue;
+        }
         let _ = writeln!(text, "{k}={v}");
     }
     let _ = writeln!(text, "metrics={:?}", study.metrics.names());
