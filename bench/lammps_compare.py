@@ -1,5 +1,10 @@
 #!/usr/bin/env python3
-"""pdstudy vs LAMMPS peri/pmb: bond updates per second on the same lattice (issue 8).
+"""pdstudy vs LAMMPS: bond updates per second on the same lattice (issues 8 and 19).
+
+Two LAMMPS routes: the PERI package (pair_style peri/pmb, issue 8) and the same PMB bond law
+as permanent bonds (bond_style bpm/spring, ../shared/bench/lammps/in.bpm_block, each pair once,
+breaking at s0), which is LAMMPS's fastest bond-based route. pdstudy runs both of its force
+loops (`pdstudy bench --loop exact|fast`), best of 3 rounds; the bpm run is the best of 2.
 
 Run through bench/lammps_compare.sh, which makes the virtual environment with LAMMPS and
 calls this file with that environment's python. Not part of CI.
@@ -33,6 +38,8 @@ RHO = 2460.0  # kg/m^3
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PDSTUDY = os.environ.get("PDSTUDY", os.path.join(REPO, "target", "release", "pdstudy"))
 LMP = os.environ.get("LMP", os.path.join(os.path.dirname(sys.executable), "lmp"))
+BPM_INPUT = os.environ.get(
+    "BPM_INPUT", os.path.join(os.path.dirname(REPO), "shared", "bench", "lammps", "in.bpm_block"))
 
 
 def lattice_directed_bonds(nx, ny, m):
@@ -132,9 +139,35 @@ def run_lammps(m):
     }
 
 
-def run_pdstudy(m):
+def run_bpm(m):
+    """LAMMPS bpm/spring on the nx x ny x 1 lattice of in.bpm_block (its own spacing and
+    material; bonds to |xi| <= 1.01 m h, the same family as pdstudy's): directed bonds x steps
+    over the loop time, the best of 2 runs."""
+    best = None
+    for _ in range(2):
+        with tempfile.TemporaryDirectory() as d:
+            env = dict(os.environ, OMP_NUM_THREADS="1")
+            p = subprocess.run([LMP, "-in", BPM_INPUT, "-log", "none", "-nocite",
+                                "-var", "nx", str(NX), "-var", "ny", str(NY), "-var", "nz", "1",
+                                "-var", "m", str(m), "-var", "nsteps", str(STEPS)],
+                               cwd=d, env=env, capture_output=True, text=True)
+        out = p.stdout + p.stderr
+        if p.returncode != 0:
+            sys.exit(f"LAMMPS bpm failed (m = {m}, exit {p.returncode}):\n{out[-3000:]}")
+        loop = re.search(r"Loop time of ([0-9.eE+-]+) on (\d+) procs for (\d+) steps", out)
+        added = re.search(r"Added (\d+) bonds", out)
+        if not (loop and added):
+            sys.exit(f"could not parse LAMMPS bpm output (m = {m}):\n{out[-3000:]}")
+        t = float(loop.group(1))
+        if best is None or t < best["time"]:
+            best = {"time": t, "bonds": 2 * int(added.group(1)), "procs": int(loop.group(2))}
+    return best
+
+
+def run_pdstudy(m, floop):
     cmd = [PDSTUDY, "bench", "--nx", str(NX), "--ny", str(NY), "--m", str(m),
-           "--steps", str(STEPS), "--json", "--kernel", "constant", "--rounds", "1"]  # one timing, like LAMMPS
+           "--steps", str(STEPS), "--json", "--kernel", "constant", "--rounds", "3",
+           "--loop", floop]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"pdstudy failed: {' '.join(cmd)}\n{p.stdout}{p.stderr}")
@@ -153,20 +186,31 @@ def main():
                      f"{expect}: the slab is not the 2D family")
         if lmp["atoms"] != NX * NY or lmp["procs"] != 1 or lmp["steps"] != STEPS:
             sys.exit(f"m = {m}: unexpected LAMMPS run {lmp}")
+        bpm = run_bpm(m)
+        if bpm["bonds"] != expect or bpm["procs"] != 1:
+            sys.exit(f"m = {m}: LAMMPS bpm has {bpm['bonds']} directed bonds on {bpm['procs']} "
+                     f"procs, the 2D lattice family {expect}")
         lmp_bups = lmp["bonds"] * STEPS / lmp["time"]
-        pd = run_pdstudy(m)
-        if pd["bonds"] != expect:
-            print(f"note: m = {m}: pdstudy reports {pd['bonds']} directed bonds, lattice {expect}")
-        rows.append((m, lmp_bups, pd["bups_single"], pd["bups_single"] / lmp_bups, lmp, pd))
-    print(f"LAMMPS version: {version} (PyPI wheel, pair_style peri/pmb, 1 MPI rank, 1 OpenMP thread)")
-    print(f"lattice {NX} x {NY}, dx = {DX} m, {STEPS} steps, constant (PMB) kernel")
-    print(f"{'m':>2} {'bonds/step':>11} {'LAMMPS s':>9} {'LAMMPS BUPS':>12} {'pdstudy BUPS(1t)':>17} {'ratio':>7}")
-    for m, lb, pb, r, lmp, pd in rows:
-        print(f"{m:>2} {lmp['bonds']:>11} {lmp['time']:>9.3f} {lb:>12.3e} {pb:>17.3e} {r:>7.1f}")
-        if lmp["damage_sum"] != 0.0:
-            print(f"   note: LAMMPS broke bonds during the run (damage sum {lmp['damage_sum']})")
-    ok = all(row[3] >= 10.0 for row in rows)
-    print("target (pdstudy >= 10x LAMMPS at every m):", "met" if ok else "NOT met")
+        bpm_bups = bpm["bonds"] * STEPS / bpm["time"]
+        exact = run_pdstudy(m, "exact")
+        fast = run_pdstudy(m, "fast")
+        for pd in (exact, fast):
+            if pd["bonds"] != expect:
+                print(f"note: m = {m}: pdstudy reports {pd['bonds']} directed bonds, lattice {expect}")
+        rows.append((m, lmp_bups, bpm_bups, exact, fast))
+    print(f"LAMMPS version: {version} (PyPI wheel, 1 MPI rank, 1 OpenMP thread)")
+    print(f"lattice {NX} x {NY}, {STEPS} steps, constant (PMB) kernel; BUPS = directed bond updates/s")
+    print(f"{'m':>2} {'peri/pmb':>9} {'bpm/spring':>10} {'exact 1t':>9} {'fast 1t':>9} "
+          f"{'fast/peri':>9} {'exact/bpm':>9} {'fast/bpm':>8} {'2t speed-up exact, fast':>24}")
+    ok = True
+    for m, lb, bb, ex, fa in rows:
+        sx, sf = ex["bups_all"] / ex["bups_single"], fa["bups_all"] / fa["bups_single"]
+        print(f"{m:>2} {lb:>9.3e} {bb:>10.3e} {ex['bups_single']:>9.3e} {fa['bups_single']:>9.3e} "
+              f"{fa['bups_single'] / lb:>9.1f} {ex['bups_single'] / bb:>9.2f} "
+              f"{fa['bups_single'] / bb:>8.2f} {sx:>12.2f}, {sf:.2f}")
+        ok &= fa["bups_single"] / bb >= 10.0 and sf >= 1.85
+    print("target (fast loop >= 10x bpm/spring and 2-thread speed-up >= 1.85 at every m):",
+          "met" if ok else "NOT met")
 
 
 if __name__ == "__main__":

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# pdstudy vs LAMMPS (pair_style peri/pmb, PERI package) in bond updates per second, issue 8.
+# pdstudy vs LAMMPS (pair_style peri/pmb and bond_style bpm/spring) in bond updates per second,
+# issues 8 and 19.
 # Not part of CI. Installs LAMMPS from PyPI into a virtual environment (reused if present),
 # runs both codes on the 400 x 200 plate lattice at m = 3 and m = 6, one thread / one MPI
 # rank each, and prints the ratio. Details of the LAMMPS input: bench/lammps_compare.py.

@@ -4,7 +4,7 @@
 //! of a real run, not of a bare loop.
 
 use crate::model::{BondRules, HeterogeneitySeed, Kernel, Lattice, Material, ModelError, Segment};
-use crate::solver::{BodyLoad, PdSystem, SystemSpec};
+use crate::solver::{BodyLoad, ForceLoop, PdSystem, SystemSpec};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -21,6 +21,8 @@ pub struct BenchReport {
     pub threads: usize,
     /// The force loop's instruction set.
     pub isa: String,
+    /// The force loop (exact or fast).
+    pub force_loop: String,
     /// Rounds of alternating 1-thread and all-thread timings.
     pub rounds: u64,
     /// Best round (least disturbed by other load on a shared machine), and the median.
@@ -54,6 +56,8 @@ pub struct BenchConfig {
     pub kernel: Kernel,
     /// Alternating rounds of 1 thread and all threads.
     pub rounds: u64,
+    /// The force loop timed.
+    pub force_loop: ForceLoop,
 }
 
 impl Default for BenchConfig {
@@ -65,6 +69,7 @@ impl Default for BenchConfig {
             steps: 100,
             kernel: Kernel::Quadratic,
             rounds: 5,
+            force_loop: ForceLoop::Exact,
         }
     }
 }
@@ -102,7 +107,7 @@ pub fn plate_system(cfg: &BenchConfig) -> Result<PdSystem, ModelError> {
         }],
         ..BondRules::homogeneous()
     };
-    PdSystem::new(SystemSpec {
+    let mut sys = PdSystem::new(SystemSpec {
         lattice,
         horizon_factor: cfg.horizon_factor,
         material: Material {
@@ -112,7 +117,9 @@ pub fn plate_system(cfg: &BenchConfig) -> Result<PdSystem, ModelError> {
         bonds,
         loads,
         damping: 0.0,
-    })
+    })?;
+    sys.set_force_loop(cfg.force_loop);
+    Ok(sys)
 }
 
 fn time_steps(sys: &mut PdSystem, steps: u64) -> f64 {
@@ -161,6 +168,7 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         steps: cfg.steps,
         threads,
         isa: sys.isa().name().to_string(),
+        force_loop: sys.force_loop().name().to_string(),
         rounds,
         bups_single: work / b1,
         bups_all: work / bn,

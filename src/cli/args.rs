@@ -70,6 +70,9 @@ pub struct BenchArgs {
     /// Alternating 1-thread / all-thread rounds; the best of each is reported.
     #[arg(long, default_value_t = 5)]
     pub rounds: u64,
+    /// Force loop: exact (correctly rounded, the default of runs) or fast (issue 19).
+    #[arg(long = "loop", default_value = "exact")]
+    pub force_loop: String,
     /// Also build and time the C half-stencil reference in this folder (../shared/bench)
     /// right after, and print the ratio.
     #[arg(long)]

@@ -12,6 +12,12 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
             a.kernel
         )));
     };
+    let Some(force_loop) = pdstudy::solver::ForceLoop::parse(&a.force_loop) else {
+        return Err(Failure::User(format!(
+            "--loop: `{}` is not one of exact, fast",
+            a.force_loop
+        )));
+    };
     let cfg = BenchConfig {
         nx: a.nx,
         ny: a.ny,
@@ -19,6 +25,7 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         steps: a.steps,
         kernel,
         rounds: a.rounds,
+        force_loop,
     };
     let r = bench::measure(&cfg).map_err(|e| Failure::User(e.to_string()))?;
     let c_ref = match &a.reference {
@@ -37,8 +44,8 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         return Ok(());
     }
     println!(
-        "plate lattice {}x{} m={} ({} points, {} directed bonds/step), {} steps, isa {}",
-        a.nx, a.ny, a.m, r.points, r.bonds, r.steps, r.isa
+        "plate lattice {}x{} m={} ({} points, {} directed bonds/step), {} steps, isa {}, {} loop",
+        a.nx, a.ny, a.m, r.points, r.bonds, r.steps, r.isa, r.force_loop
     );
     println!(
         "  1 thread : {:.3e} bond updates/s (best of {} rounds; median {:.3e})",
