@@ -229,6 +229,90 @@ fn measured(r: &PanelRun) -> String {
     )
 }
 
+/// The value of a study key among a run's overrides.
+fn set_value<'a>(r: &'a PanelRun, key: &str) -> Option<&'a str> {
+    r.sets
+        .iter()
+        .find(|(k, _)| k == key)
+        .map(|(_, v)| v.as_str())
+}
+
+/// How far the mean initial damage of a window may stray from M by chance: its standard
+/// deviation. Independent pre-broken bonds (`bonds`, and `weibull`, which pre-breaks the same
+/// bonds): the window's damage averages the states of ≈ points · family/2 distinct pairs, so
+/// σ = √(M(1−M)/N). A correlated field breaks whole patches of size λ: the window holds about
+/// (side/λ)² independent patches, σ = √(M(1−M)/max(1, (side/λ)²)).
+pub(crate) fn initial_damage_sigma(
+    correlated: bool,
+    m: f64,
+    points: usize,
+    family: usize,
+    side: f64,
+    lambda: f64,
+) -> f64 {
+    let n = if correlated && lambda > 0.0 {
+        (side / lambda).powi(2).max(1.0)
+    } else {
+        (points * family) as f64 / 2.0
+    };
+    (m * (1.0 - m) / n).sqrt()
+}
+
+/// Fig 6: each window's mean initial damage against M, within 4 σ of what chance allows
+/// ([`initial_damage_sigma`]).
+fn fig6_verdict(runs: &[PanelRun]) -> String {
+    let mut all_ok = true;
+    let lines: Vec<String> = runs
+        .iter()
+        .filter_map(|r| {
+            let s = r.outcome.snapshots.first()?;
+            let w = initial_window(r);
+            let d = window_mean(&r.outcome, &s.damage, &s.present, &w);
+            let m: f64 = set_value(r, "heterogeneity")?.parse().ok()?;
+            let correlated = set_value(r, "heterogeneity.model") == Some("correlated");
+            let lambda = set_value(r, "heterogeneity.correlation_length")
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(0.0);
+            let hf: f64 = set_value(r, "scene.horizon_factor")
+                .and_then(|v| v.parse().ok())
+                .unwrap_or(6.0); // the plate's default m
+            let o = &r.outcome;
+            let points = (0..o.ny * o.nx)
+                .filter(|&k| {
+                    let (x, y) = (
+                        o.x0 + (k % o.nx) as f64 * o.dx,
+                        o.y0 + (k / o.nx) as f64 * o.dx,
+                    );
+                    x >= w.x.0 && x <= w.x.1 && y >= w.y.0 && y <= w.y.1 && s.present[k]
+                })
+                .count();
+            let r0 = hf.floor() as i64;
+            let family = (-r0..=r0)
+                .flat_map(|a| (-r0..=r0).map(move |b| (a, b)))
+                .filter(|&(a, b)| (a, b) != (0, 0) && ((a * a + b * b) as f64) <= hf * hf)
+                .count();
+            let sigma = initial_damage_sigma(correlated, m, points, family, w.x.1 - w.x.0, lambda);
+            let ok = (d - m).abs() <= 4.0 * sigma;
+            all_ok &= ok;
+            Some(format!(
+                "{}: mean damage {d:.4}, M {m}, σ {sigma:.4} ({}{})",
+                r.label,
+                if correlated {
+                    "patches of size λ"
+                } else {
+                    "independent bonds"
+                },
+                if ok { "" } else { "; more than 4 σ off" }
+            ))
+        })
+        .collect();
+    format!(
+        "{}: each window's mean initial damage against M, within 4 σ of the window's chance spread (independent bonds: σ² = M(1−M)/N over its N pairs; a correlated field: over its (side/λ)² patches, so a window shows patches, not M) ({}); the Weibull model pre-breaks the same independent bonds (its strengths, not shown, are what differs)",
+        if all_ok { "matches" } else { "differs" },
+        lines.join("; ")
+    )
+}
+
 /// Whether the runs show what the paper says, with the reason.
 fn verdict(fig: &Figure, runs: &[PanelRun], all: &[(Figure, Vec<PanelRun>)]) -> String {
     let m = |k: usize| runs.get(k).map(|r| &r.metrics);
@@ -237,21 +321,7 @@ fn verdict(fig: &Figure, runs: &[PanelRun], all: &[(Figure, Vec<PanelRun>)]) -> 
         _ => false,
     };
     match fig.number {
-        6 => {
-            let lines: Vec<String> = runs
-                .iter()
-                .filter_map(|r| {
-                    let s = r.outcome.snapshots.first()?;
-                    let w = initial_window(r);
-                    let d = window_mean(&r.outcome, &s.damage, &s.present, &w);
-                    Some(format!("{}: mean damage {:.4}", r.label, d))
-                })
-                .collect();
-            format!(
-                "matches: the mean initial damage in the window is the fraction of pre-broken bonds, M ({}); a correlated field gathers the same fraction into patches of size λ; the Weibull model pre-breaks the same independent bonds (its strengths, not shown, are what differs)",
-                lines.join("; ")
-            )
-        }
+        6 => fig6_verdict(runs),
         9 | 13 => match m(0) {
             Some(x) if !resolved(x) && x.branched != Some(true) => {
                 "matches: the trunk's deflection is below the lattice resolution and the crack does not branch".to_string()
@@ -390,4 +460,28 @@ pub fn write_figures(
     write_atomic(&readme, md.as_bytes())?;
     written.push(readme);
     Ok(written)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::initial_damage_sigma;
+
+    // Fig 6's rule on the plate's windows: Δx = 0.25 mm, m = 6 (112 neighbours), a 10 mm
+    // window of 41 × 41 points, M = 5 %. Independent bonds: σ = √(0.0475/(1681·56)) ≈ 7.1e-4,
+    // so a mean of 0.0502 matches M and 0.0242 does not; a correlated field with λ = δ = 1.5 mm
+    // has ≈ 44 patches in the window, σ ≈ 0.033, and 0.0242 is within its spread.
+    #[test]
+    fn fig6_tells_independent_bonds_from_patches() {
+        let bonds = initial_damage_sigma(false, 0.05, 1681, 112, 0.010, 0.0);
+        assert!((bonds - (0.0475f64 / (1681.0 * 56.0)).sqrt()).abs() < 1e-15);
+        assert!((0.0502f64 - 0.05).abs() <= 4.0 * bonds);
+        assert!((0.0242f64 - 0.05).abs() > 4.0 * bonds);
+        let patches = initial_damage_sigma(true, 0.05, 1681, 112, 0.010, 0.0015);
+        let n = (0.010f64 / 0.0015).powi(2);
+        assert!((patches - (0.0475 / n).sqrt()).abs() < 1e-15);
+        assert!((0.0242f64 - 0.05).abs() <= 4.0 * patches);
+        // A window smaller than one patch holds one: σ = √(M(1−M)).
+        let one = initial_damage_sigma(true, 0.05, 1681, 112, 0.010, 0.02);
+        assert!((one - 0.0475f64.sqrt()).abs() < 1e-15);
+    }
 }
