@@ -27,13 +27,13 @@ mod x86 {
     }
 
     /// `$name(n, p)`: n iterations of the 8 given instructions (zmm16, zmm17: inputs; zmm0–7,
-    /// k1–k6: outputs; `{p}`: a 512-byte buffer).
+    /// k1–k6: outputs; `{p}`: a buffer of 520 bytes; `+ 8`: a load or store across two cache lines).
     macro_rules! throughput {
-        ($name:ident, $($ins:literal),+) => {
+        ($name:ident, $($ins:literal),+ $(,)?) => {
             #[target_feature(enable = "avx512f,avx512bw,avx512vl,avx512dq")]
             #[inline(never)]
             pub unsafe fn $name(n: u64, p: *mut f64) {
-                // SAFETY: the caller checked AVX-512; stores go to the 512-byte buffer `p`.
+                // SAFETY: the caller checked AVX-512; stores go to the first 520 bytes of `p`.
                 unsafe {
                     asm!(
                         "/* {p} */", "vbroadcastsd zmm16, xmm9", "vbroadcastsd zmm17, xmm9", "2:",
@@ -227,6 +227,39 @@ mod x86 {
         "vmovupd [{p} + 384], zmm16",
         "vmovupd [{p} + 448], zmm16"
     );
+    throughput!(
+        t_mix,
+        "vmovupd zmm0, [{p} + 8]",
+        "vmovupd zmm1, [{p} + 72]",
+        "vmovupd [{p} + 264], zmm16",
+        "vmovupd zmm2, [{p} + 136]",
+        "vmovupd zmm3, [{p} + 200]",
+        "vmovupd [{p} + 328], zmm16",
+        "vmovupd zmm4, [{p} + 392]",
+        "vmovupd zmm5, [{p} + 456]"
+    );
+    throughput!(
+        t_load_split,
+        "vmovupd zmm0, [{p} + 8]",
+        "vmovupd zmm1, [{p} + 72]",
+        "vmovupd zmm2, [{p} + 136]",
+        "vmovupd zmm3, [{p} + 200]",
+        "vmovupd zmm4, [{p} + 264]",
+        "vmovupd zmm5, [{p} + 328]",
+        "vmovupd zmm6, [{p} + 392]",
+        "vmovupd zmm7, [{p} + 456]",
+    );
+    throughput!(
+        t_store_split,
+        "vmovupd [{p} + 8], zmm16",
+        "vmovupd [{p} + 72], zmm16",
+        "vmovupd [{p} + 136], zmm16",
+        "vmovupd [{p} + 200], zmm16",
+        "vmovupd [{p} + 264], zmm16",
+        "vmovupd [{p} + 328], zmm16",
+        "vmovupd [{p} + 392], zmm16",
+        "vmovupd [{p} + 456], zmm16",
+    );
 
     /// The instructions measured: (name, function).
     pub type Probe = unsafe fn(u64, *mut f64);
@@ -247,6 +280,9 @@ mod x86 {
         ("vpcmpeqb k, xmm", t_vpcmpeqb_xmm),
         ("load zmm", t_load_zmm),
         ("store zmm", t_store_zmm),
+        ("load zmm, 2 lines", t_load_split),
+        ("store zmm, 2 lines", t_store_split),
+        ("6 loads + 2 stores", t_mix),
     ];
 }
 
@@ -269,10 +305,10 @@ fn main() {
     };
     let hz = 8.0 * n as f64 / best(&|| x86::clock_chain(n));
     println!("core clock (dependent adds): {:.3} GHz", hz / 1e9);
-    let mut buf = vec![1.0f64; 64];
+    let mut buf = vec![1.0f64; 80];
     let p = buf.as_mut_ptr();
     for (name, f) in x86::PROBES {
-        // SAFETY: AVX-512 checked above; `buf` holds the 512 bytes the stores write.
+        // SAFETY: AVX-512 checked above; `buf` holds the 520 bytes the stores write.
         let t = best(&|| unsafe { f(n, p) });
         println!(
             "{name:20} {:6.2} cycles per instruction",

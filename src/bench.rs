@@ -33,6 +33,11 @@ pub struct BenchReport {
     pub bups_single_median: f64,
     /// Median all-thread round.
     pub bups_all_median: f64,
+    /// The force pass alone (pair forces, halos, loads; no kicks or drift), 1 thread, best
+    /// round: what the force loop does apart from the Verlet passes.
+    pub bups_force_single: f64,
+    /// The force pass alone on all threads, best round.
+    pub bups_force_all: f64,
     /// Best all-thread round over best 1-thread round, divided by the threads.
     pub parallel_efficiency: f64,
     /// Bond state bytes per directed bond.
@@ -143,10 +148,19 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
     let mut sys = plate_system(cfg)?;
     sys.run(3).ok(); // warm up caches and page in the arrays
     let rounds = cfg.rounds.max(1);
-    let (mut t1, mut tn) = (Vec::new(), Vec::new());
+    let (mut t1, mut tn, mut tf, mut tfn) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let force_pass = |sys: &mut PdSystem| {
+        let t = Instant::now();
+        for _ in 0..cfg.steps {
+            sys.compute_forces();
+        }
+        t.elapsed().as_secs_f64()
+    };
     for _ in 0..rounds {
         t1.push(single.install(|| time_steps(&mut sys, cfg.steps)));
         tn.push(time_steps(&mut sys, cfg.steps));
+        tf.push(single.install(|| force_pass(&mut sys)));
+        tfn.push(force_pass(&mut sys));
     }
     let best = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let median = |v: &mut Vec<f64>| {
@@ -174,6 +188,8 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         bups_all: work / bn,
         bups_single_median: work / median(&mut t1),
         bups_all_median: work / median(&mut tn),
+        bups_force_single: work / best(&tf),
+        bups_force_all: work / best(&tfn),
         parallel_efficiency: b1 / bn / threads as f64,
         bytes_per_bond: state as f64 / bonds as f64,
         total_bytes_per_bond: total as f64 / bonds as f64,

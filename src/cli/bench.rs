@@ -67,6 +67,13 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         );
     }
     println!(
+        "  force pass alone (no kicks, no drift): 1 thread {:.3e}, {} threads {:.3e} bond updates/s (best rounds); speed-up {:.2}",
+        r.bups_force_single,
+        r.threads,
+        r.bups_force_all,
+        r.bups_force_all / r.bups_force_single
+    );
+    println!(
         "  memory   : {:.2} bytes of bond state per bond, {:.2} bytes of all solver arrays per bond",
         r.bytes_per_bond, r.total_bytes_per_bond
     );
