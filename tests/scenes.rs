@@ -396,3 +396,29 @@ fn the_final_state_does_not_depend_on_the_requested_metrics() {
         plain.damage_evaluations
     );
 }
+
+// The dry run's size of a beam run (issue 15): the Newton evaluation count calibrated on the
+// paper beam (24 per increment over 0.75 mm of load-point travel at Δx = 2 mm; 34 over
+// 1.03 mm below 1.5 mm), a time per run from a force evaluation timed on the lattice (its
+// value is the machine's, so only its presence is checked), and the plate's steps to
+// loading.end_time.
+#[test]
+fn dry_run_estimates_count_what_the_runs_do() {
+    let mut beam = ThreePointBending.defaults();
+    beam.set_text("scene.spacing", "4e-3").unwrap();
+    beam.set_text("scene.horizon_factor", "3").unwrap();
+    let e = ThreePointBending.estimate(&beam).unwrap();
+    let step = beam.f64("loading.displacement_increment");
+    assert_eq!(e.steps, (0.75e-3 / step).ceil() as u64 * 24);
+    assert!(e.seconds.is_some_and(|s| s > 0.0), "{e:?}");
+    let mut fine = ThreePointBending.defaults();
+    fine.set_text("scene.spacing", "1e-3").unwrap();
+    fine.set_text("solver.method", "adr").unwrap();
+    let e = ThreePointBending.estimate(&fine).unwrap();
+    assert_eq!(e.steps, (1.03e-3 / step).ceil() as u64 * 450);
+    let mut plate = NotchedPlate.defaults();
+    plate.set_text("scene.resolution", "0.25").unwrap();
+    let e = NotchedPlate.estimate(&plate).unwrap();
+    assert_eq!(e.steps, (plate.f64("loading.end_time") / e.dt).ceil() as u64);
+    assert!(e.seconds.is_some_and(|s| s > 0.0), "{e:?}");
+}

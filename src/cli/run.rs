@@ -127,8 +127,16 @@ fn print_dry_run(study: &StudyFile, plan: &Plan, stored: &pdstudy::record::Store
         let size = format!("{} grid point(s), {} distinct run(s)", p.points, p.runs);
         match &p.estimate {
             Ok(e) => println!(
-                "  [{label}] {size}: {} points, {} bonds, dt {:.3e} s, ≈ {} {}, ≈ {:.2e} bond updates per run",
-                e.points, e.bonds, e.dt, e.steps, e.unit, p.work
+                "  [{label}] {size}: {} points, {} bonds, dt {:.3e} s, ≈ {} {}, ≈ {:.2e} bond updates per run{}",
+                e.points,
+                e.bonds,
+                e.dt,
+                e.steps,
+                e.unit,
+                p.work,
+                e.seconds.map_or(String::new(), |s| format!(
+                    ", ≈ {s:.1} s per run on one thread"
+                ))
             ),
             Err(err) => println!("  [{label}] {size}: cannot be set up: {err}"),
         }
@@ -137,12 +145,19 @@ fn print_dry_run(study: &StudyFile, plan: &Plan, stored: &pdstudy::record::Store
         println!("warning: {w}");
     }
     let threads = rayon::current_num_threads() as f64;
-    println!(
-        "estimated cost: {:.2e} bond updates ≈ {:.1} min on {} threads at 1e9 bond updates/s per thread (`pdstudy bench` measures this machine)",
-        d.total,
-        d.total / (1e9 * threads) / 60.0,
-        threads
-    );
+    match d.seconds {
+        Some(s) => println!(
+            "estimated cost: {:.2e} bond updates ≈ {:.1} min on {threads} threads (a step or force evaluation of each lattice timed on one thread just now, times the steps; runs share the threads)",
+            d.total,
+            s / threads / 60.0
+        ),
+        None => println!(
+            "estimated cost: {:.2e} bond updates ≈ {:.1} min on {} threads at 1e9 bond updates/s per thread (`pdstudy bench` measures this machine)",
+            d.total,
+            d.total / (1e9 * threads) / 60.0,
+            threads
+        ),
+    }
 }
 
 fn run_suite(args: &RunArgs, command_line: &str) -> Result<(), Failure> {

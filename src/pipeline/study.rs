@@ -93,6 +93,9 @@ pub struct DryRun {
     pub estimates: Vec<PointEstimate>,
     /// Bond updates of all distinct runs planned now.
     pub total: f64,
+    /// Their run time on one thread, s, from the steps timed on each class's lattice (`None`
+    /// when a class has no timing).
+    pub seconds: Option<f64>,
     /// A warning when the total is huge.
     pub cost_warning: Option<String>,
 }
@@ -137,6 +140,7 @@ pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &StoredRuns) -> DryRun {
         .filter(|k| *k != "heterogeneity" && *k != "loading.load")
         .collect();
     let mut total = 0.0;
+    let mut seconds = Some(0.0);
     let mut estimates = Vec::new();
     for key in &order {
         let (points, runs, p) = classes[key];
@@ -150,9 +154,13 @@ pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &StoredRuns) -> DryRun {
             Ok(e) => {
                 let work = e.bonds as f64 * e.steps as f64;
                 total += work * runs as f64;
+                seconds = seconds.zip(e.seconds).map(|(a, b)| a + b * runs as f64);
                 (Ok(e), work)
             }
-            Err(err) => (Err(err.to_string()), 0.0),
+            Err(err) => {
+                seconds = None;
+                (Err(err.to_string()), 0.0)
+            }
         };
         estimates.push(PointEstimate {
             label: label.join(", "),
@@ -190,6 +198,7 @@ pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &StoredRuns) -> DryRun {
         waiting: waiting_text(plan),
         estimates,
         total,
+        seconds,
         cost_warning: crate::scene::cost_warning(total, threads, HUGE),
     }
 }

@@ -63,6 +63,7 @@ pub trait Scene: Sync {
             dt: 0.0,
             steps: 0,
             unit: "(not estimated)",
+            seconds: None,
         })
     }
 

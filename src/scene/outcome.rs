@@ -177,6 +177,10 @@ pub struct Estimate {
     pub steps: u64,
     /// What `steps` counts.
     pub unit: &'static str,
+    /// Wall time of one run on one thread, s: `steps` times the time of one step (or force
+    /// evaluation) timed on this very lattice when the estimate was made; `None` where not
+    /// estimated.
+    pub seconds: Option<f64>,
 }
 
 /// The outcome fields every scene fills the same way.

@@ -144,13 +144,20 @@ impl Scene for NotchedPlate {
             deadline: None,
             observer: None,
         };
-        let (sys, _) = build(&req)?;
+        let (mut sys, _) = build(&req)?;
+        let steps = (params.f64("loading.end_time") / sys.time_step()).ceil() as u64;
+        // A Verlet step timed on this lattice (the study's stop rule usually ends a run
+        // before end_time, so this is an upper bound).
+        let step = setup::time_one_thread(3, || {
+            let _ = sys.step();
+        });
         Ok(Estimate {
             points: sys.point_count(),
             bonds: sys.directed_bonds(),
             dt: sys.time_step(),
-            steps: (params.f64("loading.end_time") / sys.time_step()).ceil() as u64,
-            unit: "steps",
+            steps,
+            unit: "steps (to loading.end_time)",
+            seconds: step.is_finite().then_some(step * steps as f64),
         })
     }
 

@@ -171,3 +171,25 @@ pub(crate) fn homogeneous_system(
     time_step(&mut sys, p)?;
     Ok(sys)
 }
+
+/// Seconds of one call of `f` on a one-thread pool (a study runs each run on about one thread):
+/// the best of `rounds` after one warm-up call (0: a single call), for a dry run's estimate of
+/// the time a run takes on this machine at this lattice size.
+pub(crate) fn time_one_thread(rounds: usize, mut f: impl FnMut() + Send) -> f64 {
+    let pool = match rayon::ThreadPoolBuilder::new().num_threads(1).build() {
+        Ok(p) => p,
+        Err(_) => return f64::NAN,
+    };
+    pool.install(|| {
+        if rounds > 0 {
+            f();
+        }
+        (0..rounds.max(1))
+            .map(|_| {
+                let t = std::time::Instant::now();
+                f();
+                t.elapsed().as_secs_f64()
+            })
+            .fold(f64::INFINITY, f64::min)
+    })
+}

@@ -97,6 +97,23 @@ impl<'w, 'a> Sampler<'w, 'a> {
     }
 }
 
+/// The quasi-static driver's settings from the study keys.
+pub(super) fn settings(p: &Params, thickness: f64) -> Settings {
+    let mut settings = Settings::new(thickness);
+    settings.tolerance = p.f64("solver.tolerance");
+    settings.max_iterations = p.int("solver.max_iterations") as u64;
+    settings.coarse_spacing = p.int("solver.coarse_spacing") as usize;
+    settings.recycled = p.int("solver.recycled") as usize;
+    if p.text("solver.method") == "adr" {
+        settings.method = Method::Adr {
+            tolerance: p.f64("solver.adr_tolerance"),
+            max_iterations: p.int("solver.adr_max_iterations") as u64,
+            extrapolate: p.bool("solver.adr_extrapolate"),
+        };
+    }
+    settings
+}
+
 /// The quasi-static driver (solver::quasi_static): each load increment brought to equilibrium
 /// (Newton with CG, or ADR for comparison), bonds broken only between equilibria, the crack
 /// sampled at every converged increment (the stop rule: the crack reaches the region under the
@@ -112,19 +129,7 @@ pub(super) fn drive_quasi_static(
     deadline: Option<Instant>,
     watch: &mut CrackWatch,
 ) -> Result<Driven, SetupError> {
-    let mut settings = Settings::new(thickness);
-    settings.tolerance = p.f64("solver.tolerance");
-    settings.max_iterations = p.int("solver.max_iterations") as u64;
-    settings.coarse_spacing = p.int("solver.coarse_spacing") as usize;
-    settings.recycled = p.int("solver.recycled") as usize;
-    if p.text("solver.method") == "adr" {
-        settings.method = Method::Adr {
-            tolerance: p.f64("solver.adr_tolerance"),
-            max_iterations: p.int("solver.adr_max_iterations") as u64,
-            extrapolate: p.bool("solver.adr_extrapolate"),
-        };
-    }
-    let qs = QuasiStatic::new(sys, fixed, load_points, settings)
+    let qs = QuasiStatic::new(sys, fixed, load_points, settings(p, thickness))
         .map_err(|e| ParamError::new("solver.method", e.to_string()))?;
     let schedule = Schedule {
         step: p.f64("loading.displacement_increment"),

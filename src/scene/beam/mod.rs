@@ -29,6 +29,7 @@ use crate::scene::{
     crack_threshold, setup,
 };
 use crate::solver::adr::Prescribed;
+use crate::solver::quasi_static::{Control, QuasiStatic};
 use crate::solver::{PdSystem, SystemSpec};
 use std::sync::OnceLock;
 use std::time::Instant;
@@ -235,30 +236,67 @@ impl Scene for ThreePointBending {
             deadline: None,
             observer: None,
         };
-        let b = build(&req)?;
-        // Measured (issue 15): the crack reaches the load region after about 1.03 mm of
-        // load-point displacement; newton needs about 34 force evaluations per increment at
-        // the paper's resolution (17 387 for 513 increments), ADR 450 per increment up to the
-        // peak and more after it, the explicit ramp its time steps.
+        let mut b = build(&req)?;
+        // Measured on the paper beam (issue 15; median runs of studies/paper-beam.toml and
+        // paper-beam-2mm.toml): the crack reaches the load region after 1.03 mm of load-point
+        // displacement at Δx = 1 mm, m = 6 (34 Newton force evaluations per increment,
+        // 17 387 over 513 increments), and after 0.75 mm at Δx = 2 mm, m = 3 (24 per
+        // increment, 9 018 over 375); the finer calibration serves Δx below 1.5 mm. ADR: about
+        // 450 iterations per increment up to the peak; the explicit ramp: its time steps.
+        let fine = setup::spacing(params) < 1.5e-3;
+        let (travel, per_increment) = if fine { (1.03e-3, 34) } else { (0.75e-3, 24) };
+        let travel = params.f64("loading.max_displacement").min(travel);
         let step = params.f64("loading.displacement_increment");
-        let inc = (params.f64("loading.max_displacement").min(1.1e-3) / step).ceil() as u64;
-        let (steps, unit) = match params.text("solver.method") {
-            "adr" => (inc.max(1) * 450, "ADR iterations (rough: measured on the paper's beam)"),
-            "explicit" => (
-                (params.f64("loading.max_displacement").min(1.1e-3)
-                    / params.f64("loading.velocity")
-                    / b.system.time_step())
-                .ceil() as u64,
-                "time steps",
-            ),
-            _ => (inc.max(1) * 34, "force evaluations (measured: about 34 per increment)"),
+        let inc = ((travel / step).ceil() as u64).max(1);
+        let sys = &mut b.system;
+        let (steps, unit, each) = match params.text("solver.method") {
+            "adr" | "explicit" => {
+                let (steps, unit) = if params.text("solver.method") == "adr" {
+                    (inc * 450, "ADR iterations (rough: measured on the paper's beam)")
+                } else {
+                    let t = travel / params.f64("loading.velocity") / sys.time_step();
+                    (t.ceil() as u64, "time steps")
+                };
+                // An ADR iteration and an explicit step are a force pass and a sweep of the
+                // point arrays, as a Verlet step is.
+                let each = setup::time_one_thread(3, || {
+                    let _ = sys.step();
+                });
+                (steps, unit, each)
+            }
+            _ => {
+                // A Newton force evaluation is a residual pass or a stiffness product with its
+                // share of the preconditioner: timed as the first increment of the driver from
+                // rest, over its evaluations.
+                let thickness = setup::thickness(params, sys.lattice.dx);
+                let (fixed, loads) = (b.fixed.clone(), b.load_points);
+                let probe = drive::settings(params, thickness);
+                let schedule = crate::solver::quasi_static::Schedule {
+                    step,
+                    max_displacement: step,
+                    stop_force_fraction: 0.0,
+                    direction: (0.0, -1.0),
+                };
+                let mut evaluations = 0;
+                let t = setup::time_one_thread(0, || {
+                    if let Ok(qs) = QuasiStatic::new(sys, &fixed, loads, probe.clone())
+                        && let Ok(run) = qs.run(sys, &schedule, |_, _| Control::Continue)
+                    {
+                        evaluations = run.force_evaluations;
+                    }
+                });
+                let each = t / evaluations.max(1) as f64;
+                let n = inc * per_increment;
+                (n, "force evaluations (measured: 24–34 per increment)", each)
+            }
         };
         Ok(Estimate {
-            points: b.system.point_count(),
-            bonds: b.system.directed_bonds(),
-            dt: b.system.time_step(),
+            points: sys.point_count(),
+            bonds: sys.directed_bonds(),
+            dt: sys.time_step(),
             steps,
             unit,
+            seconds: each.is_finite().then_some(each * steps as f64),
         })
     }
 
