@@ -419,6 +419,9 @@ fn dry_run_estimates_count_what_the_runs_do() {
     let mut plate = NotchedPlate.defaults();
     plate.set_text("scene.resolution", "0.25").unwrap();
     let e = NotchedPlate.estimate(&plate).unwrap();
-    assert_eq!(e.steps, (plate.f64("loading.end_time") / e.dt).ceil() as u64);
+    assert_eq!(
+        e.steps,
+        (plate.f64("loading.end_time") / e.dt).ceil() as u64
+    );
     assert!(e.seconds.is_some_and(|s| s > 0.0), "{e:?}");
 }
