@@ -8,12 +8,12 @@
 use pdstudy::model::HeterogeneitySeed;
 use pdstudy::scene::beam::{Beam, ThreePointBending, build};
 use pdstudy::scene::{Params, RunOutcome, RunRequest, Scene};
-use pdstudy::solver::PdSystem;
 use pdstudy::solver::adr::Relaxation;
 use pdstudy::solver::explicit::{Ramp, RampStop};
 use pdstudy::solver::quasi_static::{
     Control, Event, QsError, QuasiStatic, Run, Schedule, Settings,
 };
+use pdstudy::solver::{ForceLoop, PdSystem};
 
 const DX: f64 = 2e-3;
 
@@ -270,6 +270,46 @@ fn the_same_numbers_on_one_and_two_threads() {
     };
     let (a, b) = (on(1), on(2));
     assert_eq!(a, b);
+}
+
+// The fast arithmetic (`solver.force_loop = "fast"`, issue 19) in the driver's sweeps: each
+// equilibrium meets ‖r_free‖₁ ≤ tol |F_load| under either arithmetic, so the two forces are
+// each within tol = 1e-3 of the exact equilibrium's and within 2e-3 of each other, up to and
+// past the peak (0.5 % asserted, the tolerance test's bound); the same crack; 1 and 2 threads
+// give the same numbers with the fast arithmetic too.
+#[test]
+fn the_fast_arithmetic_gives_the_same_beam() {
+    let on = |threads: usize, floop: ForceLoop| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| {
+                let mut beam = small_beam(0.05);
+                beam.system.set_force_loop(floop);
+                let run = run_past_peak(&mut beam, Settings::new(DX), 1, 1e-3);
+                (run, bond_states(&beam.system))
+            })
+    };
+    let (exact, exact_bonds) = on(2, ForceLoop::Exact);
+    let (fast, fast_bonds) = on(2, ForceLoop::Fast);
+    let (fast1, _) = on(1, ForceLoop::Fast);
+    assert_eq!(fast, fast1, "fast arithmetic, 1 vs 2 threads");
+    let (p1, p2) = (exact.peak.unwrap().0, fast.peak.unwrap().0);
+    println!("peak {p1} N exact, {p2} N fast");
+    assert!((p1 / p2 - 1.0).abs() < 5e-3, "{p1} vs {p2}");
+    let n = exact.increments.len().min(fast.increments.len());
+    assert!(n > 3);
+    for (a, b) in exact.increments[..n].iter().zip(&fast.increments[..n]) {
+        assert!((a.force / b.force - 1.0).abs() < 5e-3, "{a:?}\n{b:?}");
+    }
+    let differ = exact_bonds
+        .iter()
+        .zip(&fast_bonds)
+        .filter(|(a, b)| a != b)
+        .count();
+    println!("bond states that differ: {differ} of {}", exact_bonds.len());
+    assert_eq!(differ, 0, "the same crack");
 }
 
 // Energy: the work ∫F dd of the elastic segments equals U + D + the damped energy (what left

@@ -10,6 +10,9 @@
 //!   the seed costs 5.6 + 4.7 cycles (f32 √ and ÷ on 8 lanes) and the Newton steps run on the
 //!   FMA ports.
 //!
+//! The quasi-static sweeps (`quasi_static::kernel`: residual, stiffness product, diagonal) use
+//! the same two versions through [`Arith::stretch`], [`Arith::len_over`] and [`Arith::per_r2`].
+//!
 //! # Accuracy of the fast version
 //! The seed's relative error is ≤ 3·2⁻²⁴ ≈ 1.8·10⁻⁷ (conversion, √, ÷, each one f32
 //! rounding); a Newton step squares it (e ← 1.5 e²), so after two steps the error is below
@@ -38,9 +41,20 @@ pub(crate) trait Arith: Copy {
     fn add(f: f64, g: f64, e: f64) -> f64;
     /// f − g e.
     fn sub(f: f64, g: f64, e: f64) -> f64;
+    /// The quasi-static residual's flag: a measure at or above this may have reached the
+    /// critical length (exact: the test itself; fast: |ξ+η|² against rc² lowered by 4 ulp, so
+    /// that the break pass, which decides with the exact test, sees every row it must).
+    fn flag_at(rc: f64) -> f64;
+    /// The stretch (r − |ξ|)/|ξ| from the measure (eq 2).
+    fn stretch(m: f64, c: &PairCoef) -> f64;
+    /// |ξ|/|ξ+η| from r2 = |ξ+η|².
+    fn len_over(r2: f64, len: f64) -> f64;
+    /// x/r2.
+    fn per_r2(x: f64, r2: f64) -> f64;
 }
 
-/// Correctly rounded √ and division (the loop of every committed result).
+/// Correctly rounded √ and division (the loop of every committed result). Its methods are the
+/// expressions the loops had before this trait, so the results stay bit-identical.
 #[derive(Clone, Copy)]
 pub(crate) struct Exact;
 
@@ -64,6 +78,22 @@ impl Arith for Exact {
     #[inline(always)]
     fn sub(f: f64, g: f64, e: f64) -> f64 {
         f - g * e
+    }
+    #[inline(always)]
+    fn flag_at(rc: f64) -> f64 {
+        rc
+    }
+    #[inline(always)]
+    fn stretch(r: f64, c: &PairCoef) -> f64 {
+        (r - c.len) / c.len
+    }
+    #[inline(always)]
+    fn len_over(r2: f64, len: f64) -> f64 {
+        len / r2.sqrt()
+    }
+    #[inline(always)]
+    fn per_r2(x: f64, r2: f64) -> f64 {
+        x / r2
     }
 }
 
@@ -92,6 +122,24 @@ impl Arith for Fast {
     #[inline(always)]
     fn sub(f: f64, g: f64, e: f64) -> f64 {
         (-g).mul_add(e, f)
+    }
+    #[inline(always)]
+    fn flag_at(rc: f64) -> f64 {
+        rc * rc * (1.0 - 4.0 * f64::EPSILON)
+    }
+    #[inline(always)]
+    fn stretch(r2: f64, c: &PairCoef) -> f64 {
+        // r/|ξ| − 1 with r = r2 · (1/r).
+        (r2 * inv_len(r2)).mul_add(1.0 / c.len, -1.0)
+    }
+    #[inline(always)]
+    fn len_over(r2: f64, len: f64) -> f64 {
+        len * inv_len(r2)
+    }
+    #[inline(always)]
+    fn per_r2(x: f64, r2: f64) -> f64 {
+        let y = inv_len(r2);
+        x * (y * y)
     }
 }
 

@@ -28,8 +28,10 @@
 //! any number of threads (as in the force loop).
 
 use crate::solver::PdSystem;
-use crate::solver::force::{Band, Grid, Isa, PairCoef};
+use crate::solver::force::{Band, ForceLoop, Grid, Isa, PairCoef};
+use crate::solver::pair_arith::{Arith, Exact, Fast};
 use rayon::prelude::*;
+use std::marker::PhantomData;
 
 /// Row buffers and halos of one band.
 pub(crate) struct BandScratch {
@@ -44,6 +46,8 @@ pub(crate) struct BandScratch {
 pub(crate) struct Sweeps {
     grid: Grid,
     isa: Isa,
+    /// The arithmetic of `solver.force_loop` ([`crate::solver::pair_arith`]).
+    floop: ForceLoop,
     pub bands: Vec<BandScratch>,
 }
 
@@ -71,9 +75,9 @@ trait RowOp<const N: usize>: Sync {
 
 /// Internal force density F(u) of the intact bonds (frozen: an over-stretched bond still
 /// carries its force and is only flagged), and the elastic energy (½ c s² |ξ| V V, eq 3) in acc.
-struct Residual;
+struct Residual<A>(PhantomData<A>);
 
-impl RowOp<2> for Residual {
+impl<A: Arith + Sync> RowOp<2> for Residual<A> {
     const Q_SIGN: f64 = -1.0;
     const FLAGS: bool = true;
     #[inline(always)]
@@ -95,15 +99,15 @@ impl RowOp<2> for Residual {
         for i in 0..n {
             let ex = c.ax + (uxq[i] - uxp[i]);
             let ey = c.ay + (uyq[i] - uyp[i]);
-            let r = (ex * ex + ey * ey).sqrt();
+            let r = A::measure(ex, ey);
             let s = st[i];
             let live = s != 0;
-            over |= (s == 1) & (r >= c.rcrit);
-            let g = c.cfl * (r - c.len) / r;
+            over |= (s == 1) & (r >= A::flag_at(c.rcrit));
+            let g = A::factor(r, c);
             let g = if live { g } else { 0.0 };
             t0[i] = g * ex;
             t1[i] = g * ey;
-            let sr = (r - c.len) / c.len;
+            let sr = A::stretch(r, c);
             acc[i] += if live { c.energy * sr * sr } else { 0.0 };
         }
         over
@@ -112,9 +116,9 @@ impl RowOp<2> for Residual {
 
 /// y = K x with the stiffness at the current displacements: the pair term
 /// cfl [(1 − g)(ŷ·Δ) ŷ + g Δ], Δ = x_p − x_q, g = max(0, 1 − |ξ|/|y|).
-struct Product;
+struct Product<A>(PhantomData<A>);
 
-impl RowOp<2> for Product {
+impl<A: Arith + Sync> RowOp<2> for Product<A> {
     const Q_SIGN: f64 = -1.0;
     #[inline(always)]
     fn row(
@@ -136,9 +140,9 @@ impl RowOp<2> for Product {
             let ex = c.ax + (uxq[i] - uxp[i]);
             let ey = c.ay + (uyq[i] - uyp[i]);
             let r2 = ex * ex + ey * ey;
-            let g = (1.0 - c.len / r2.sqrt()).max(0.0);
+            let g = (1.0 - A::len_over(r2, c.len)).max(0.0);
             let (dx, dy) = (xxp[i] - xxq[i], xyp[i] - xyq[i]);
-            let a = (1.0 - g) * (ex * dx + ey * dy) / r2;
+            let a = A::per_r2((1.0 - g) * (ex * dx + ey * dy), r2);
             let k = if st[i] != 0 { c.cfl } else { 0.0 };
             t0[i] = k * (a * ex + g * dx);
             t1[i] = k * (a * ey + g * dy);
@@ -148,9 +152,9 @@ impl RowOp<2> for Product {
 }
 
 /// The 2×2 diagonal blocks of K at the current displacements: (Kxx, Kxy, Kyy) per point.
-struct Diagonal;
+struct Diagonal<A>(PhantomData<A>);
 
-impl RowOp<3> for Diagonal {
+impl<A: Arith + Sync> RowOp<3> for Diagonal<A> {
     const Q_SIGN: f64 = 1.0;
     #[inline(always)]
     fn row(
@@ -171,9 +175,9 @@ impl RowOp<3> for Diagonal {
             let ex = c.ax + (uxq[i] - uxp[i]);
             let ey = c.ay + (uyq[i] - uyp[i]);
             let r2 = ex * ex + ey * ey;
-            let g = (1.0 - c.len / r2.sqrt()).max(0.0);
+            let g = (1.0 - A::len_over(r2, c.len)).max(0.0);
             let k = if st[i] != 0 { c.cfl } else { 0.0 };
-            let a = (1.0 - g) / r2;
+            let a = A::per_r2(1.0 - g, r2);
             t0[i] = k * (a * ex * ex + g);
             t1[i] = k * a * ex * ey;
             t2[i] = k * (a * ey * ey + g);
@@ -198,6 +202,7 @@ impl Sweeps {
         Sweeps {
             grid: g,
             isa: sys.isa(),
+            floop: sys.force_loop(),
             bands,
         }
     }
@@ -206,7 +211,11 @@ impl Sweeps {
     /// per unit thickness (J/m) and leaves in `bands[..].flagged` the rows with a breakable bond
     /// at or beyond its critical stretch.
     pub fn residual(&mut self, sys: &PdSystem, mut f: [&mut [f64]; 2]) -> f64 {
-        let e = self.sweep(sys, &Residual, [&sys.ux, &sys.uy], &mut f);
+        let u = [&sys.ux[..], &sys.uy[..]];
+        let e = match self.floop {
+            ForceLoop::Exact => self.sweep(sys, &Residual::<Exact>(PhantomData), u, &mut f),
+            ForceLoop::Fast => self.sweep(sys, &Residual::<Fast>(PhantomData), u, &mut f),
+        };
         for &(p, bx, by) in sys.loads.iter().flatten() {
             f[0][p] += bx;
             f[1][p] += by;
@@ -216,13 +225,19 @@ impl Sweeps {
 
     /// y = K x (the stiffness of the intact bonds at the current displacements).
     pub fn product(&mut self, sys: &PdSystem, x: [&[f64]; 2], mut y: [&mut [f64]; 2]) {
-        self.sweep(sys, &Product, x, &mut y);
+        match self.floop {
+            ForceLoop::Exact => self.sweep(sys, &Product::<Exact>(PhantomData), x, &mut y),
+            ForceLoop::Fast => self.sweep(sys, &Product::<Fast>(PhantomData), x, &mut y),
+        };
     }
 
     /// The 2×2 diagonal blocks of K (at the current displacements) into (xx, xy, yy).
     pub fn diagonal(&mut self, sys: &PdSystem, mut d: [&mut [f64]; 3]) {
         let z: &[f64] = &sys.ux;
-        self.sweep(sys, &Diagonal, [z, z], &mut d);
+        match self.floop {
+            ForceLoop::Exact => self.sweep(sys, &Diagonal::<Exact>(PhantomData), [z, z], &mut d),
+            ForceLoop::Fast => self.sweep(sys, &Diagonal::<Fast>(PhantomData), [z, z], &mut d),
+        };
     }
 
     /// Whether the last residual sweep flagged any bond at its critical stretch.
