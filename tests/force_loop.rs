@@ -6,30 +6,7 @@ mod common;
 
 use common::*;
 use pdstudy::model::{BondRules, HeterogeneitySeed, Segment};
-use pdstudy::solver::{BodyLoad, ForceLoop, Isa, PdSystem};
-
-/// Step traction σ on three rows at the top and bottom of an n × n plate of 1 mm spacing.
-fn pull(n: usize, sigma: f64) -> Vec<BodyLoad> {
-    let b = sigma / 3e-3;
-    let mut loads = Vec::new();
-    for i in 0..n {
-        for j in 0..3 {
-            loads.push(BodyLoad {
-                i,
-                j,
-                bx: 0.0,
-                by: -b,
-            });
-            loads.push(BodyLoad {
-                i,
-                j: n - 1 - j,
-                bx: 0.0,
-                by: b,
-            });
-        }
-    }
-    loads
-}
+use pdstudy::solver::{ForceLoop, Isa, PdSystem};
 
 /// The notched 48 × 48 plate of the determinism tests, 5 % pre-broken bonds.
 fn notched(heterogeneity: f64) -> BondRules {
@@ -112,34 +89,12 @@ fn the_fast_loop_is_bit_identical_across_threads_and_isa() {
     assert_eq!(bits(&one), bits(&portable), "vectorised vs portable loop");
 }
 
-fn energy_drift(dt_factor: f64, steps: u64) -> f64 {
-    let n = 60;
-    let mut sys = plate(n, 3.0, homogeneous(), vec![]);
-    sys.set_force_loop(ForceLoop::Fast);
-    let k = std::f64::consts::PI / (n as f64 * 1e-3);
-    sys.set_velocity(|x, y| {
-        let e = (k * x).sin().powi(2) * (k * y).sin().powi(2);
-        (0.1 * e, 0.05 * e)
-    });
-    sys.set_time_step(dt_factor * sys.critical_time_step(), false)
-        .unwrap();
-    let e0 = sys.kinetic_energy() + sys.elastic_energy();
-    let mut worst: f64 = 0.0;
-    for _ in 0..steps / 100 {
-        sys.run(100).unwrap();
-        let e = sys.energies();
-        assert_eq!(e.dissipated, 0.0);
-        worst = worst.max(((e.kinetic + e.elastic) / e0 - 1.0).abs());
-    }
-    worst
-}
-
 // SPEC §1.8 with the fast loop: K + U drifts by less than 1e-3 over 5000 undamped steps, and
 // halving Δt divides the drift by 4 (3 to 5), as in `solver_physics::energy_is_conserved`.
 #[test]
 fn the_fast_loop_conserves_energy() {
-    let full = energy_drift(0.7, 5000);
-    let half = energy_drift(0.35, 10000);
+    let full = energy_drift(ForceLoop::Fast, 0.7, 5000);
+    let half = energy_drift(ForceLoop::Fast, 0.35, 10000);
     println!("fast loop: max relative drift of K + U {full:.3e} at 0.7 Δt_c, {half:.3e} at 0.35");
     assert!(full < 1e-3, "{full}");
     let ratio = full / half;

@@ -6,7 +6,7 @@ mod common;
 
 use common::*;
 use pdstudy::model::{BondRules, BondState, HeterogeneitySeed, Kernel, Material, PlaneMode};
-use pdstudy::solver::{BodyLoad, Isa, PdSystem, SystemSpec};
+use pdstudy::solver::{BodyLoad, ForceLoop, Isa, PdSystem, SystemSpec};
 
 fn with_material(n: usize, m: f64, mat: Material) -> PdSystem {
     let lattice = pdstudy::model::Lattice::new(n, n, 1e-3, m.floor() as usize).unwrap();
@@ -213,36 +213,14 @@ fn stability_limits() {
     );
 }
 
-fn energy_drift(dt_factor: f64, steps: u64) -> f64 {
-    let n = 60;
-    let mut sys = plate(n, 3.0, homogeneous(), vec![]);
-    // One smooth bump, zero at the edges, over 60 points.
-    let k = std::f64::consts::PI / (n as f64 * 1e-3);
-    sys.set_velocity(|x, y| {
-        let e = (k * x).sin().powi(2) * (k * y).sin().powi(2);
-        (0.1 * e, 0.05 * e)
-    });
-    let dt = dt_factor * sys.critical_time_step();
-    sys.set_time_step(dt, false).unwrap();
-    let e0 = sys.kinetic_energy() + sys.elastic_energy();
-    let mut worst: f64 = 0.0;
-    for _ in 0..steps / 100 {
-        sys.run(100).unwrap();
-        let e = sys.energies();
-        assert_eq!(e.dissipated, 0.0);
-        worst = worst.max(((e.kinetic + e.elastic) / e0 - 1.0).abs());
-    }
-    worst
-}
-
 // SPEC §1.8: an undamped, undamaged run from a smooth velocity field conserves K + U to a
 // relative drift below 1e-3 over 5000 steps. Velocity Verlet is symplectic, so the error is a
 // bounded O(Δt²) oscillation: half the step (and twice the steps, same physical time) must
 // divide it by 4 (3 to 5 allowed for the non-asymptotic part).
 #[test]
 fn energy_is_conserved() {
-    let full = energy_drift(0.7, 5000);
-    let half = energy_drift(0.35, 10000);
+    let full = energy_drift(ForceLoop::Exact, 0.7, 5000);
+    let half = energy_drift(ForceLoop::Exact, 0.35, 10000);
     println!("max relative drift of K + U: {full:.3e} at 0.7 Δt_c, {half:.3e} at 0.35 Δt_c");
     assert!(full < 1e-3, "{full}");
     let ratio = full / half;
@@ -257,24 +235,8 @@ fn energy_is_conserved() {
 #[test]
 fn energy_balance_with_loads_and_breaking() {
     let n = 40;
-    let b = 30.0e6 / 3e-3; // 30 MPa on three rows of 1 mm: the plate breaks
-    let mut loads = Vec::new();
-    for i in 0..n {
-        for j in 0..3 {
-            loads.push(BodyLoad {
-                i,
-                j,
-                bx: 0.0,
-                by: -b,
-            });
-            loads.push(BodyLoad {
-                i,
-                j: n - 1 - j,
-                bx: 0.0,
-                by: b,
-            });
-        }
-    }
+    // 30 MPa on three rows of 1 mm: the plate breaks.
+    let loads = pull(n, 30.0e6);
     let mut sys = plate(n, 3.0, homogeneous(), loads);
     sys.run(3000).unwrap();
     let e = sys.energies();
@@ -386,24 +348,7 @@ fn heterogeneity_draws_ignore_other_parameters() {
 /// Runs a small loaded, heterogeneous, notched plate for `steps` and returns u.
 fn loaded_run(threads: usize, isa: Option<Isa>, steps: u64) -> Vec<(f64, f64)> {
     let n = 48;
-    let b = 2.0e6 / 3e-3;
-    let mut loads = Vec::new();
-    for i in 0..n {
-        for j in 0..3 {
-            loads.push(BodyLoad {
-                i,
-                j,
-                bx: 0.0,
-                by: -b,
-            });
-            loads.push(BodyLoad {
-                i,
-                j: n - 1 - j,
-                bx: 0.0,
-                by: b,
-            });
-        }
-    }
+    let loads = pull(n, 2.0e6);
     let mut rules = hetero(0.05, 3);
     rules.cuts = vec![pdstudy::model::Segment {
         a: (0.0, 0.024),
@@ -454,24 +399,7 @@ fn bit_identical_across_threads_reruns_and_isa() {
 #[test]
 fn mirror_symmetry_is_kept() {
     let n = 48;
-    let b = 2.0e6 / 3e-3;
-    let mut loads = Vec::new();
-    for i in 0..n {
-        for j in 0..3 {
-            loads.push(BodyLoad {
-                i,
-                j,
-                bx: 0.0,
-                by: -b,
-            });
-            loads.push(BodyLoad {
-                i,
-                j: n - 1 - j,
-                bx: 0.0,
-                by: b,
-            });
-        }
-    }
+    let loads = pull(n, 2.0e6);
     let mut rules = BondRules::homogeneous();
     rules.cuts = vec![pdstudy::model::Segment {
         a: (0.0, 0.024),

@@ -526,7 +526,8 @@ fn dispatch<C: CritRows, A: Arith>(
 
 /// Flips to broken the bonds that reached s_c in the rows the force pass flagged, and books
 /// their energy at the moment of breaking as dissipated (SPEC §1.8). Same arithmetic as
-/// [`pair_row`] (or the tiled loop's), so it finds exactly the bonds the force pass dropped.
+/// [`pair_row`] (exact or fast, [`ForceLoop`]), so it finds exactly the bonds the force pass
+/// dropped.
 fn settle_breaks(
     floop: ForceLoop,
     grid: &Grid,
