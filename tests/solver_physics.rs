@@ -173,8 +173,9 @@ fn time_step_above_critical_is_refused() {
 }
 
 /// Runs `steps` from the smooth velocity field at Δt = factor·limit; the step of instability.
-fn unstable_at(m: f64, dt: impl Fn(&PdSystem) -> f64, steps: u64) -> Option<u64> {
+fn unstable_at(floop: ForceLoop, m: f64, dt: impl Fn(&PdSystem) -> f64, steps: u64) -> Option<u64> {
     let mut sys = plate(40, m, homogeneous(), vec![]);
+    sys.set_force_loop(floop);
     smooth_velocity(&mut sys);
     let dt = dt(&sys);
     sys.set_time_step(dt, true).unwrap();
@@ -188,47 +189,60 @@ fn unstable_at(m: f64, dt: impl Fn(&PdSystem) -> f64, steps: u64) -> Option<u64>
 // are detected as unstable within 50 steps.
 #[test]
 fn stability_limits() {
-    assert_eq!(
-        unstable_at(6.0, |s| 0.9 * s.critical_time_step(), 2000),
-        None
-    );
-    let sys = plate(40, 6.0, homogeneous(), vec![]);
-    let ratio = sys.sharp_stability_limit() / sys.critical_time_step();
-    assert!((ratio - 1.726).abs() < 0.01, "sharp/SA ratio {ratio}");
-    assert_eq!(
-        unstable_at(6.0, |s| 0.97 * s.sharp_stability_limit(), 2000),
-        None
-    );
-    let at = unstable_at(6.0, |s| 1.03 * s.sharp_stability_limit(), 2000);
-    assert!(
-        matches!(at, Some(n) if n <= 50),
-        "1.03 × sharp limit: {at:?}"
-    );
-    let at = unstable_at(6.0, |s| 2.0 * s.critical_time_step(), 2000);
-    assert!(matches!(at, Some(n) if n <= 50), "2 Δt_c: {at:?}");
-    let at = unstable_at(3.0, |s| 1.03 * s.sharp_stability_limit(), 2000);
-    assert!(
-        matches!(at, Some(n) if n <= 50),
-        "m = 3, 1.03 × sharp limit: {at:?}"
-    );
+    for floop in LOOPS {
+        assert_eq!(
+            unstable_at(floop, 6.0, |s| 0.9 * s.critical_time_step(), 2000),
+            None
+        );
+        let sys = plate(40, 6.0, homogeneous(), vec![]);
+        let ratio = sys.sharp_stability_limit() / sys.critical_time_step();
+        assert!((ratio - 1.726).abs() < 0.01, "sharp/SA ratio {ratio}");
+        assert_eq!(
+            unstable_at(floop, 6.0, |s| 0.97 * s.sharp_stability_limit(), 2000),
+            None
+        );
+        let at = unstable_at(floop, 6.0, |s| 1.03 * s.sharp_stability_limit(), 2000);
+        assert!(
+            matches!(at, Some(n) if n <= 50),
+            "{floop:?}: 1.03 × sharp limit: {at:?}"
+        );
+        let at = unstable_at(floop, 6.0, |s| 2.0 * s.critical_time_step(), 2000);
+        assert!(
+            matches!(at, Some(n) if n <= 50),
+            "{floop:?}: 2 Δt_c: {at:?}"
+        );
+        let at = unstable_at(floop, 3.0, |s| 1.03 * s.sharp_stability_limit(), 2000);
+        assert!(
+            matches!(at, Some(n) if n <= 50),
+            "{floop:?}: m = 3, 1.03 × sharp limit: {at:?}"
+        );
+    }
 }
 
 // SPEC §1.8: an undamped, undamaged run from a smooth velocity field conserves K + U to a
 // relative drift below 1e-3 over 5000 steps. Velocity Verlet is symplectic, so the error is a
 // bounded O(Δt²) oscillation: half the step (and twice the steps, same physical time) must
-// divide it by 4 (3 to 5 allowed for the non-asymptotic part).
+// divide it by 4 (3 to 5 allowed for the non-asymptotic part). Both force loops
+// (`solver.force_loop`, issue 19) are held to the same tolerances here and below.
 #[test]
 fn energy_is_conserved() {
-    let full = energy_drift(ForceLoop::Exact, 0.7, 5000);
-    let half = energy_drift(ForceLoop::Exact, 0.35, 10000);
-    println!("max relative drift of K + U: {full:.3e} at 0.7 Δt_c, {half:.3e} at 0.35 Δt_c");
-    assert!(full < 1e-3, "{full}");
-    let ratio = full / half;
-    assert!(
-        (3.0..5.0).contains(&ratio),
-        "error ratio {ratio}, expected ≈ 4"
-    );
+    for floop in LOOPS {
+        let full = energy_drift(floop, 0.7, 5000);
+        let half = energy_drift(floop, 0.35, 10000);
+        println!(
+            "{floop:?}: max relative drift of K + U {full:.3e} at 0.7 Δt_c, {half:.3e} at 0.35 Δt_c"
+        );
+        assert!(full < 1e-3, "{floop:?}: {full}");
+        let ratio = full / half;
+        assert!(
+            (3.0..5.0).contains(&ratio),
+            "{floop:?}: error ratio {ratio}, expected ≈ 4"
+        );
+    }
 }
+
+/// The force loops every verification test runs.
+const LOOPS: [ForceLoop; 2] = [ForceLoop::Exact, ForceLoop::Fast];
 
 // Energy balance with loading and fracture: K + U + D = W_ext within the same 1e-3 as the
 // conservation test (W_ext is booked as b·Δu exactly; what remains is Verlet's O(Δt²) error).
@@ -236,21 +250,23 @@ fn energy_is_conserved() {
 fn energy_balance_with_loads_and_breaking() {
     let n = 40;
     // 30 MPa on three rows of 1 mm: the plate breaks.
-    let loads = pull(n, 30.0e6);
-    let mut sys = plate(n, 3.0, homogeneous(), loads);
-    sys.run(3000).unwrap();
-    let e = sys.energies();
-    let err = e.balance_error(0.0);
-    println!(
-        "{e:?} balance error {err:.3e}, broken {}",
-        sys.broken_by_load()
-    );
-    assert!(
-        sys.broken_by_load() > 0,
-        "the load must break bonds for this test to mean anything"
-    );
-    assert!(e.dissipated > 0.0);
-    assert!(err < 1e-3, "{err}");
+    for floop in LOOPS {
+        let mut sys = plate(n, 3.0, homogeneous(), pull(n, 30.0e6));
+        sys.set_force_loop(floop);
+        sys.run(3000).unwrap();
+        let e = sys.energies();
+        let err = e.balance_error(0.0);
+        println!(
+            "{floop:?}: {e:?} balance error {err:.3e}, broken {}",
+            sys.broken_by_load()
+        );
+        assert!(
+            sys.broken_by_load() > 0,
+            "the load must break bonds for this test to mean anything"
+        );
+        assert!(e.dissipated > 0.0);
+        assert!(err < 1e-3, "{floop:?}: {err}");
+    }
 }
 
 fn hetero(m: f64, seed_index: u64) -> BondRules {
@@ -346,7 +362,7 @@ fn heterogeneity_draws_ignore_other_parameters() {
 }
 
 /// Runs a small loaded, heterogeneous, notched plate for `steps` and returns u.
-fn loaded_run(threads: usize, isa: Option<Isa>, steps: u64) -> Vec<(f64, f64)> {
+fn loaded_run(floop: ForceLoop, threads: usize, isa: Option<Isa>, steps: u64) -> Vec<(f64, f64)> {
     let n = 48;
     let loads = pull(n, 2.0e6);
     let mut rules = hetero(0.05, 3);
@@ -360,6 +376,7 @@ fn loaded_run(threads: usize, isa: Option<Isa>, steps: u64) -> Vec<(f64, f64)> {
         .unwrap();
     pool.install(|| {
         let mut sys = plate(n, 3.0, rules, loads);
+        sys.set_force_loop(floop);
         if let Some(isa) = isa {
             sys.force_isa(isa);
         }
@@ -379,18 +396,24 @@ fn loaded_run(threads: usize, isa: Option<Isa>, steps: u64) -> Vec<(f64, f64)> {
 // between the vectorised and the portable force loops.
 #[test]
 fn bit_identical_across_threads_reruns_and_isa() {
-    let one = loaded_run(1, None, 400);
-    let two = loaded_run(2, None, 400);
-    let again = loaded_run(2, None, 400);
-    let portable = loaded_run(1, Some(Isa::Portable), 400);
     let bits = |v: &[(f64, f64)]| {
         v.iter()
             .map(|(a, b)| (a.to_bits(), b.to_bits()))
             .collect::<Vec<_>>()
     };
-    assert_eq!(bits(&one), bits(&two), "1 vs 2 threads");
-    assert_eq!(bits(&two), bits(&again), "rerun");
-    assert_eq!(bits(&one), bits(&portable), "vectorised vs portable loop");
+    for floop in LOOPS {
+        let one = loaded_run(floop, 1, None, 400);
+        let two = loaded_run(floop, 2, None, 400);
+        let again = loaded_run(floop, 2, None, 400);
+        let portable = loaded_run(floop, 1, Some(Isa::Portable), 400);
+        assert_eq!(bits(&one), bits(&two), "{floop:?}: 1 vs 2 threads");
+        assert_eq!(bits(&two), bits(&again), "{floop:?}: rerun");
+        assert_eq!(
+            bits(&one),
+            bits(&portable),
+            "{floop:?}: vectorised vs portable loop"
+        );
+    }
 }
 
 // A mirror-symmetric homogeneous problem (plate pulled at top and bottom, notch along the
@@ -405,24 +428,27 @@ fn mirror_symmetry_is_kept() {
         a: (0.0, 0.024),
         b: (0.024, 0.024),
     }];
-    let mut sys = plate(n, 3.0, rules, loads);
-    sys.run(600).unwrap();
-    assert!(sys.broken_by_load() > 0);
-    let mut umax: f64 = 0.0;
-    let mut worst: f64 = 0.0;
-    for j in 0..n {
-        for i in 0..n {
-            let (ax, ay) = sys.displacement(i, j);
-            let (bx, by) = sys.displacement(i, n - 1 - j);
-            umax = umax.max(ax.abs()).max(ay.abs());
-            worst = worst.max((ax - bx).abs()).max((ay + by).abs());
+    for floop in LOOPS {
+        let mut sys = plate(n, 3.0, rules.clone(), loads.clone());
+        sys.set_force_loop(floop);
+        sys.run(600).unwrap();
+        assert!(sys.broken_by_load() > 0);
+        let mut umax: f64 = 0.0;
+        let mut worst: f64 = 0.0;
+        for j in 0..n {
+            for i in 0..n {
+                let (ax, ay) = sys.displacement(i, j);
+                let (bx, by) = sys.displacement(i, n - 1 - j);
+                umax = umax.max(ax.abs()).max(ay.abs());
+                worst = worst.max((ax - bx).abs()).max((ay + by).abs());
+            }
         }
+        println!(
+            "{floop:?}: mirror asymmetry {:.3e} of max |u| {umax:.3e}",
+            worst / umax
+        );
+        assert!(worst <= 1e-12 * umax, "{floop:?}: {}", worst / umax);
     }
-    println!(
-        "mirror asymmetry {:.3e} of max |u| {umax:.3e}",
-        worst / umax
-    );
-    assert!(worst <= 1e-12 * umax, "{}", worst / umax);
 }
 
 // Bond state is stored once per pair; both ends see the same state, and damage counted from
