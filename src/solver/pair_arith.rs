@@ -6,7 +6,7 @@
 //!   computed with; it stays bit-identical to it.
 //! - [`Fast`] (issue 19): 1/|ξ+η| from an f32 seed refined by two Newton steps in f64, the
 //!   break test on |ξ+η|², fused multiply-adds. On AVX-512 the exact version spends 24 + 16
-//!   cycles of the divider per 8 pairs (f64 √ and ÷, measured by `pdstudy bench --limits`);
+//!   cycles of the divider per 8 pairs (f64 √ and ÷, measured by `cargo bench --bench limits`);
 //!   the seed costs 5.6 + 4.7 cycles (f32 √ and ÷ on 8 lanes) and the Newton steps run on the
 //!   FMA ports.
 //!
