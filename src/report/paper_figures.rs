@@ -240,8 +240,10 @@ fn set_value<'a>(r: &'a PanelRun, key: &str) -> Option<&'a str> {
 /// How far the mean initial damage of a window may stray from M by chance: its standard
 /// deviation. Independent pre-broken bonds (`bonds`, and `weibull`, which pre-breaks the same
 /// bonds): the window's damage averages the states of ≈ points · family/2 distinct pairs, so
-/// σ = √(M(1−M)/N). A correlated field breaks whole patches of size λ: the window holds about
-/// (side/λ)² independent patches, σ = √(M(1−M)/max(1, (side/λ)²)).
+/// σ = √(M(1−M)/N) (exact for a mean of independent bond states, up to the pairs with one end
+/// outside). A correlated field breaks whole patches of size λ: counting (side/λ)² independent
+/// patches, σ = √(M(1−M)/max(1, (side/λ)²)) is an order-of-magnitude estimate (with the
+/// exponential covariance's integral range 2πλ² there are fewer patches and σ is larger).
 pub(crate) fn initial_damage_sigma(
     correlated: bool,
     m: f64,
@@ -259,7 +261,8 @@ pub(crate) fn initial_damage_sigma(
 }
 
 /// Fig 6: each window's mean initial damage against M, within 4 σ of what chance allows
-/// ([`initial_damage_sigma`]).
+/// ([`initial_damage_sigma`]). A window whose 4 σ is M or more cannot test the fraction at all
+/// (any mean from 0 passes): it is reported as such and left out of the verdict.
 fn fig6_verdict(runs: &[PanelRun]) -> String {
     let mut all_ok = true;
     let lines: Vec<String> = runs
@@ -291,7 +294,16 @@ fn fig6_verdict(runs: &[PanelRun]) -> String {
                 .flat_map(|a| (-r0..=r0).map(move |b| (a, b)))
                 .filter(|&(a, b)| (a, b) != (0, 0) && ((a * a + b * b) as f64) <= hf * hf)
                 .count();
-            let sigma = initial_damage_sigma(correlated, m, points, family, w.x.1 - w.x.0, lambda);
+            let side = w.x.1 - w.x.0;
+            let sigma = initial_damage_sigma(correlated, m, points, family, side, lambda);
+            if 4.0 * sigma >= m {
+                let patches = if lambda > 0.0 { (side / lambda).powi(2) } else { 0.0 };
+                return Some(format!(
+                    "{}: mean damage {d:.4}, M {m}; about {patches:.0} patches of size λ in the window, 4σ ≈ {:.3} ≥ M: one window cannot test the fraction",
+                    r.label,
+                    4.0 * sigma
+                ));
+            }
             let ok = (d - m).abs() <= 4.0 * sigma;
             all_ok &= ok;
             Some(format!(
@@ -307,7 +319,7 @@ fn fig6_verdict(runs: &[PanelRun]) -> String {
         })
         .collect();
     format!(
-        "{}: each window's mean initial damage against M, within 4 σ of the window's chance spread (independent bonds: σ² = M(1−M)/N over its N pairs; a correlated field: over its (side/λ)² patches, so a window shows patches, not M) ({}); the Weibull model pre-breaks the same independent bonds (its strengths, not shown, are what differs)",
+        "{}: each window's mean initial damage against M, within 4 σ of the window's chance spread (independent bonds: σ² = M(1−M)/N over its N pairs; a correlated field: over its ≈ (side/λ)² patches, an order-of-magnitude estimate, so a window of a few λ shows patches, not M) ({}); the Weibull model pre-breaks the same independent bonds (its strengths, not shown, are what differs)",
         if all_ok { "matches" } else { "differs" },
         lines.join("; ")
     )
