@@ -233,11 +233,16 @@ fn per_level_thresholds_and_the_joint_regression_match_statsmodels() {
         close(hi[r].unwrap(), h, 1e-9, "high");
     }
     // M = 10 %: both outcomes at 3 MPa and nowhere else mixed — quasi-complete separation,
-    // no MLE (statsmodels: "Maximum Likelihood optimization failed to converge"): the
-    // bracket [3, 3] MPa, without a confidence level (it holds for these seeds only).
+    // no MLE (statsmodels: "Maximum Likelihood optimization failed to converge"): the share
+    // of ones is below ½ at 3 MPa and ½ or more at the next load run, 3.25 MPa, so P = ½ is
+    // crossed in [3, 3.25] MPa (not at 3, where the last zero and the first one both fall),
+    // without a confidence level (it holds for these seeds only).
     let r = row(&t, &[("heterogeneity", "0.1"), ("probability", "0.5")]);
     assert_eq!(strs(&t, "kind")[r].as_deref(), Some("bracket"));
-    assert_eq!((lo[r], hi[r], thr[r]), (Some(3e6), Some(3e6), Some(3e6)));
+    assert_eq!(
+        (lo[r], hi[r], thr[r]),
+        (Some(3e6), Some(3.25e6), Some(3.125e6))
+    );
     assert_eq!(f64s(&t, "level")[r], None);
     assert!(
         strs(&t, "note")[r]

@@ -227,10 +227,17 @@ fn group_rows(
                     _ => "separated",
                 };
                 for &p in s.probs {
-                    let mut r = bracket_row(&base, p, b, None);
+                    // Random runs: where the share of ones crosses p, not where the last zero
+                    // and the first one fall (both can sit at one value run several times).
+                    let shares = match b {
+                        Bracket::Overlap { .. } => b,
+                        _ => share_bracket(&obs, p),
+                    };
+                    let mut r = bracket_row(&base, p, shares, None);
                     r.note = format!(
-                        "{why} ({:?}): no maximum-likelihood fit; the bracket holds for these \
-                         runs only (more seeds or points near it give a fit)",
+                        "{why} ({:?}): no maximum-likelihood fit; between the largest value run \
+                         whose share of ones is below p and the next, where it is p or more \
+                         (these runs only; more seeds or points near it give a fit)",
                         sep.kind
                     );
                     rows.push(r);
@@ -330,6 +337,37 @@ fn logistic_row(
     r
 }
 
+/// Where the share of ones among the runs at each value of the key crosses p (the outcome
+/// rising with the key): between the largest value below the first one whose share is p or
+/// more, and that one. Separated random runs can have zeros and ones at the same value (9 of
+/// 10 seeds on), where the last-zero/first-one bracket of deterministic runs is a point.
+fn share_bracket(obs: &[(f64, bool)], p: f64) -> Bracket {
+    let mut at: Vec<(f64, usize, usize)> = Vec::new();
+    let mut sorted: Vec<(f64, bool)> = obs.iter().copied().filter(|(x, _)| x.is_finite()).collect();
+    sorted.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (x, y) in sorted {
+        match at.last_mut() {
+            Some(last) if last.0 == x => {
+                last.1 += 1;
+                last.2 += y as usize;
+            }
+            _ => at.push((x, 1, y as usize)),
+        }
+    }
+    let first = at.iter().position(|&(_, n, k)| k as f64 >= p * n as f64);
+    match first {
+        None if at.is_empty() => Bracket::Empty,
+        None => Bracket::Above {
+            low: at[at.len() - 1].0,
+        },
+        Some(0) => Bracket::Below { high: at[0].0 },
+        Some(i) => Bracket::Between {
+            low: at[i - 1].0,
+            high: at[i].0,
+        },
+    }
+}
+
 fn bracket_row(base: &Row, p: f64, b: Bracket, level: Option<f64>) -> Row {
     let mut r = Row {
         probability: p,
@@ -426,4 +464,28 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
     t.push("predictors", s(&|r| r.predictors.clone()))?;
     t.push("note", s(&|r| r.note.clone()))?;
     Ok(t)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::share_bracket;
+    use crate::study::Bracket;
+
+    // 10 seeds at 2 MPa all off, 9 of 10 on at 4 MPa (the plate at M = 5 %): P = ½ is
+    // crossed between 2 and 4, not at 4 (where the last zero and the first one both fall).
+    #[test]
+    fn the_share_of_ones_brackets_a_separated_random_threshold() {
+        let mut obs: Vec<(f64, bool)> = (0..10).map(|_| (2.0, false)).collect();
+        obs.extend((0..10).map(|k| (4.0, k != 3)));
+        assert!(
+            matches!(share_bracket(&obs, 0.5), Bracket::Between { low, high } if low == 2.0 && high == 4.0)
+        );
+        // p above the largest share: above the highest value run.
+        assert!(matches!(share_bracket(&obs, 0.95), Bracket::Above { low } if low == 4.0));
+        // Every share ≥ p: below the lowest.
+        assert!(
+            matches!(share_bracket(&[(1.0, true), (2.0, true)], 0.5), Bracket::Below { high } if high == 1.0)
+        );
+        assert!(matches!(share_bracket(&[], 0.5), Bracket::Empty));
+    }
 }
