@@ -146,8 +146,10 @@ load = [1e6, 6e6]
 #[test]
 fn run_keys_are_the_documented_hash() {
     // study::plan: SHA-256 of "pdstudy-run v<version>\nscene=..\nbase_seed=..\nseed_index=..\n",
-    // then every parameter "k=v\n" (sorted), "metrics=[..]\n", "timeout=..\n" (as on main:
-    // snapshots are not in the key). Unchanged by the design layer: old results keep their keys.
+    // then every parameter "k=v\n" (sorted; `solver.force_loop` left out at its default,
+    // "exact", which every run made before the key existed used), "metrics=[..]\n",
+    // "timeout=..\n" (as on main: snapshots are not in the key). Unchanged by the design layer
+    // and by the fast loop's key: old results keep their keys.
     let s = sobol(4);
     let p = Plan::expand(&s).unwrap();
     for r in &p.runs {
@@ -159,6 +161,9 @@ fn run_keys_are_the_documented_hash() {
             r.seed_index
         );
         for (k, v) in p.point_of(r).params.iter() {
+            if k == "solver.force_loop" && v.to_string() == "\"exact\"" {
+                continue;
+            }
             text += &format!("{k}={v}\n");
         }
         text += &format!("metrics={:?}\n", s.metrics.names());
@@ -399,13 +404,18 @@ load = [1e6, 6e6]
     );
     assert_eq!(d.distinct, 75_250);
     let e = s.scene.estimate(&p.points[789].params).unwrap();
-    assert_eq!(d.estimates[0].estimate.as_ref().unwrap(), &e);
+    assert_eq!(size(d.estimates[0].estimate.as_ref().unwrap()), size(&e));
     close(
         d.total,
         e.bonds as f64 * e.steps as f64 * 75_250.0,
         1e-12,
         "total",
     );
+}
+
+/// An estimate's size: all of it but the time, which is the machine's (timed per call).
+fn size(e: &pdstudy::scene::Estimate) -> (usize, u64, u64, u64, &'static str) {
+    (e.points, e.bonds, e.dt.to_bits(), e.steps, e.unit)
 }
 
 #[test]
@@ -423,8 +433,8 @@ fn no_scene_changes_its_size_or_steps_with_m_or_the_load() {
                 .unwrap();
         }
         assert_eq!(
-            scene.estimate(&a).unwrap(),
-            scene.estimate(&b).unwrap(),
+            size(&scene.estimate(&a).unwrap()),
+            size(&scene.estimate(&b).unwrap()),
             "{}",
             scene.name()
         );
