@@ -285,7 +285,13 @@ impl Scene for ThreePointBending {
                         evaluations = run.force_evaluations;
                     }
                 });
-                let each = t / evaluations.max(1) as f64;
+                // A first increment that failed to set up or converge times nothing: no
+                // estimate of the time rather than a time per evaluation of nothing.
+                let each = if evaluations > 0 {
+                    t / evaluations as f64
+                } else {
+                    f64::NAN
+                };
                 let n = inc * per_increment;
                 (n, "force evaluations (measured: 24–34 per increment)", each)
             }
