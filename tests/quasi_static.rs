@@ -623,8 +623,8 @@ fn a_point_between_collinear_bonds_is_balanced_across_them() {
 //   and the run did not finish in 45 min.
 // Now all three reach complete fracture (the scene's stop: the crack at the region under the
 // load patch) with no equilibrium kept unconverged, at a cost of the order of the homogeneous
-// beam's (≈ 10⁴ force evaluations, measured 8 918, 18 403 and 23 662; the bound 4·10⁴ is 1.7×
-// the largest and less than two stalled solves), and their energy balance closes.
+// beam's (≈ 10⁴ force evaluations, measured 9 099, 19 667 and 23 662; the bound 4·10⁴ is the
+// larger doubled, less than two stalled solves), and their energy balance closes.
 #[test]
 fn correlated_field_beams_reach_complete_fracture_without_stalling() {
     for (lambda, seed_index) in [("3e-3", 0), ("12e-3", 0), ("24e-3", 2)] {
