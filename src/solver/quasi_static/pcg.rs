@@ -6,7 +6,6 @@ use crate::solver::PdSystem;
 use crate::solver::quasi_static::coarse::Coarse;
 use crate::solver::quasi_static::constraints::Constraints;
 use crate::solver::quasi_static::kernel::Sweeps;
-use crate::solver::quasi_static::mechanisms::{Mechanism, hold};
 use crate::solver::quasi_static::vector::{Field, axpy, dot, xpby};
 
 /// Work arrays and the inverse diagonal blocks of one bond set.
@@ -19,10 +18,6 @@ pub(crate) struct Pcg {
     q: Field,
     /// Points whose block is singular (held by one bond, or by collinear ones: a mechanism).
     loose: Vec<usize>,
-    /// The free components without stiffness at rest ([`super::mechanisms`]).
-    pub mechanisms: Vec<Mechanism>,
-    /// Scratch: the blocks at rest.
-    rest: [Vec<f64>; 3],
     /// Their preconditioned values before the coarse correction and their residuals, which
     /// the coarse restriction does not see.
     kept: Vec<(f64, f64, f64, f64)>,
@@ -49,77 +44,51 @@ impl Pcg {
             p: Field::zeros(cells),
             q: Field::zeros(cells),
             loose: Vec::new(),
-            mechanisms: Vec::new(),
-            rest: std::array::from_fn(|_| vec![0.0; cells]),
             kept: Vec::new(),
             products: 0,
             coarse: None,
         }
     }
 
-    /// Recomputes the inverse diagonal blocks for the current bond set, and which points are
-    /// mechanisms ([`super::mechanisms`]).
+    /// Recomputes the inverse diagonal blocks for the current bond set.
     ///
-    /// A point whose block at rest has det ≤ 10⁻⁸ tr² is held by one bond or by collinear
-    /// ones along e. Its inverse is e eᵀ / (eᵀBe) with B its block now (it acts only along
-    /// the bonds), and the coarse correction is kept off it: interpolated from coarse nodes,
-    /// that correction has a part across the bonds and PCG would grow the swing without bound
-    /// (seen on correlated-field beams: 20 000 iterations, a point swung by 1 mm). Kept off on
-    /// both sides, M⁻¹ = D⁻¹ + S Z A_c⁻¹ Zᵀ S with S zero on these points, so M⁻¹ stays
-    /// symmetric (masked on one side only, PCG stalled at its limit). A single free component
-    /// with no stiffness at rest (a support point held by vertical bonds) is a mechanism too.
+    /// A block with det ≤ 10⁻⁸ tr² is singular to round-off: its point is held by one bond or
+    /// by collinear ones, a mechanism free to swing across them. Its inverse is the
+    /// pseudo-inverse B⁺ = B/tr² (B = tr ŷŷᵀ), which acts only along the bonds, and the coarse
+    /// correction is kept off it: interpolated from coarse nodes, that correction has a part
+    /// across the bonds, where K has no stiffness, and PCG would grow the swing without bound
+    /// in the correction (seen on correlated-field beams: 20 000 iterations, a point swung by
+    /// 1 mm). Kept off on both sides, M⁻¹ = D⁻¹ + S Z A_c⁻¹ Zᵀ S with S zero on these points:
+    /// masking only the prolongation (the previous round's fix) left M⁻¹ unsymmetric, and on
+    /// beams with many such points (correlated fields at λ ≥ δ) PCG then stalled at its
+    /// iteration limit in the first increment; symmetric, it converges in ~10² iterations.
     pub fn update_diagonal(&mut self, sys: &PdSystem, sw: &mut Sweeps, c: &Constraints) {
         let [a, b, d] = &mut self.inv;
         sw.diagonal(sys, [a, b, d]);
-        let [ra, rb, rd] = &mut self.rest;
-        sw.rest_diagonal(sys, [ra, rb, rd]);
         self.loose.clear();
-        self.mechanisms.clear();
         for p in 0..a.len() {
             let (fx, fy) = (c.free.x[p], c.free.y[p]);
             let (xx, xy, yy) = (a[p] * fx, b[p] * fx * fy, d[p] * fy);
-            let (rxx, rxy, ryy) = (ra[p] * fx, rb[p] * fx * fy, rd[p] * fy);
-            let (rdet, rtr) = (rxx * ryy - rxy * rxy, rxx + ryy);
+            let det = xx * yy - xy * xy;
+            let tr = xx + yy;
             let both = fx > 0.0 && fy > 0.0;
-            let (ixx, ixy, iyy) = if both && rtr > 0.0 && rdet <= 1e-8 * rtr * rtr {
-                let e = ((rxx / rtr).sqrt(), (ryy / rtr).sqrt().copysign(rxy));
+            let (ixx, ixy, iyy) = if both && tr > 0.0 && det <= 1e-8 * tr * tr {
                 self.loose.push(p);
-                self.mechanisms.push(Mechanism {
-                    p,
-                    e,
-                    n: (-e.1, e.0),
-                });
-                let k = e.0 * e.0 * xx + 2.0 * e.0 * e.1 * xy + e.1 * e.1 * yy;
-                let w = if k > 0.0 { 1.0 / k } else { 0.0 };
-                (w * e.0 * e.0, w * e.0 * e.1, w * e.1 * e.1)
-            } else if both && xx * yy - xy * xy > 0.0 {
-                let det = xx * yy - xy * xy;
+                let t2 = tr * tr;
+                (xx / t2, xy / t2, yy / t2)
+            } else if both && det > 0.0 {
                 (yy / det, -xy / det, xx / det)
             } else {
-                // One free component, or none: a mechanism where it has no stiffness at rest.
-                let (hx, hy) = (fx > 0.0 && rxx <= 0.0, fy > 0.0 && ryy <= 0.0);
-                if hx || hy {
-                    self.mechanisms.push(Mechanism {
-                        p,
-                        e: (0.0, 0.0),
-                        n: if hx { (1.0, 0.0) } else { (0.0, 1.0) },
-                    });
-                }
                 (
-                    if xx > 0.0 && !hx { 1.0 / xx } else { 0.0 },
+                    if xx > 0.0 { 1.0 / xx } else { 0.0 },
                     0.0,
-                    if yy > 0.0 && !hy { 1.0 / yy } else { 0.0 },
+                    if yy > 0.0 { 1.0 / yy } else { 0.0 },
                 )
             };
             a[p] = ixx;
             b[p] = ixy;
             d[p] = iyy;
         }
-    }
-
-    /// The global solve's share of the residual at the mechanisms ([`hold`]).
-    pub fn hold_residual(&mut self) {
-        hold(&self.mechanisms, self.r.w());
     }
 
     fn precondition(&mut self, sys: &PdSystem, c: &Constraints) {
@@ -182,7 +151,6 @@ impl Pcg {
                     (x + self.q.x[p], y + self.q.y[p])
                 });
             c.mask(self.q.w());
-            hold(&self.mechanisms, self.q.w());
             let pq = dot(self.p.r(), self.q.r());
             if pq.is_nan() || pq <= 0.0 {
                 return (n, Stop::Breakdown);
