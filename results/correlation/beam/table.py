@@ -41,12 +41,17 @@ def row(name, g):
     lat = ok.abs_lateral_offset.dropna() * 1e3
     om, olo, ohi = t_ci(lat) if len(lat) > 1 else (float("nan"),) * 3
     branched = int((ok.branch_count > 1).sum())
+    largest = (
+        f"{big.abs_deflection:.2f}° (resolution {big.deflection_resolution:.2f}°)"
+        if big is not None
+        else "–"
+    )
     above_txt = ", ".join(f"{v:.2f}°" for v in above.abs_deflection)
     statuses = g.status.value_counts().to_dict()
     print(
-        f"| {name} | {len(d)} ({len(ok)} ok of {len(g)}; {statuses}) | {m:.2f}° [{lo:.2f}, {hi:.2f}] "
+        f"| {name} | {len(d)} ({len(ok)} ok of {len(g)} stored; {statuses}) | {m:.2f}° [{lo:.2f}, {hi:.2f}] "
         f"| {len(above)}{' (' + above_txt + ')' if len(above) else ''} "
-        f"| {big.abs_deflection:.2f}° (resolution {big.deflection_resolution:.2f}°) "
+        f"| {largest} "
         f"| {om:.2f} [{olo:.2f}, {ohi:.2f}] (n = {len(lat)}) | {branched}/{len(ok)} "
         f"| {pm:.2f} [{plo:.2f}, {phi:.2f}] |"
     )
