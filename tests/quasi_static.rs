@@ -542,21 +542,96 @@ fn a_point_held_by_one_bond_swings_to_zero_stretch() {
     assert!(inc.force_evaluations <= 20, "{inc:?}");
 }
 
+// A point held by two collinear bonds (a link of a chain) has no stiffness across them at rest.
+// Three points in a row (Δx = 1 mm, nearest neighbours only), the left one clamped and the
+// right one moved by (−a, h) = (−0.02, 0.05) Δx: both links are compressed and turn, and the
+// only equilibrium of the middle point is on the line between the ends, at the middle by
+// symmetry: u = (−a/2, h/2). (It is unstable across, the links being compressed: a static
+// solver must find it all the same.) On K alone the point cannot move across, and a residual
+// T·sin θ stays there; held where it is, it stays at u_y = 0. Tolerance 10⁻¹⁰ of the force:
+// the position to 10⁻⁹ Δx.
+#[test]
+fn a_point_between_collinear_bonds_is_balanced_across_them() {
+    use pdstudy::model::{BondRules, Lattice, Material};
+    use pdstudy::solver::SystemSpec;
+    use pdstudy::solver::adr::Prescribed;
+    let dx = 1e-3;
+    let lattice = Lattice::new(3, 1, dx, 1).unwrap();
+    let mut bonds = BondRules::homogeneous();
+    bonds.no_fail = vec![true; lattice.cells()];
+    let mut sys = PdSystem::new(SystemSpec {
+        lattice,
+        horizon_factor: 1.2,
+        material: Material::paper_plate(),
+        bonds,
+        loads: vec![],
+        damping: 0.0,
+    })
+    .unwrap();
+    let clamp = |i| Prescribed {
+        i,
+        j: 0,
+        ux: Some(0.0),
+        uy: Some(0.0),
+    };
+    let fixed = [clamp(2), clamp(0)];
+    let (a, h) = (0.02 * dx, 0.05 * dx);
+    let d = a.hypot(h);
+    let mut settings = Settings::new(dx);
+    settings.tolerance = 1e-10;
+    let qs = QuasiStatic::new(&sys, &fixed, 1, settings).unwrap();
+    let schedule = Schedule {
+        step: d,
+        max_displacement: d,
+        stop_force_fraction: 0.0,
+        direction: (-a / d, h / d),
+    };
+    let run = qs
+        .run(&mut sys, &schedule, |_, _| Control::Continue)
+        .unwrap();
+    let inc = &run.increments[0];
+    assert!(inc.converged(), "{inc:?}");
+    assert!(
+        !inc.events
+            .iter()
+            .any(|e| matches!(e, Event::StepCut { .. })),
+        "{inc:?}"
+    );
+    let (ux, uy) = sys.displacement(1, 0);
+    assert!(
+        (ux + 0.5 * a).abs() <= 1e-9 * dx && (uy - 0.5 * h).abs() <= 1e-9 * dx,
+        "middle point at ({ux:.6e}, {uy:.6e}), expected ({:.6e}, {:.6e})",
+        -0.5 * a,
+        0.5 * h
+    );
+    assert!(inc.force > 0.0, "the compressed links push back: {inc:?}");
+    assert!(inc.force_evaluations <= 40, "{inc:?}");
+}
+
 // A correlated field (M = 5 %) pre-breaks bonds in clusters, which leaves points held by one
-// bond beside the crack, and at λ = 2δ cuts small fragments off the beam. Two beams (Δx = 2 mm,
-// m = 3, seed 0 of the correlation-beam study) that stalled before a fix:
-// - λ = 3 mm, before the preconditioner kept its coarse correction off such points: PCG solves
-//   of 20 000 iterations with one point swung by 1 mm, and the study hung;
-// - λ = 12 mm, while that correction was kept off them on one side only (an unsymmetric
-//   preconditioner): PCG at its 20 000-iteration limit in the first increment, 23 step cuts,
-//   a `timeout` after 15 min and 15 increments.
-// Now both reach complete fracture (the scene's stop: the crack at the region under the load
-// patch) with no step cut and no unconverged equilibrium, at a cost of the order of the
-// homogeneous beam's (≈ 10⁴ force evaluations, measured 9 099 and 19 667; the bound 4·10⁴ is
-// twice the larger: a stalled solve alone costs 2·10⁴), and their energy balance closes.
+// bond or by collinear ones beside the crack, and at λ ≥ 2δ cuts small fragments off the beam.
+// Three beams (Δx = 2 mm, m = 3, base seed 2024 of the correlation-beam study) that stalled
+// before a fix:
+// - λ = 3 mm, seed 0, before the preconditioner kept its coarse correction off such points:
+//   PCG solves of 20 000 iterations with one point swung by 1 mm, and the study hung;
+// - λ = 12 mm, seed 0, while that correction was kept off them on one side only (an
+//   unsymmetric preconditioner): PCG at its 20 000-iteration limit in the first increment, 23
+//   step cuts, a `timeout` after 15 min and 15 increments;
+// - λ = 24 mm, seed 2, before the points held by collinear bonds were balanced across them on
+//   their own (`solver::quasi_static::mechanisms`): from the second increment on, every
+//   increment ran PCG to its 20 000-iteration limit against their residual across the bonds
+//   (≈ 10⁷ force evaluations to the end), and the run did not finish in 45 min.
+// Now all three reach complete fracture (the scene's stop: the crack at the region under the
+// load patch) and their energy balance closes. λ = 3 and 12 mm do so with no step cut and no
+// equilibrium kept unconverged, at a cost of the order of the homogeneous beam's (≈ 10⁴ force
+// evaluations, measured 9 069 and 24 571; bound 5·10⁴, the larger doubled: less than three
+// stalled solves). λ = 24 mm seed 2 is the hard one: its crack runs through clusters with
+// snap-backs that the driver meets by cutting the load step (7 cuts, one equilibrium kept
+// unconverged at the smallest step, measured), in 92 401 evaluations; bound 1.5·10⁵, a
+// hundredth of the stall's.
 #[test]
 fn correlated_field_beams_reach_complete_fracture_without_stalling() {
-    for lambda in ["3e-3", "12e-3"] {
+    for (lambda, seed_index) in [("3e-3", 0), ("12e-3", 0), ("24e-3", 2)] {
         let mut p = ThreePointBending.defaults();
         for (k, v) in [
             ("scene.spacing", "2e-3"),
@@ -567,23 +642,27 @@ fn correlated_field_beams_reach_complete_fracture_without_stalling() {
         ] {
             p.set_text(k, v).unwrap();
         }
-        let o = ThreePointBending.run(request(&p, 2024)).unwrap();
+        let mut req = request(&p, 2024);
+        req.seed.seed_index = seed_index;
+        let o = ThreePointBending.run(req).unwrap();
         let message = o.message.clone().unwrap_or_default();
         assert_eq!(
             o.stop_reason, "crack reached the boundary",
             "λ = {lambda}: {message}"
         );
+        let hard = seed_index == 2;
         assert!(
-            !message.contains("cut") && !message.contains("unconverged"),
+            hard || (!message.contains("cut") && !message.contains("unconverged")),
             "λ = {lambda}: {message}"
         );
         assert!(
-            o.steps <= 40_000,
+            o.steps <= if hard { 150_000 } else { 50_000 },
             "λ = {lambda}: {} force evaluations",
             o.steps
         );
         // The equilibria are equilibria: W = U + D + damped closes to the tolerance the
-        // homogeneous beam's balance test uses (measured 1.1·10⁻⁶ and 6.0·10⁻⁷).
+        // homogeneous beam's balance test uses (measured 8.8·10⁻⁷, 4.1·10⁻⁵ and 2.5·10⁻⁴, the
+        // last with its unconverged equilibrium).
         assert!(
             o.energy_error < 1e-3,
             "λ = {lambda}: energy balance error {}",

@@ -186,6 +186,39 @@ impl<A: Arith + Sync> RowOp<3> for Diagonal<A> {
     }
 }
 
+/// The 2×2 diagonal blocks of the stiffness at rest, Σ c ξξᵀ/|ξ|² over the intact bonds: they
+/// depend on the bond set alone, so they tell which points are held by collinear bonds (a
+/// mechanism) whatever the displacements (at a displaced state the same blocks are singular
+/// only to the strain, ~10⁻⁶ of their trace, and the tension term hides them).
+struct RestDiagonal;
+
+impl RowOp<3> for RestDiagonal {
+    const Q_SIGN: f64 = 1.0;
+    #[inline(always)]
+    fn row(
+        &self,
+        c: &PairCoef,
+        st: &[u8],
+        _xp: [&[f64]; 2],
+        _xq: [&[f64]; 2],
+        _u: [&[f64]; 4],
+        t: &mut [Vec<f64>; 3],
+        _acc: &mut [f64],
+    ) -> bool {
+        let n = st.len();
+        let k = c.cfl / (c.len * c.len);
+        let (xx, xy, yy) = (k * c.ax * c.ax, k * c.ax * c.ay, k * c.ay * c.ay);
+        let [t0, t1, t2] = t;
+        for (i, &s) in st.iter().enumerate().take(n) {
+            let on = if s != 0 { 1.0 } else { 0.0 };
+            t0[i] = on * xx;
+            t1[i] = on * xy;
+            t2[i] = on * yy;
+        }
+        false
+    }
+}
+
 impl Sweeps {
     pub fn new(sys: &PdSystem) -> Sweeps {
         let g = sys.grid;
@@ -238,6 +271,12 @@ impl Sweeps {
             ForceLoop::Exact => self.sweep(sys, &Diagonal::<Exact>(PhantomData), [z, z], &mut d),
             ForceLoop::Fast => self.sweep(sys, &Diagonal::<Fast>(PhantomData), [z, z], &mut d),
         };
+    }
+
+    /// The blocks of [`RestDiagonal`] into (xx, xy, yy).
+    pub fn rest_diagonal(&mut self, sys: &PdSystem, mut d: [&mut [f64]; 3]) {
+        let z: &[f64] = &sys.ux;
+        self.sweep(sys, &RestDiagonal, [z, z], &mut d);
     }
 
     /// Whether the last residual sweep flagged any bond at its critical stretch.

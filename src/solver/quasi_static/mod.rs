@@ -14,7 +14,8 @@
 //! `recycle` (its preconditioner and starting space), `predictor` (the starting guess),
 //! `breaking` (bonds broken at equilibrium), `kernel` (the bond sweeps: frozen residual,
 //! stiffness product, diagonal), `constraints` (prescribed points and the free set),
-//! `fragments` (pieces held by nothing, taken out of the free set), `vector` (reductions).
+//! `fragments` (pieces held by nothing, taken out of the free set), `mechanisms` (points held
+//! by collinear bonds, balanced across them on their own), `vector` (reductions).
 //!
 //! Cost unit: a force evaluation is one residual sweep or one stiffness product; both are one
 //! pass of the stencil over all bonds (the product has no square root and costs a little less).
@@ -25,6 +26,7 @@ pub(crate) mod constraints;
 pub mod driver;
 pub(crate) mod fragments;
 pub(crate) mod kernel;
+pub(crate) mod mechanisms;
 pub(crate) mod newton;
 pub(crate) mod pcg;
 pub(crate) mod predictor;

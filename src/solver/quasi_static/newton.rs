@@ -16,6 +16,7 @@ use crate::solver::quasi_static::breaking::BrokenPair;
 use crate::solver::quasi_static::coarse::Coarse;
 use crate::solver::quasi_static::constraints::Constraints;
 use crate::solver::quasi_static::kernel::Sweeps;
+use crate::solver::quasi_static::mechanisms::{balance, hold};
 use crate::solver::quasi_static::pcg::{Pcg, Stop};
 use crate::solver::quasi_static::recycle::Recycle;
 use crate::solver::quasi_static::vector::{Field, sum_points};
@@ -191,6 +192,13 @@ impl Newton {
             if step == lim.max_newton_steps || out.iterations >= lim.max_iterations {
                 return out;
             }
+            if step > 0 && self.pcg.follows_load() {
+                self.pcg.refresh(sys, &mut self.sw, c);
+                out.evaluations += 1;
+            }
+            // The mechanisms' residual across their bonds is theirs to balance (after the
+            // update below), not the global solve's.
+            self.pcg.hold_residual();
             // K du = r; the load force moves by −(K du) on the load points, tracked in PCG.
             self.du.fill(0.0);
             self.r0.x.copy_from_slice(&self.pcg.r.x);
@@ -205,6 +213,7 @@ impl Newton {
                 out.iterations += 1;
                 df0 = load_force(c, &self.kdu);
                 c.mask(self.kdu.w());
+                hold(&self.pcg.mechanisms, self.kdu.w());
                 for (r, (a, b)) in [
                     (&mut self.pcg.r.x, (&self.r0.x, &self.kdu.x)),
                     (&mut self.pcg.r.y, (&self.r0.y, &self.kdu.y)),
@@ -245,6 +254,7 @@ impl Newton {
                     *u += d;
                 }
             }
+            balance(sys, &mut self.pcg.mechanisms);
             sys.forces_current = false;
         }
         out

@@ -6,6 +6,7 @@ use crate::solver::PdSystem;
 use crate::solver::quasi_static::coarse::Coarse;
 use crate::solver::quasi_static::constraints::Constraints;
 use crate::solver::quasi_static::kernel::Sweeps;
+use crate::solver::quasi_static::mechanisms::{Mechanism, hold};
 use crate::solver::quasi_static::vector::{Field, axpy, dot, xpby};
 
 /// Work arrays and the inverse diagonal blocks of one bond set.
@@ -18,6 +19,12 @@ pub(crate) struct Pcg {
     q: Field,
     /// Points whose block is singular (held by one bond, or by collinear ones: a mechanism).
     loose: Vec<usize>,
+    /// The free components without stiffness now ([`super::mechanisms`]).
+    pub mechanisms: Vec<Mechanism>,
+    /// The blocks at rest of the bond set.
+    rest: [Vec<f64>; 3],
+    /// Whether some free point is held by one bond or collinear ones at rest.
+    collinear: bool,
     /// Their preconditioned values before the coarse correction and their residuals, which
     /// the coarse restriction does not see.
     kept: Vec<(f64, f64, f64, f64)>,
@@ -44,51 +51,109 @@ impl Pcg {
             p: Field::zeros(cells),
             q: Field::zeros(cells),
             loose: Vec::new(),
+            mechanisms: Vec::new(),
+            rest: std::array::from_fn(|_| vec![0.0; cells]),
+            collinear: false,
             kept: Vec::new(),
             products: 0,
             coarse: None,
         }
     }
 
-    /// Recomputes the inverse diagonal blocks for the current bond set.
-    ///
-    /// A block with det ≤ 10⁻⁸ tr² is singular to round-off: its point is held by one bond or
-    /// by collinear ones, a mechanism free to swing across them. Its inverse is the
-    /// pseudo-inverse B⁺ = B/tr² (B = tr ŷŷᵀ), which acts only along the bonds, and the coarse
-    /// correction is kept off it: interpolated from coarse nodes, that correction has a part
-    /// across the bonds, where K has no stiffness, and PCG would grow the swing without bound
-    /// in the correction (seen on correlated-field beams: 20 000 iterations, a point swung by
-    /// 1 mm). Kept off on both sides, M⁻¹ = D⁻¹ + S Z A_c⁻¹ Zᵀ S with S zero on these points:
-    /// masking only the prolongation (the previous round's fix) left M⁻¹ unsymmetric, and on
-    /// beams with many such points (correlated fields at λ ≥ δ) PCG then stalled at its
-    /// iteration limit in the first increment; symmetric, it converges in ~10² iterations.
+    /// After the bond set changed: the blocks at rest, which tell the points held by one bond or
+    /// by collinear ones (det ≤ 10⁻⁸ tr² at rest, whatever the load), then [`Pcg::refresh`].
     pub fn update_diagonal(&mut self, sys: &PdSystem, sw: &mut Sweeps, c: &Constraints) {
+        let [ra, rb, rd] = &mut self.rest;
+        sw.rest_diagonal(sys, [ra, rb, rd]);
+        self.collinear = (0..ra.len()).any(|p| {
+            let (fx, fy) = (c.free.x[p], c.free.y[p]);
+            let (xx, xy, yy) = (ra[p] * fx, rb[p] * fx * fy, rd[p] * fy);
+            let tr = xx + yy;
+            if fx > 0.0 && fy > 0.0 {
+                tr > 0.0 && xx * yy - xy * xy <= 1e-8 * tr * tr
+            } else {
+                (fx > 0.0 && xx <= 0.0) || (fy > 0.0 && yy <= 0.0)
+            }
+        });
+        self.refresh(sys, sw, c);
+    }
+
+    /// Whether the blocks follow the load ([`Pcg::refresh`] at each Newton step): where a point
+    /// is held by collinear bonds its stiffness across them is the tension term alone,
+    /// ∝ the bond force, which every load step changes. (With the blocks of the last bond-set
+    /// change and the mechanisms told at rest, a version not landed, the correlated
+    /// λ = 24 mm beams of `studies/correlation-beam.toml` ran Newton steps of 600–2 700 PCG
+    /// iterations; refreshed, all ten finish.) Elsewhere the material term dominates and the
+    /// blocks of the last bond-set change are kept: a sweep saved per Newton step, and the
+    /// same iterates as before this rule.
+    pub fn follows_load(&self) -> bool {
+        self.collinear
+    }
+
+    /// Recomputes the inverse diagonal blocks at the current displacements, and which points
+    /// are mechanisms ([`super::mechanisms`]).
+    ///
+    /// A point whose block now has det ≤ 10⁻⁸ tr² is held by one bond or by collinear ones
+    /// along e (its dominant direction) with no tension to stiffen it across: a mechanism. Its
+    /// inverse is e eᵀ / (eᵀBe) (it acts only along the bonds), and the coarse correction is
+    /// kept off it: interpolated from coarse nodes, that correction has a part across the bonds
+    /// and PCG would grow the swing without bound (seen on correlated-field beams: 20 000
+    /// iterations, a point swung by 1 mm). Kept off on both sides, M⁻¹ = D⁻¹ + S Z A_c⁻¹ Zᵀ S
+    /// with S zero on these points, so M⁻¹ stays symmetric (masked on one side only, PCG
+    /// stalled at its limit). A single free component with no stiffness at rest (a support
+    /// point held by vertical bonds) is a mechanism too.
+    pub fn refresh(&mut self, sys: &PdSystem, sw: &mut Sweeps, c: &Constraints) {
         let [a, b, d] = &mut self.inv;
         sw.diagonal(sys, [a, b, d]);
+        let [ra, _, rd] = &self.rest;
         self.loose.clear();
+        self.mechanisms.clear();
         for p in 0..a.len() {
             let (fx, fy) = (c.free.x[p], c.free.y[p]);
             let (xx, xy, yy) = (a[p] * fx, b[p] * fx * fy, d[p] * fy);
-            let det = xx * yy - xy * xy;
-            let tr = xx + yy;
+            let (det, tr) = (xx * yy - xy * xy, xx + yy);
             let both = fx > 0.0 && fy > 0.0;
             let (ixx, ixy, iyy) = if both && tr > 0.0 && det <= 1e-8 * tr * tr {
+                let e = (
+                    (xx / tr).max(0.0).sqrt(),
+                    (yy / tr).max(0.0).sqrt().copysign(xy),
+                );
                 self.loose.push(p);
-                let t2 = tr * tr;
-                (xx / t2, xy / t2, yy / t2)
+                self.mechanisms.push(Mechanism {
+                    p,
+                    e,
+                    n: (-e.1, e.0),
+                });
+                let k = e.0 * e.0 * xx + 2.0 * e.0 * e.1 * xy + e.1 * e.1 * yy;
+                let w = if k > 0.0 { 1.0 / k } else { 0.0 };
+                (w * e.0 * e.0, w * e.0 * e.1, w * e.1 * e.1)
             } else if both && det > 0.0 {
                 (yy / det, -xy / det, xx / det)
             } else {
+                // One free component, or none: a mechanism where it has no stiffness at rest.
+                let (hx, hy) = (fx > 0.0 && ra[p] <= 0.0, fy > 0.0 && rd[p] <= 0.0);
+                if hx || hy {
+                    self.mechanisms.push(Mechanism {
+                        p,
+                        e: (0.0, 0.0),
+                        n: if hx { (1.0, 0.0) } else { (0.0, 1.0) },
+                    });
+                }
                 (
-                    if xx > 0.0 { 1.0 / xx } else { 0.0 },
+                    if xx > 0.0 && !hx { 1.0 / xx } else { 0.0 },
                     0.0,
-                    if yy > 0.0 { 1.0 / yy } else { 0.0 },
+                    if yy > 0.0 && !hy { 1.0 / yy } else { 0.0 },
                 )
             };
             a[p] = ixx;
             b[p] = ixy;
             d[p] = iyy;
         }
+    }
+
+    /// The global solve's share of the residual at the mechanisms ([`hold`]).
+    pub fn hold_residual(&mut self) {
+        hold(&self.mechanisms, self.r.w());
     }
 
     fn precondition(&mut self, sys: &PdSystem, c: &Constraints) {
@@ -117,6 +182,11 @@ impl Pcg {
                 self.r.y[p] = ry;
             }
         }
+        // At a mechanism the solve lives on its line e (`hold` on r and K p), which the last
+        // balance re-took from the bonds, while its block's inverse acts along the line of the
+        // last refresh: projecting z keeps the search in that subspace, so PCG works on P K P
+        // with P M⁻¹ P, symmetric.
+        hold(&self.mechanisms, self.z.w());
     }
 
     /// Solves K du = r by PCG, continuing from `du` with `self.r` its residual (masked to the
@@ -151,6 +221,7 @@ impl Pcg {
                     (x + self.q.x[p], y + self.q.y[p])
                 });
             c.mask(self.q.w());
+            hold(&self.mechanisms, self.q.w());
             let pq = dot(self.p.r(), self.q.r());
             if pq.is_nan() || pq <= 0.0 {
                 return (n, Stop::Breakdown);
@@ -216,6 +287,7 @@ mod tests {
         pcg.update_diagonal(&sys, &mut sw, &c);
         pcg.coarse = Some(Coarse::new(&sys, &c, 3));
         assert!(pcg.loose.len() >= 20, "{} loose points", pcg.loose.len());
+        assert!(pcg.follows_load());
         // Two fixed pseudo-random vectors on the free set.
         let vector = |seed: u64| {
             let mut f = Field::zeros(cells);
@@ -243,5 +315,60 @@ mod tests {
             (ab - ba).abs() <= 1e-12 * scale,
             "aᵀM⁻¹b = {ab:.6e}, bᵀM⁻¹a = {ba:.6e} (scale {scale:.3e})"
         );
+    }
+
+    /// The blocks follow the load only where some point is held by collinear bonds: on an
+    /// intact lattice (δ = 2Δx, bonds in every direction) no point is, nothing is a mechanism,
+    /// and the blocks of the bond set are kept (the path of such beams unchanged); two short
+    /// cuts just above and below a row of points leave those held by their horizontal bonds
+    /// alone, which makes them mechanisms at rest.
+    #[test]
+    fn the_blocks_follow_the_load_only_where_a_point_is_held_by_collinear_bonds() {
+        let lattice = Lattice::new(12, 8, 1e-3, 2).unwrap();
+        let fixed: Vec<Prescribed> = (0..8)
+            .map(|j| Prescribed {
+                i: 0,
+                j,
+                ux: Some(0.0),
+                uy: Some(0.0),
+            })
+            .collect();
+        let build = |cut: bool| {
+            let mut bonds = BondRules::homogeneous();
+            if cut {
+                // Points (4..=8, 4), at ((i + ½)Δx, 4.5Δx): every bond of theirs with a vertical
+                // part crosses one of these segments.
+                let (x0, x1, y) = (4.0e-3, 9.0e-3, 4.5e-3);
+                bonds.cuts = [y + 0.3e-3, y - 0.3e-3]
+                    .map(|y| crate::model::Segment {
+                        a: (x0, y),
+                        b: (x1, y),
+                    })
+                    .to_vec();
+            }
+            PdSystem::new(SystemSpec {
+                lattice: lattice.clone(),
+                horizon_factor: 2.0,
+                material: Material::paper_plate(),
+                bonds,
+                loads: vec![],
+                damping: 0.0,
+            })
+            .unwrap()
+        };
+        for cut in [false, true] {
+            let sys = build(cut);
+            let c = Constraints::new(&sys, &fixed, 0);
+            let mut sw = Sweeps::new(&sys);
+            let mut pcg = Pcg::new(sys.lattice.cells());
+            pcg.update_diagonal(&sys, &mut sw, &c);
+            assert_eq!(pcg.follows_load(), cut, "cut {cut}");
+            assert_eq!(
+                pcg.mechanisms.is_empty(),
+                !cut,
+                "cut {cut}: {:?}",
+                pcg.mechanisms
+            );
+        }
     }
 }
