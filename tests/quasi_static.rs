@@ -475,6 +475,24 @@ fn an_unconverged_increment_is_cut_then_marked() {
     assert_eq!(inc.bonds_broken, 0);
 }
 
+/// Three points in a row, Δx apart, nearest neighbours only (m = 1.2), no bond may break.
+fn chain_of_three(dx: f64) -> PdSystem {
+    use pdstudy::model::{BondRules, Lattice, Material};
+    use pdstudy::solver::SystemSpec;
+    let lattice = Lattice::new(3, 1, dx, 1).unwrap();
+    let mut bonds = BondRules::homogeneous();
+    bonds.no_fail = vec![true; lattice.cells()];
+    PdSystem::new(SystemSpec {
+        lattice,
+        horizon_factor: 1.2,
+        material: Material::paper_plate(),
+        bonds,
+        loads: vec![],
+        damping: 0.0,
+    })
+    .unwrap()
+}
+
 // A point held by a single bond is a mechanism: it may swing freely about the other end, and
 // its equilibrium is the circle of zero stretch. Its residual lies along the bond's *current*
 // direction, so a stiffness on the reference directions ξ̂ cannot represent it (CG grows the
@@ -487,22 +505,9 @@ fn an_unconverged_increment_is_cut_then_marked() {
 // 1e-3 · 1.25e-3, without a step cut, in a few Newton steps.
 #[test]
 fn a_point_held_by_one_bond_swings_to_zero_stretch() {
-    use pdstudy::model::{BondRules, Lattice, Material};
-    use pdstudy::solver::SystemSpec;
     use pdstudy::solver::adr::Prescribed;
     let dx = 1e-3;
-    let lattice = Lattice::new(3, 1, dx, 1).unwrap();
-    let mut bonds = BondRules::homogeneous();
-    bonds.no_fail = vec![true; lattice.cells()];
-    let mut sys = PdSystem::new(SystemSpec {
-        lattice,
-        horizon_factor: 1.2,
-        material: Material::paper_plate(),
-        bonds,
-        loads: vec![],
-        damping: 0.0,
-    })
-    .unwrap();
+    let mut sys = chain_of_three(dx);
     let fixed = [
         Prescribed {
             i: 1,
@@ -552,22 +557,9 @@ fn a_point_held_by_one_bond_swings_to_zero_stretch() {
 // the position to 10⁻⁹ Δx.
 #[test]
 fn a_point_between_collinear_bonds_is_balanced_across_them() {
-    use pdstudy::model::{BondRules, Lattice, Material};
-    use pdstudy::solver::SystemSpec;
     use pdstudy::solver::adr::Prescribed;
     let dx = 1e-3;
-    let lattice = Lattice::new(3, 1, dx, 1).unwrap();
-    let mut bonds = BondRules::homogeneous();
-    bonds.no_fail = vec![true; lattice.cells()];
-    let mut sys = PdSystem::new(SystemSpec {
-        lattice,
-        horizon_factor: 1.2,
-        material: Material::paper_plate(),
-        bonds,
-        loads: vec![],
-        damping: 0.0,
-    })
-    .unwrap();
+    let mut sys = chain_of_three(dx);
     let clamp = |i| Prescribed {
         i,
         j: 0,
