@@ -621,46 +621,57 @@ fn a_point_between_collinear_bonds_is_balanced_across_them() {
 // snap-backs that the driver meets by cutting the load step (7 cuts, one equilibrium kept
 // unconverged at the smallest step, measured), in 92 401 evaluations; bound 1.5·10⁵, a
 // hundredth of the stall's.
-#[test]
-fn correlated_field_beams_reach_complete_fracture_without_stalling() {
-    for (lambda, seed_index) in [("3e-3", 0), ("12e-3", 0), ("24e-3", 2)] {
-        let mut p = ThreePointBending.defaults();
-        for (k, v) in [
-            ("scene.spacing", "2e-3"),
-            ("scene.horizon_factor", "3"),
-            ("heterogeneity", "0.05"),
-            ("heterogeneity.model", "\"correlated\""),
-            ("heterogeneity.correlation_length", lambda),
-        ] {
-            p.set_text(k, v).unwrap();
-        }
-        let mut req = request(&p, 2024);
-        req.seed.seed_index = seed_index;
-        let o = ThreePointBending.run(req).unwrap();
-        let message = o.message.clone().unwrap_or_default();
-        assert_eq!(
-            o.stop_reason, "crack reached the boundary",
-            "λ = {lambda}: {message}"
-        );
-        let hard = seed_index == 2;
-        assert!(
-            hard || (!message.contains("cut") && !message.contains("unconverged")),
-            "λ = {lambda}: {message}"
-        );
-        assert!(
-            o.steps <= if hard { 150_000 } else { 50_000 },
-            "λ = {lambda}: {} force evaluations",
-            o.steps
-        );
-        // The equilibria are equilibria: W = U + D + damped closes to the tolerance the
-        // homogeneous beam's balance test uses (measured 8.8·10⁻⁷, 4.1·10⁻⁵ and 2.5·10⁻⁴, the
-        // last with its unconverged equilibrium).
-        assert!(
-            o.energy_error < 1e-3,
-            "λ = {lambda}: energy balance error {}",
-            o.energy_error
-        );
+fn correlated_beam_reaches_complete_fracture(lambda: &str, seed_index: u64, hard: bool) {
+    let mut p = ThreePointBending.defaults();
+    for (k, v) in [
+        ("scene.spacing", "2e-3"),
+        ("scene.horizon_factor", "3"),
+        ("heterogeneity", "0.05"),
+        ("heterogeneity.model", "\"correlated\""),
+        ("heterogeneity.correlation_length", lambda),
+    ] {
+        p.set_text(k, v).unwrap();
     }
+    let mut req = request(&p, 2024);
+    req.seed.seed_index = seed_index;
+    let o = ThreePointBending.run(req).unwrap();
+    let message = o.message.clone().unwrap_or_default();
+    assert_eq!(
+        o.stop_reason, "crack reached the boundary",
+        "λ = {lambda}: {message}"
+    );
+    assert!(
+        hard || (!message.contains("cut") && !message.contains("unconverged")),
+        "λ = {lambda}: {message}"
+    );
+    assert!(
+        o.steps <= if hard { 150_000 } else { 50_000 },
+        "λ = {lambda}: {} force evaluations",
+        o.steps
+    );
+    // The equilibria are equilibria: W = U + D + damped closes to the tolerance the
+    // homogeneous beam's balance test uses (measured 8.8·10⁻⁷, 4.1·10⁻⁵ and 2.5·10⁻⁴, the
+    // last with its unconverged equilibrium).
+    assert!(
+        o.energy_error < 1e-3,
+        "λ = {lambda}: energy balance error {}",
+        o.energy_error
+    );
+}
+
+#[test]
+fn a_correlated_beam_at_half_a_horizon_reaches_complete_fracture_without_stalling() {
+    correlated_beam_reaches_complete_fracture("3e-3", 0, false);
+}
+
+#[test]
+fn a_correlated_beam_at_two_horizons_reaches_complete_fracture_without_stalling() {
+    correlated_beam_reaches_complete_fracture("12e-3", 0, false);
+}
+
+#[test]
+fn a_correlated_beam_at_four_horizons_reaches_complete_fracture_without_stalling() {
+    correlated_beam_reaches_complete_fracture("24e-3", 2, true);
 }
 
 /// A bar 24 × 12 points (Δx = 1 mm, m = 3) clamped on its left column and pulled on its right
