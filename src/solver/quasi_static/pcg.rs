@@ -249,6 +249,18 @@ mod tests {
     use crate::solver::SystemSpec;
     use crate::solver::adr::Prescribed;
 
+    /// The points (0, 0..ny), clamped.
+    fn left_column(ny: usize) -> Vec<Prescribed> {
+        (0..ny)
+            .map(|j| Prescribed {
+                i: 0,
+                j,
+                ux: Some(0.0),
+                uy: Some(0.0),
+            })
+            .collect()
+    }
+
     /// PCG needs a symmetric preconditioner: aᵀ M⁻¹ b = bᵀ M⁻¹ a. On a lattice where 60 % of
     /// the bonds are pre-broken (m = 1.5: 8 bonds a point, so about one point in ten is held
     /// by a single bond), with the coarse correction on. Both sides are sums of ~10³ products
@@ -272,14 +284,7 @@ mod tests {
             damping: 0.0,
         })
         .unwrap();
-        let fixed: Vec<Prescribed> = (0..20)
-            .map(|j| Prescribed {
-                i: 0,
-                j,
-                ux: Some(0.0),
-                uy: Some(0.0),
-            })
-            .collect();
+        let fixed = left_column(20);
         let c = Constraints::new(&sys, &fixed, 0);
         let mut sw = Sweeps::new(&sys);
         let cells = sys.lattice.cells();
@@ -325,14 +330,7 @@ mod tests {
     #[test]
     fn the_blocks_follow_the_load_only_where_a_point_is_held_by_collinear_bonds() {
         let lattice = Lattice::new(12, 8, 1e-3, 2).unwrap();
-        let fixed: Vec<Prescribed> = (0..8)
-            .map(|j| Prescribed {
-                i: 0,
-                j,
-                ux: Some(0.0),
-                uy: Some(0.0),
-            })
-            .collect();
+        let fixed = left_column(8);
         let build = |cut: bool| {
             let mut bonds = BondRules::homogeneous();
             if cut {
