@@ -17,8 +17,10 @@
 //! `fragments` (pieces held by nothing, taken out of the free set), `mechanisms` (points held
 //! by collinear bonds, balanced across them on their own), `vector` (reductions).
 //!
-//! Cost unit: a force evaluation is one residual sweep or one stiffness product; both are one
-//! pass of the stencil over all bonds (the product has no square root and costs a little less).
+//! Cost unit: a force evaluation is one residual sweep, one stiffness product, or (while some
+//! point is held by collinear bonds) one refresh of the diagonal blocks at a Newton step; each
+//! is one pass of the stencil over all bonds (the product has no square root and costs a little
+//! less). The blocks' sweeps at a bond-set change are not counted.
 
 pub(crate) mod breaking;
 pub(crate) mod coarse;
