@@ -1,6 +1,6 @@
 //! The coarse space of the two-level preconditioner: bilinear hat functions on a grid of
 //! spacing H lattice cells, two components per node, and the Galerkin matrix A_c = Zᵀ K Z of
-//! the free degrees of freedom, factorised by banded Cholesky.
+//! the free degrees of freedom, factorised by banded Cholesky ([`super::banded`]).
 //!
 //! Why it works: the bond-based operator with a horizon of m cells is soft only for
 //! wavelengths longer than about δ (its symbol saturates for kδ ≳ π: a nonlocal operator's
@@ -9,12 +9,9 @@
 //! remainder, and PCG needs tens of iterations instead of hundreds. Hats that straddle a crack
 //! cannot open it; the few crack-opening modes left are outliers that PCG removes one per
 //! iteration.
-//!
-//! Why hand-written: the matrix is banded by construction (nodes numbered along the short
-//! side), so a banded Cholesky of ~40 lines solves it exactly; a general sparse solver crate
-//! would add a large dependency for no gain here.
 
 use crate::solver::PdSystem;
+use crate::solver::quasi_static::banded::Banded;
 use crate::solver::quasi_static::breaking::BrokenPair;
 use crate::solver::quasi_static::constraints::Constraints;
 
@@ -23,24 +20,19 @@ pub(crate) struct Coarse {
     h: usize,
     /// Nodes along y (the node of column I, row J is I·nyc + J).
     nyc: usize,
-    /// Coarse dofs (2 per node).
-    n: usize,
-    /// Half bandwidth in dofs.
-    bw: usize,
-    /// Lower band of A_c: `a[i * (bw + 1) + (i − j)]` for i − bw ≤ j ≤ i.
-    a: Vec<f64>,
-    /// Its Cholesky factor, same layout.
-    l: Vec<f64>,
+    /// A_c (2 dofs per node; half bandwidth 2 (reach · nyc + reach) + 1 dofs) and its factor.
+    a: Banded,
     /// Coarse work vector.
     e: Vec<f64>,
     pub factorisations: u64,
-    /// Bonds removed from `a` since `l` was factorised.
+    /// Bonds removed from `a` since its last factorisation.
     stale: usize,
 }
 
 /// The coarse grid has at most this many nodes across the lattice's height (its spacing grows
 /// on taller lattices), so that the banded factor stays small: n_c·bw ≈ 2 n_x/H · 2·3·48
-/// entries, and its factorisation n_c·bw²/2 flops (≈ 10⁸ at the paper's resolution).
+/// entries, and its factorisation n_c·bw²/2 flops (3·10⁸ at the paper's resolution, where
+/// n_c = 14 070 and bw = 217).
 const MAX_NODES_ACROSS: usize = 48;
 
 /// A factor older than this many removed bonds is refreshed. Until then the preconditioner
@@ -70,10 +62,7 @@ impl Coarse {
         let mut co = Coarse {
             h,
             nyc,
-            n,
-            bw,
-            a: vec![0.0; n * (bw + 1)],
-            l: vec![0.0; n * (bw + 1)],
+            a: Banded::zeros(n, bw),
             e: vec![0.0; n],
             factorisations: 0,
             stale: 0,
@@ -128,11 +117,10 @@ impl Coarse {
     }
 
     fn add_bond(&mut self, v: &[(usize, f64)], k: f64) {
-        let w = self.bw + 1;
         for &(r, x) in v {
             for &(s, y) in v {
                 if s <= r {
-                    self.a[r * w + (r - s)] += k * x * y;
+                    self.a.add(r, s, k * x * y);
                 }
             }
         }
@@ -140,7 +128,7 @@ impl Coarse {
 
     /// A_c = Zᵀ K Z over the intact bonds.
     fn assemble(&mut self, sys: &PdSystem, c: &Constraints) {
-        self.a.fill(0.0);
+        self.a.clear();
         let g = sys.grid;
         let mut v = Vec::with_capacity(16);
         for band in &sys.bands {
@@ -179,60 +167,11 @@ impl Coarse {
         }
     }
 
-    /// Banded Cholesky; a dof without stiffness (no free point in its hat) is decoupled.
+    /// Refactorises A_c (a dof without stiffness, no free point in its hat, is decoupled).
     fn factorise(&mut self) {
-        let (n, bw, w) = (self.n, self.bw, self.bw + 1);
-        // A dof's scale, to decide when a pivot has lost all its stiffness to round-off.
-        let scale = (0..n).map(|i| self.a[i * w]).fold(0.0, f64::max);
-        self.l.copy_from_slice(&self.a);
-        for i in 0..n {
-            let lo = i.saturating_sub(bw);
-            for j in lo..=i {
-                let mut s = self.l[i * w + (i - j)];
-                let lo2 = lo.max(j.saturating_sub(bw));
-                for k in lo2..j {
-                    s -= self.l[i * w + (i - k)] * self.l[j * w + (j - k)];
-                }
-                if j == i {
-                    let d = if s > 1e-12 * scale { s.sqrt() } else { 0.0 };
-                    self.l[i * w] = d;
-                } else {
-                    let d = self.l[j * w];
-                    self.l[i * w + (i - j)] = if d > 0.0 { s / d } else { 0.0 };
-                }
-            }
-        }
+        self.a.factorise();
         self.factorisations += 1;
         self.stale = 0;
-    }
-
-    /// Solves L Lᵀ e = e in place (decoupled dofs give 0).
-    fn solve(&mut self) {
-        let (n, bw, w) = (self.n, self.bw, self.bw + 1);
-        let e = &mut self.e;
-        for i in 0..n {
-            let lo = i.saturating_sub(bw);
-            let mut s = e[i];
-            for (k, ek) in e[lo..i].iter().enumerate() {
-                s -= self.l[i * w + (i - lo - k)] * ek;
-            }
-            let d = self.l[i * w];
-            e[i] = if d > 0.0 { s / d } else { 0.0 };
-        }
-        for i in (0..n).rev() {
-            let d = self.l[i * w];
-            if d == 0.0 {
-                e[i] = 0.0;
-                continue;
-            }
-            let hi = (i + bw + 1).min(n);
-            let mut s = e[i];
-            for (k, ek) in e[i + 1..hi].iter().enumerate() {
-                let k = i + 1 + k;
-                s -= self.l[k * w + (k - i)] * ek;
-            }
-            e[i] = s / d;
-        }
     }
 
     /// z += M Z A_c⁻¹ Zᵀ M r (padded fields).
@@ -252,7 +191,7 @@ impl Coarse {
                 }
             }
         }
-        self.solve();
+        self.a.solve(&mut self.e);
         let [zx, zy] = z;
         for j in 0..l.ny {
             for i in 0..l.nx {

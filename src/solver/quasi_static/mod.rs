@@ -10,9 +10,9 @@
 //! through the same loop, for comparison.
 //!
 //! Files: [`driver`] (increments, step cutting, stop rules), [`record`] (what is recorded),
-//! `newton` (one equilibrium, its convergence test), `pcg` (the linear solver), `coarse` and
-//! `recycle` (its preconditioner and starting space), `predictor` (the starting guess),
-//! `breaking` (bonds broken at equilibrium), `kernel` (the bond sweeps: frozen residual,
+//! `newton` (one equilibrium, its convergence test), `pcg` (the linear solver), `coarse`,
+//! `banded` and `recycle` (its preconditioner, the coarse matrix's Cholesky, and its starting
+//! space), `predictor` (the starting guess), `breaking` (bonds broken at equilibrium), `kernel` (the bond sweeps: frozen residual,
 //! stiffness product, diagonal), `constraints` (prescribed points and the free set),
 //! `fragments` (pieces held by nothing, taken out of the free set), `mechanisms` (points held
 //! by collinear bonds, balanced across them on their own), `vector` (reductions).
@@ -22,6 +22,7 @@
 //! is one pass of the stencil over all bonds (the product has no square root and costs a little
 //! less). The blocks' sweeps at a bond-set change are not counted.
 
+pub(crate) mod banded;
 pub(crate) mod breaking;
 pub(crate) mod coarse;
 pub(crate) mod constraints;
