@@ -10,7 +10,12 @@
 //! terms, which wait for the entries just computed; each chain keeps its order, so the factor
 //! and the solution are bit for bit those of the plain loops (tested against them). The
 //! backward solve reads a transposed copy of L row by row, instead of L's columns at a stride
-//! of a whole row; its chains depend on each other at their first term, so they stay serial.
+//! of a whole row; its chains depend on each other at their first term, so they stay serial
+//! (the copy costs the factor's size again, 24 MB at the paper's resolution). Measured: the 1 mm beam to 0.16 mm 6 % faster (319 against 340 s, side by side on a loaded
+//! machine), the same curve to the last digit; the coarse solves and factorisations are still
+//! ~43 % of its time (`perf`), bound by the serial backward chains and the factor's memory
+//! traffic (24 MB). Reordering the sums would go further, but changes every Newton result at
+//! round-off.
 //!
 //! Why hand-written: nodes numbered along the short side make the matrix banded by
 //! construction; a sparse direct solver crate would be a large dependency for ~100 lines.
