@@ -232,11 +232,6 @@ fn beam_extrapolation_reaches_the_same_elastic_equilibria_in_fewer_iterations() 
     };
     let (with, without) = (run("true"), run("false"));
     assert_eq!(with.curve.len(), 10);
-    // Stopped while its force still rises, the run has no peak load (metrics::peak: its
-    // largest force is a lower bound of the fracture load), and says so.
-    assert_eq!((with.peak_load, with.displacement_at_peak), (None, None));
-    let msg = with.message.as_deref().unwrap_or("");
-    assert!(msg.contains("no peak"), "message: {msg}");
     // No bond broke: the range is elastic.
     let dmg = with
         .final_damage

@@ -67,9 +67,6 @@
 //!   (`speed_fit.rs`); the Rayleigh speed ([`rayleigh_speed`]) to normalise them. (The first
 //!   round's maximum over windows of three samples of a length quantised to ~Δx read above
 //!   c_R on a front jumping across pre-broken bonds; `tests/metrics_speed.rs` shows it.)
-//! - **`peak_load`** ([`peak`]) of the beam's force–displacement curve: its largest force, if
-//!   the force later falls by at least 1 % of it; a run stopped while its force still rises
-//!   has none (its largest force is a lower bound of the fracture load), `peak.rs`.
 //!
 //! Nothing here panics: an inconsistent field is analysed as a field without a crack, and a
 //! fully fragmented field (every point a crack point) gives finite answers. The cost is linear
@@ -82,7 +79,6 @@ mod branching;
 mod crack;
 mod direction;
 mod field;
-mod peak;
 mod rayleigh;
 mod skeleton;
 mod speed_fit;
@@ -93,7 +89,6 @@ pub use analysis::{
 pub use asymmetry::asymmetry_index;
 pub use branching::branching_time;
 pub use field::{CrackGeometry, DEFAULT_CRACK_THRESHOLD, MirrorAxis};
-pub use peak::{PEAK_DROP, Peak, peak};
 pub use rayleigh::{WaveSpeeds, rayleigh_ratio, rayleigh_speed, wave_speeds};
 pub use speed_fit::{FittedSpeeds, SpeedFit, SpeedWindow, fit_crack_speeds, speed_ratio};
 

@@ -6,10 +6,9 @@ Rows: the independent bonds (paper-beam-2mm, M = 5 %, same base seed) and each �
 correlation-beam. Per row: n of runs with a fitted trunk (|deflection| defined) among the `ok`
 ones, the mean |deflection| with its 95 % t interval, the runs above 7° and the largest with its
 resolution, the mean |lateral offset| (mm) with its 95 % t interval, the runs with more than one
-branch, the mean peak load with its 95 % t interval over the runs that have one (a run
-stopped at the 2 mm limit while its force still rises has none: metrics::peak). Tests against the independent row:
+branch, the mean peak load with its 95 % t interval. Tests against the independent row:
 Fisher's exact test (two-sided) on the runs above 7°, Welch's t on |deflection|; over the
-correlated `ok` runs with the value, Spearman's ρ of |deflection| and of the peak load against λ.
+correlated `ok` runs, Spearman's ρ of |deflection| and of the peak load against λ.
 """
 
 import pathlib
@@ -38,8 +37,7 @@ def row(name, g):
     above = ok[ok.abs_deflection > 7.0].sort_values("abs_deflection")
     big = ok.loc[ok.abs_deflection.idxmax()] if len(d) else None
     m, lo, hi = t_ci(d) if len(d) > 1 else (float("nan"),) * 3
-    peaks = ok.peak_load.dropna()
-    pm, plo, phi = t_ci(peaks)
+    pm, plo, phi = t_ci(ok.peak_load)
     lat = ok.abs_lateral_offset.dropna() * 1e3
     om, olo, ohi = t_ci(lat) if len(lat) > 1 else (float("nan"),) * 3
     branched = int((ok.branch_count > 1).sum())
@@ -55,7 +53,7 @@ def row(name, g):
         f"| {len(above)}{' (' + above_txt + ')' if len(above) else ''} "
         f"| {largest} "
         f"| {om:.2f} [{olo:.2f}, {ohi:.2f}] (n = {len(lat)}) | {branched}/{len(ok)} "
-        f"| {pm:.2f} [{plo:.2f}, {phi:.2f}] (n = {len(peaks)}) |"
+        f"| {pm:.2f} [{plo:.2f}, {phi:.2f}] |"
     )
     return d, above, ok
 
@@ -88,11 +86,10 @@ for v, (d, above, ok) in per.items():
 ok = beam[beam.status == "ok"]
 dd = ok.dropna(subset=["abs_deflection"])
 r1 = stats.spearmanr(dd[lam], dd.abs_deflection)
-pk = ok.dropna(subset=["peak_load"])
-r2 = stats.spearmanr(pk[lam], pk.peak_load)
+r2 = stats.spearmanr(ok[lam], ok.peak_load)
 print(
     f"Spearman |deflection| against λ: ρ = {r1.statistic:.2f}, p = {r1.pvalue:.2f} (n = {len(dd)}); "
-    f"peak load against λ: ρ = {r2.statistic:.2f}, p = {r2.pvalue:.2f} (n = {len(pk)})"
+    f"peak load against λ: ρ = {r2.statistic:.2f}, p = {r2.pvalue:.2f} (n = {len(ok)})"
 )
 print()
 print("stop reasons and cost per λ:")

@@ -19,7 +19,6 @@
 //! and the run ends when it reaches the region under the load patch (the stop rule), at
 //! `max_displacement`, or when the force falls below `stop_force_fraction` of the peak.
 
-use crate::metrics::{PEAK_DROP, Peak, peak};
 use crate::model::{BondRules, HeterogeneitySeed, Segment};
 use crate::scene::crack::{CrackFrame, CrackWatch, Mirror, NotchShape};
 use crate::scene::outcome::outcome;
@@ -534,27 +533,16 @@ fn load_to_fracture(req: RunRequest) -> Result<RunOutcome, SetupError> {
     out.status = d.status;
     out.message = d.message;
     out.stop_reason = d.stop_reason;
-    // A peak only where the force later fell (metrics::peak): a run stopped while its force
-    // still rises has a lower bound, not a fracture load.
-    match peak(&d.curve) {
-        Peak::Reached(x, f) => {
-            out.peak_load = Some(f);
-            out.displacement_at_peak = Some(x);
-        }
-        Peak::StillRising(x, f) => {
-            let note = format!(
-                "no peak: the force never fell {:.0} % below its largest, {f:.4} N at {:.4} mm, \
-                 before the run stopped",
-                100.0 * PEAK_DROP,
-                x * 1e3
-            );
-            out.message = Some(match out.message.take() {
-                Some(m) => format!("{m}; {note}"),
-                None => note,
-            });
-        }
-        Peak::None => {}
-    }
+    let peak = d
+        .curve
+        .iter()
+        .copied()
+        .fold(None, |m: Option<(f64, f64)>, (x, f)| match m {
+            Some((_, pf)) if pf >= f => m,
+            _ => Some((x, f)),
+        });
+    out.peak_load = peak.map(|p| p.1).filter(|f| *f > 0.0);
+    out.displacement_at_peak = peak.filter(|p| p.1 > 0.0).map(|p| p.0);
     out.curve = d.curve;
     out.snapshots = d.snapshots;
     out.damage_evaluations = d.damage_evaluations;
