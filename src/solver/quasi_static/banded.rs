@@ -77,22 +77,12 @@ impl Banded {
                 for (r, s) in s.iter_mut().enumerate().take(lanes) {
                     *s = l[i * w + (i - j0 - r)];
                 }
-                if lanes == LANES {
-                    let mut acc = s;
-                    for k in lo..j0 {
-                        let lik = l[i * w + (i - k)];
-                        for (r, acc) in acc.iter_mut().enumerate() {
-                            let j = j0 + r;
-                            *acc -= lik * l[j * w + (j - k)];
-                        }
-                    }
-                    s = acc;
-                } else {
-                    for (r, s) in s.iter_mut().enumerate().take(lanes) {
-                        let j = j0 + r;
-                        for k in lo..j0 {
-                            *s -= l[i * w + (i - k)] * l[j * w + (j - k)];
-                        }
+                // (In a row's last group, lanes past i repeat column i: computed, then dropped.)
+                let js: [usize; LANES] = std::array::from_fn(|r| (j0 + r).min(i));
+                for k in lo..j0 {
+                    let lik = l[i * w + (i - k)];
+                    for (s, &j) in s.iter_mut().zip(&js) {
+                        *s -= lik * l[j * w + (j - k)];
                     }
                 }
                 // ... then, in order, the terms j0 ≤ k < j, which need the l_ik just found.
@@ -138,21 +128,11 @@ impl Banded {
                     *s -= l[i * w + (i - k)] * e[k];
                 }
             }
-            if lanes == LANES {
-                let mut acc = s;
-                for (k, &ek) in e.iter().enumerate().take(i0).skip(common) {
-                    for (r, acc) in acc.iter_mut().enumerate() {
-                        let i = i0 + r;
-                        *acc -= l[i * w + (i - k)] * ek;
-                    }
-                }
-                s = acc;
-            } else {
-                for (r, s) in s.iter_mut().enumerate().take(lanes) {
-                    let i = i0 + r;
-                    for (k, &ek) in e.iter().enumerate().take(i0).skip(common) {
-                        *s -= l[i * w + (i - k)] * ek;
-                    }
+            // (In the last group, lanes past row n − 1 repeat it: computed, then dropped.)
+            let is: [usize; LANES] = std::array::from_fn(|r| (i0 + r).min(n - 1));
+            for (k, &ek) in e.iter().enumerate().take(i0).skip(common) {
+                for (s, &i) in s.iter_mut().zip(&is) {
+                    *s -= l[i * w + (i - k)] * ek;
                 }
             }
             for (r, &s) in s.iter().enumerate().take(lanes) {
