@@ -4,7 +4,8 @@ use crate::cli::Failure;
 use crate::cli::args::SceneArgs;
 use pdstudy::pipeline;
 use pdstudy::record::RunMetrics;
-use pdstudy::scene::RunOutcome;
+use pdstudy::scene::{CrackSample, Observer, RunOutcome};
+use std::time::{Duration, Instant};
 
 /// `pdstudy scene`.
 pub fn scene(args: &SceneArgs) -> Result<(), Failure> {
@@ -25,7 +26,8 @@ pub fn scene(args: &SceneArgs) -> Result<(), Failure> {
     for w in &prepared.warnings {
         eprintln!("warning: {w}");
     }
-    let r = pipeline::run_scene(prepared)?;
+    let mut heartbeat = Heartbeat::new(HEARTBEAT);
+    let r = pipeline::run_scene(prepared, Some(&mut heartbeat))?;
     println!("{}", summary_line(&req.name, &r.outcome));
     if let Some(m) = &r.metrics {
         println!("  {}", metrics_line(m));
@@ -35,6 +37,55 @@ pub fn scene(args: &SceneArgs) -> Result<(), Failure> {
         println!("wrote {}", w.dir.display());
     }
     Ok(())
+}
+
+/// How often a running scene says where it is.
+const HEARTBEAT: Duration = Duration::from_secs(10);
+
+/// A line on stderr every `period` of wall time while the run goes: a paper-resolution beam
+/// takes 15–20 minutes, and nothing else is printed until it ends.
+struct Heartbeat {
+    start: Instant,
+    period: Duration,
+    next: Duration,
+}
+
+impl Heartbeat {
+    fn new(period: Duration) -> Heartbeat {
+        Heartbeat {
+            start: Instant::now(),
+            period,
+            next: period,
+        }
+    }
+}
+
+impl Observer for Heartbeat {
+    fn observe(&mut self, s: &CrackSample) {
+        let t = self.start.elapsed();
+        if t >= self.next {
+            self.next = t + self.period;
+            eprintln!("{}", heartbeat_line(t.as_secs_f64(), s));
+        }
+    }
+}
+
+/// Where the run is: the load increment with its displacement and force, or the step and
+/// time, and the crack length so far.
+fn heartbeat_line(elapsed_s: f64, s: &CrackSample) -> String {
+    let at = match s.load_point {
+        Some((d, f)) => format!(
+            "increment {}, load point {:.4} mm, force {:.3} N",
+            s.step,
+            d * 1e3,
+            f
+        ),
+        None => format!("step {}, t {:.2} µs", s.step, s.time * 1e6),
+    };
+    format!(
+        "  {elapsed_s:.0} s: {at}, crack {:.1} mm",
+        s.crack.crack_length * 1e3
+    )
 }
 
 /// steps, Δt, Δt_c, wall time, final damage, energy error.

@@ -5,7 +5,7 @@ use crate::common::write_atomic;
 use crate::model::HeterogeneitySeed;
 use crate::pipeline::Error;
 use crate::record::{CrackHistory, MetricSet, RunMetrics};
-use crate::scene::{Observer, Params, RunOutcome, RunRequest, Scene, SnapshotAt};
+use crate::scene::{CrackSample, Observer, Params, RunOutcome, RunRequest, Scene, SnapshotAt};
 use std::path::{Path, PathBuf};
 
 /// One scene run as the command line asks for it. It derives clap's `Args` because it is
@@ -115,21 +115,49 @@ pub fn prepare_scene(req: &SceneRequest) -> Result<PreparedScene, Error> {
     })
 }
 
-/// Runs a prepared scene and measures it.
-pub fn run_scene(p: PreparedScene) -> Result<SceneResult, Error> {
+/// Runs a prepared scene and measures it; `watcher`, if any, sees every crack sample too (the
+/// command line's heartbeat).
+pub fn run_scene(
+    p: PreparedScene,
+    watcher: Option<&mut dyn Observer>,
+) -> Result<SceneResult, Error> {
     let mut history = p.wanted.needs_history().then(CrackHistory::new);
-    let outcome = p.scene.run(RunRequest {
-        params: &p.params,
-        seed: p.seed,
-        snapshots: p.snapshots,
-        deadline: None,
-        observer: history.as_mut().map(|o| o as &mut dyn Observer),
-    })?;
+    let outcome = {
+        let mut both = Both {
+            history: history.as_mut(),
+            watcher,
+        };
+        let watched = both.history.is_some() || both.watcher.is_some();
+        p.scene.run(RunRequest {
+            params: &p.params,
+            seed: p.seed,
+            snapshots: p.snapshots,
+            deadline: None,
+            observer: watched.then_some(&mut both as &mut dyn Observer),
+        })?
+    };
     let metrics = p
         .scene
         .has_crack()
         .then(|| RunMetrics::of(&outcome, history.as_ref()));
     Ok(SceneResult { outcome, metrics })
+}
+
+/// The history the metrics need and the caller's watcher, each shown every sample.
+struct Both<'h, 'w> {
+    history: Option<&'h mut CrackHistory>,
+    watcher: Option<&'w mut dyn Observer>,
+}
+
+impl Observer for Both<'_, '_> {
+    fn observe(&mut self, s: &CrackSample) {
+        if let Some(h) = self.history.as_deref_mut() {
+            h.observe(s);
+        }
+        if let Some(w) = self.watcher.as_deref_mut() {
+            w.observe(s);
+        }
+    }
 }
 
 /// What [`scene_outputs`] wrote.
