@@ -425,3 +425,30 @@ fn dry_run_estimates_count_what_the_runs_do() {
     );
     assert!(e.seconds.is_some_and(|s| s > 0.0), "{e:?}");
 }
+
+// `pdstudy scene` hands its heartbeat to the run as a watcher beside the crack history the
+// metrics need: both must see every crack sample. Quantity: the samples the watcher saw
+// (exactly the run's damage evaluations: no snapshots) and the metrics, which must equal
+// those recomputed from the watcher's copy of the history (`branched` is defined only when
+// the history reached the metrics).
+#[test]
+fn a_scene_watcher_sees_every_crack_sample_beside_the_metrics_history() {
+    let req = pdstudy::pipeline::SceneRequest {
+        name: "notched-plate".into(),
+        sets: vec![
+            "scene.resolution=0.25".into(),
+            "loading.end_time=10e-6".into(),
+        ],
+        ..Default::default()
+    };
+    let mut watched = CrackHistory::new();
+    let prepared = pdstudy::pipeline::prepare_scene(&req).unwrap();
+    let r = pdstudy::pipeline::run_scene(prepared, Some(&mut watched)).unwrap();
+    assert_eq!(
+        watched.length_history.len() as u64,
+        r.outcome.damage_evaluations
+    );
+    let m = r.metrics.expect("the plate has a crack");
+    assert!(m.branched.is_some(), "the metrics got no history");
+    assert_eq!(m, RunMetrics::of(&r.outcome, Some(&watched)));
+}
