@@ -416,6 +416,77 @@ fn bit_identical_across_threads_reruns_and_isa() {
     }
 }
 
+/// The loaded, cracking, notched plate of [`loaded_run`] with damping `c` (eq 19), stepped as
+/// `pieces` calls of `run`; its u, v, W_ext, D and bonds broken by load, as bits.
+fn stepped_in_pieces(floop: ForceLoop, c: f64, pieces: &[u64]) -> (Vec<u64>, u64) {
+    let n = 48;
+    let mut rules = hetero(0.05, 3);
+    rules.cuts = vec![pdstudy::model::Segment {
+        a: (0.0, 0.024),
+        b: (0.024, 0.024),
+    }];
+    let mut sys = PdSystem::new(SystemSpec {
+        lattice: pdstudy::model::Lattice::new(n, n, 1e-3, 3).unwrap(),
+        horizon_factor: 3.0,
+        material: Material::paper_plate(),
+        bonds: rules,
+        loads: pull(n, 2.0e6),
+        damping: c,
+    })
+    .unwrap();
+    sys.set_force_loop(floop);
+    for &k in pieces {
+        sys.run(k).unwrap();
+    }
+    let mut bits = Vec::new();
+    for j in 0..n {
+        for i in 0..n {
+            let (u, v) = (sys.displacement(i, j), sys.velocity(i, j));
+            bits.extend([u.0, u.1, v.0, v.1].map(f64::to_bits));
+        }
+    }
+    let e = sys.energies();
+    bits.extend([e.external_work, e.dissipated, e.kinetic].map(f64::to_bits));
+    (bits, sys.broken_by_load())
+}
+
+// Issue 19: `run(n)` fuses the second half kick of each step with the first half kick and the
+// drift of the next (`verlet.rs`). The numbers must not change: 400 steps as one run, as 400
+// single steps and as uneven pieces give the same u, v, K, W_ext and D to the bit and the same
+// bonds broken, on the cracking notched plate, undamped and damped (C = 10⁶ kg/(m³·s), so that
+// the kicks' a·v is not v), for both force loops. And an unstable run is stopped at the same step:
+// the energy check of each step sees the same K and W_ext fused or not.
+#[test]
+fn a_fused_run_is_bit_for_bit_single_steps() {
+    for floop in LOOPS {
+        for c in [0.0, 1.0e6] {
+            let whole = stepped_in_pieces(floop, c, &[400]);
+            assert!(
+                whole.1 > 0,
+                "the plate must crack for this test to mean anything"
+            );
+            let single = stepped_in_pieces(floop, c, &[1; 400]);
+            let pieces = stepped_in_pieces(floop, c, &[1, 7, 64, 2, 126, 200]);
+            assert!(whole == single, "{floop:?}, C = {c}: run(400) vs 400 steps");
+            assert!(whole == pieces, "{floop:?}, C = {c}: run(400) vs pieces");
+        }
+        for (m, factor) in [(6.0, 1.03), (3.0, 1.03)] {
+            let fused = unstable_at(floop, m, |s| factor * s.sharp_stability_limit(), 2000);
+            let mut sys = plate(40, m, homogeneous(), vec![]);
+            sys.set_force_loop(floop);
+            smooth_velocity(&mut sys);
+            let dt = factor * sys.sharp_stability_limit();
+            sys.set_time_step(dt, true).unwrap();
+            let single = (0..2000).find_map(|_| sys.step().err().map(|e| e.step));
+            assert!(
+                fused.is_some(),
+                "m = {m}, {factor} × sharp limit must be unstable"
+            );
+            assert_eq!(fused, single, "{floop:?}, m = {m}: step of instability");
+        }
+    }
+}
+
 // A mirror-symmetric homogeneous problem (plate pulled at top and bottom, notch along the
 // mid-line) stays mirror-symmetric: u_x(x, H−y) = u_x(x, y), u_y(x, H−y) = −u_y(x, y) to 1e-12
 // relative to the largest displacement, through crack growth.

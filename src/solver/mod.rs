@@ -1,7 +1,6 @@
-//! Time integration of the discretised model: forces ([`force`], their arithmetic
-//! [`pair_arith`]), velocity Verlet
-//! ([`system::PdSystem::step`], eq 19), energies ([`energy`]), damage ([`damage`]) and the
-//! stable time step ([`timestep`]).
+//! Time integration of the discretised model: the state ([`system`]), forces ([`force`], their
+//! arithmetic [`pair_arith`]), velocity Verlet (`verlet.rs`, [`PdSystem::step`], eq 19),
+//! energies ([`energy`]), damage ([`damage`]) and the stable time step ([`timestep`]).
 //!
 //! The solver knows lattices, bonds and loads; it knows nothing of scenes, studies or files.
 
@@ -14,6 +13,7 @@ pub mod pair_arith;
 pub mod quasi_static;
 pub mod system;
 pub mod timestep;
+mod verlet;
 
 pub use damage::DamageField;
 pub use energy::Energies;

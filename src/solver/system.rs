@@ -1,6 +1,5 @@
 //! The state of one run and its time stepping.
-//! (Longer than 500 lines: the state and every per-step pass over its arrays — kicks, drift,
-//! loads, energies, the band split — belong together; the force loop is `force.rs`.)
+//! The Verlet passes over its arrays are `verlet.rs`, the force loop `force.rs`.
 
 use crate::model::{BondLaw, BondRules, BondState, Horizon, Lattice, Material, ModelError};
 use crate::solver::force::{self, Band, ForceLoop, Grid, Isa, PairCoef};
@@ -48,14 +47,6 @@ pub struct Instability {
     /// What was seen.
     pub reason: String,
 }
-
-/// Kinetic plus dissipated energy above this multiple of the energy put in can only come from
-/// a numerical instability: physically K + U + D = K₀ + U₀ + W_ext (SPEC §1.8) and U ≥ 0, so
-/// K + D ≤ K₀ + U₀ + W_ext up to the O(Δt²) integration error (below 1 % in every stable case
-/// of studies/stability.toml). D must be counted: with breakable bonds an unstable mode
-/// breaks the bonds it stretches, and its energy goes into D, not K (a plate at 2 Δt_c
-/// shatters with K below the energy put in). U is not needed, so the check costs nothing.
-const BLOW_UP: f64 = 1.5;
 
 /// Band heights tried by [`band_rows`]: from a few horizon radii up to what keeps a band's
 /// displacement and force rows in a 1 MB L2 cache on the plate lattice.
@@ -111,13 +102,13 @@ pub struct PdSystem {
     pub(crate) fy: Vec<f64>,
     /// Loads of each band: (padded index, bx, by).
     pub(crate) loads: Vec<Vec<(usize, f64, f64)>>,
-    damping: f64,
-    dt: f64,
+    pub(crate) damping: f64,
+    pub(crate) dt: f64,
     dt_critical: f64,
     pub(crate) forces_current: bool,
-    steps: u64,
+    pub(crate) steps: u64,
     /// K₀ + U₀, taken at the first step.
-    start_energy: Option<f64>,
+    pub(crate) start_energy: Option<f64>,
     pub(crate) kinetic: f64,
     pub(crate) external_work: f64,
     pub(crate) dissipated: f64,
@@ -448,7 +439,7 @@ impl PdSystem {
     }
 
     /// Pair forces of all bands, and the bonds that broke.
-    fn pair_forces(&mut self) {
+    pub(crate) fn pair_forces(&mut self) {
         let g = self.grid;
         let chunk = g.band_rows * g.width;
         let (isa, floop, pairs) = (self.isa, self.force_loop, &self.pairs);
@@ -479,117 +470,14 @@ impl PdSystem {
         }
     }
 
-    /// One velocity-Verlet step (eq 19). Stops with [`Instability`] when values are no longer
-    /// finite or the kinetic energy exceeds what was put in (SPEC §1.7).
-    pub fn step(&mut self) -> Result<(), Instability> {
-        // E₀ = K₀ + U₀ before the first force pass, which may break over-stretched bonds of
-        // the initial state (their energy then goes to D, and E₀ must include it).
-        if self.start_energy.is_none() {
-            self.kinetic = self.kinetic_energy();
-            self.start_energy = Some(self.kinetic + self.elastic_energy());
-        }
-        if !self.forces_current {
-            self.compute_forces();
-        }
-        let g = self.grid;
-        let chunk = g.band_rows * g.width;
-        let off = g.pad * g.width;
-        let rho = self.material.density;
-        let dt = self.dt;
-        let area = self.lattice.dx * self.lattice.dx;
-        let damping = self.damping;
-        // Kick and drift with F^n.
-        let loads = &self.loads;
-        let (fx, fy) = (&self.fx, &self.fy);
-        let work: Vec<f64> = (
-            Self::interior(&mut self.ux, &g).par_chunks_mut(chunk),
-            Self::interior(&mut self.uy, &g).par_chunks_mut(chunk),
-            Self::interior(&mut self.vx, &g).par_chunks_mut(chunk),
-            Self::interior(&mut self.vy, &g).par_chunks_mut(chunk),
-        )
-            .into_par_iter()
-            .enumerate()
-            .map(|(b, (ux, uy, vx, vy))| {
-                let lo = off + b * chunk;
-                let (fx, fy) = (&fx[lo..lo + ux.len()], &fy[lo..lo + ux.len()]);
-                if damping == 0.0 {
-                    kick_drift(ux, vx, fx, dt, rho);
-                    kick_drift(uy, vy, fy, dt, rho);
-                } else {
-                    kick_drift_damped(ux, vx, fx, dt, rho, damping);
-                    kick_drift_damped(uy, vy, fy, dt, rho, damping);
-                }
-                // W_ext: b · Δu with Δu = Δt·v^{n+½} (constant b).
-                loads[b]
-                    .iter()
-                    .map(|&(p, bx, by)| area * dt * (bx * vx[p - lo] + by * vy[p - lo]))
-                    .sum::<f64>()
-            })
-            .collect();
-        self.external_work += work.iter().sum::<f64>();
-        // F^{n+1}, then the second kick (and K).
-        self.pair_forces();
-        let (bands, loads) = (&self.bands, &self.loads);
-        let kinetic: Vec<f64> = (
-            Self::interior(&mut self.fx, &g).par_chunks_mut(chunk),
-            Self::interior(&mut self.fy, &g).par_chunks_mut(chunk),
-            Self::interior(&mut self.vx, &g).par_chunks_mut(chunk),
-            Self::interior(&mut self.vy, &g).par_chunks_mut(chunk),
-        )
-            .into_par_iter()
-            .enumerate()
-            .map(|(b, (fx, fy, vx, vy))| {
-                finish_band_forces(bands, loads, b, off + b * chunk, fx, fy);
-                if damping == 0.0 {
-                    kick(vx, fx, dt, rho);
-                    kick(vy, fy, dt, rho);
-                } else {
-                    kick_damped(vx, fx, dt, rho, damping);
-                    kick_damped(vy, fy, dt, rho, damping);
-                }
-                0.5 * rho * area * (sum_sq(vx) + sum_sq(vy))
-            })
-            .collect();
-        self.kinetic = kinetic.iter().sum();
-        self.steps += 1;
-        let input = self.start_energy.unwrap_or(0.0) + self.external_work.max(0.0);
-        if !self.kinetic.is_finite() {
-            return Err(self.instability("a displacement or velocity is no longer finite".into()));
-        }
-        if self.kinetic + self.dissipated > BLOW_UP * input {
-            return Err(self.instability(format!(
-                "kinetic plus dissipated energy {:.3e} J/m exceeds {BLOW_UP} × the energy put in \
-                 ({input:.3e} J/m): the integration is unstable",
-                self.kinetic + self.dissipated
-            )));
-        }
-        Ok(())
-    }
-
-    fn instability(&self, reason: String) -> Instability {
-        Instability {
-            step: self.steps,
-            time: self.time(),
-            reason,
-        }
-    }
-
     /// Counts one step taken by a driver outside [`PdSystem::step`] (the explicit ramp).
     pub(crate) fn advance_clock(&mut self) {
         self.steps += 1;
     }
-
-    /// `n` steps, stopping at the first instability.
-    pub fn run(&mut self, n: u64) -> Result<(), Instability> {
-        for _ in 0..n {
-            self.step()?;
-        }
-        Ok(())
-    }
 }
 
 /// Adds the halo of the band below and the body loads to a band's forces.
-fn finish_band_forces(
+pub(crate) fn finish_band_forces(
     bands: &[Band],
     loads: &[Vec<(usize, f64, f64)>],
     b: usize,
@@ -604,46 +492,6 @@ fn finish_band_forces(
         fx[p - lo] += bx;
         fy[p - lo] += by;
     }
-}
-
-/// v ← v + Δt/(2ρ) F; u ← u + Δt v (eq 19 with C = 0).
-fn kick_drift(u: &mut [f64], v: &mut [f64], f: &[f64], dt: f64, rho: f64) {
-    let h = 0.5 * dt / rho;
-    for ((u, v), f) in u.iter_mut().zip(v.iter_mut()).zip(f) {
-        *v += h * f;
-        *u += dt * *v;
-    }
-}
-
-/// v ← v + Δt/(2ρ) F (eq 19 with C = 0).
-fn kick(v: &mut [f64], f: &[f64], dt: f64, rho: f64) {
-    let h = 0.5 * dt / rho;
-    for (v, f) in v.iter_mut().zip(f) {
-        *v += h * f;
-    }
-}
-
-/// eq 19, first and third lines: v^{mid} = (ρ − CΔt/2)/ρ v + Δt/(2ρ) F; u += Δt v^{mid}.
-fn kick_drift_damped(u: &mut [f64], v: &mut [f64], f: &[f64], dt: f64, rho: f64, c: f64) {
-    let a = (rho - 0.5 * c * dt) / rho;
-    let h = 0.5 * dt / rho;
-    for ((u, v), f) in u.iter_mut().zip(v.iter_mut()).zip(f) {
-        *v = a * *v + h * f;
-        *u += dt * *v;
-    }
-}
-
-/// eq 19, second line: v = ρ/(ρ + CΔt/2) v^{mid} + Δt/(2(ρ + CΔt/2)) F.
-fn kick_damped(v: &mut [f64], f: &[f64], dt: f64, rho: f64, c: f64) {
-    let d = rho + 0.5 * c * dt;
-    let (a, h) = (rho / d, 0.5 * dt / d);
-    for (v, f) in v.iter_mut().zip(f) {
-        *v = a * *v + h * f;
-    }
-}
-
-fn sum_sq(v: &[f64]) -> f64 {
-    v.iter().map(|x| x * x).sum()
 }
 
 impl PdSystem {
