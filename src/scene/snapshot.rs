@@ -122,6 +122,27 @@ impl Pending {
         self.steps.is_empty() && self.times.is_empty() && !self.want_final
     }
 
+    /// The first step n ≥ `from` at which [`Pending::due`] will be true, the time of step n
+    /// being n·Δt as [`PdSystem::time`] computes it; `None` when no step or time is pending.
+    /// Lets a driver run the steps before it as one fused [`PdSystem::run`].
+    pub fn next_due(&self, from: u64, dt: f64) -> Option<u64> {
+        let by_step = self.steps.first().map(|&s| s.max(from));
+        let by_time = self.times.first().map(|&t| {
+            let mut n = (t / dt).ceil().max(0.0) as u64;
+            while n > 0 && (n - 1) as f64 * dt >= t {
+                n -= 1;
+            }
+            while (n as f64) * dt < t {
+                n += 1;
+            }
+            n.max(from)
+        });
+        match (by_step, by_time) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        }
+    }
+
     /// Whether a snapshot is due at this step/time; consumes the requests it serves.
     pub fn due(&mut self, step: u64, time: f64) -> bool {
         let mut due = false;
