@@ -11,7 +11,7 @@
 
 use crate::figures::FigureError;
 use crate::figures::chart::{
-    Axis, Chart, CurveGroup, Interval, Layer, Point, RefLine, Series, StripChart, StripGroup,
+    Axis, Chart, Color, CurveGroup, Interval, Layer, Point, RefLine, Series, StripChart, StripGroup,
 };
 use crate::report::ReportError;
 use crate::report::groups::{Group, summarised};
@@ -396,22 +396,34 @@ pub fn write(
     }
     // The beam's force–displacement curves, one colour per grid point: `ok` runs only, as the
     // statistics (an unstable run's last states are not a response of the beam).
-    let curves: Vec<CurveGroup> = groups
-        .iter()
-        .filter_map(|g| {
-            let k = 1e-3 / g.thickness;
-            let c: Vec<Vec<(f64, f64)>> = g
-                .distinct()
-                .filter(|r| r.is_ok() && !r.curve().is_empty())
-                .map(|r| r.curve().iter().map(|(d, f)| (d * 1e3, f * k)).collect())
-                .collect();
-            (!c.is_empty()).then(|| CurveGroup {
-                label: grid_label(&g.grid),
-                curves: c,
-                ..CurveGroup::default()
-            })
-        })
-        .collect();
+    let mut curves: Vec<CurveGroup> = Vec::new();
+    let mut on_top: Vec<CurveGroup> = Vec::new();
+    for g in groups {
+        let k = 1e-3 / g.thickness;
+        let c: Vec<Vec<(f64, f64)>> = g
+            .distinct()
+            .filter(|r| r.is_ok() && !r.curve().is_empty())
+            .map(|r| r.curve().iter().map(|(d, f)| (d * 1e3, f * k)).collect())
+            .collect();
+        if c.is_empty() {
+            continue;
+        }
+        let group = CurveGroup {
+            label: grid_label(&g.grid),
+            curves: c,
+            color: Color::Palette(curves.len()),
+        };
+        // A deterministic point's single curve vanished under the 40 of the levels drawn
+        // after it: drawn again last, without a second legend entry.
+        if g.deterministic {
+            on_top.push(CurveGroup {
+                label: String::new(),
+                ..group.clone()
+            });
+        }
+        curves.push(group);
+    }
+    curves.extend(on_top);
     if !curves.is_empty() {
         let title = "force against load-point displacement".to_string();
         let chart = curves.into_iter().fold(
