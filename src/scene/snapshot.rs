@@ -157,3 +157,59 @@ impl Pending {
         due
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Pending, SnapshotAt};
+
+    // `next_due` must name exactly the step at which stepping one by one would first find a
+    // snapshot due, or a fused run would take it late (or step past it). Brute force over the
+    // same n·Δt, with times that fall on, just below and just above whole steps.
+    #[test]
+    fn next_due_is_the_first_step_a_single_stepper_would_serve() {
+        let dt = 9.746e-8;
+        let req = [
+            SnapshotAt::Step(7),
+            SnapshotAt::Time(40.0 * dt),
+            SnapshotAt::Time(40.0 * dt * (1.0 + 1e-15)),
+            SnapshotAt::Time(41.3e-7),
+            SnapshotAt::Step(45),
+            SnapshotAt::Time(1e-6),
+            SnapshotAt::Step(2),
+        ];
+        let (mut fused, mut single) = (Pending::new(&req), Pending::new(&req));
+        let (mut taken_fused, mut taken_single) = (Vec::new(), Vec::new());
+        for n in 1..=20u64 {
+            if single.due(n, n as f64 * dt) {
+                taken_single.push(n);
+            }
+        }
+        let mut n = 1;
+        while n <= 20 {
+            let Some(s) = fused.next_due(n, dt) else {
+                break;
+            };
+            if s > 20 {
+                break;
+            }
+            assert!(fused.due(s, s as f64 * dt), "next_due said {s}");
+            taken_fused.push(s);
+            n = s + 1;
+        }
+        assert_eq!(taken_fused, taken_single);
+        // And on to the end: the same steps, then nothing left.
+        for n in 21..=200u64 {
+            if single.due(n, n as f64 * dt) {
+                taken_single.push(n);
+            }
+        }
+        let mut n = 21;
+        while let Some(s) = fused.next_due(n, dt) {
+            assert!(fused.due(s, s as f64 * dt), "next_due said {s}");
+            taken_fused.push(s);
+            n = s + 1;
+        }
+        assert_eq!(taken_fused, taken_single);
+        assert!(taken_single.len() >= 5, "{taken_single:?}");
+    }
+}
