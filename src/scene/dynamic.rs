@@ -58,24 +58,10 @@ pub(crate) fn drive(
         out.profile.snapshot_s += t.elapsed().as_secs_f64();
         out.damage_evaluations += 1;
     }
-    let mut n = first;
-    while n <= total {
-        // Nothing is looked at before the next sample, snapshot or deadline check: run the
-        // steps up to it as one fused run (bit for bit the single steps, `verlet.rs`).
-        let mut stop = total;
-        if interval > 0 {
-            stop = stop.min(n.next_multiple_of(interval));
-        }
-        if deadline.is_some() {
-            stop = stop.min(n.next_multiple_of(64));
-        }
-        if let Some(s) = pending.next_due(n, dt) {
-            stop = stop.min(s);
-        }
+    for n in first..=total {
         let t0 = Instant::now();
-        let stepped = sys.run(stop - n + 1);
+        let stepped = sys.step();
         out.profile.solver_s += t0.elapsed().as_secs_f64();
-        n = stop;
         if let Err(e) = stepped {
             out.status = Status::Unstable;
             out.message = Some(e.to_string());
@@ -102,13 +88,12 @@ pub(crate) fn drive(
                 break;
             }
         }
-        if n.is_multiple_of(64) && deadline.is_some_and(|d| Instant::now() >= d) {
+        if n % 64 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
             out.status = Status::Timeout;
             out.message = Some(format!("wall-time limit reached at step {n} of {total}"));
             out.stop_reason = "timeout".into();
             break;
         }
-        n += 1;
     }
     if pending.want_final && out.status != Status::Unstable {
         out.snapshots

@@ -122,27 +122,6 @@ impl Pending {
         self.steps.is_empty() && self.times.is_empty() && !self.want_final
     }
 
-    /// The first step n ≥ `from` at which [`Pending::due`] will be true, the time of step n
-    /// being n·Δt as [`PdSystem::time`] computes it; `None` when no step or time is pending.
-    /// Lets a driver run the steps before it as one fused [`PdSystem::run`].
-    pub fn next_due(&self, from: u64, dt: f64) -> Option<u64> {
-        let by_step = self.steps.first().map(|&s| s.max(from));
-        let by_time = self.times.first().map(|&t| {
-            let mut n = (t / dt).ceil().max(0.0) as u64;
-            while n > 0 && (n - 1) as f64 * dt >= t {
-                n -= 1;
-            }
-            while (n as f64) * dt < t {
-                n += 1;
-            }
-            n.max(from)
-        });
-        match (by_step, by_time) {
-            (Some(a), Some(b)) => Some(a.min(b)),
-            (a, b) => a.or(b),
-        }
-    }
-
     /// Whether a snapshot is due at this step/time; consumes the requests it serves.
     pub fn due(&mut self, step: u64, time: f64) -> bool {
         let mut due = false;
@@ -155,61 +134,5 @@ impl Pending {
             due = true;
         }
         due
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{Pending, SnapshotAt};
-
-    // `next_due` must name exactly the step at which stepping one by one would first find a
-    // snapshot due, or a fused run would take it late (or step past it). Brute force over the
-    // same n·Δt, with times that fall on, just below and just above whole steps.
-    #[test]
-    fn next_due_is_the_first_step_a_single_stepper_would_serve() {
-        let dt = 9.746e-8;
-        let req = [
-            SnapshotAt::Step(7),
-            SnapshotAt::Time(40.0 * dt),
-            SnapshotAt::Time(40.0 * dt * (1.0 + 1e-15)),
-            SnapshotAt::Time(41.3e-7),
-            SnapshotAt::Step(45),
-            SnapshotAt::Time(1e-6),
-            SnapshotAt::Step(2),
-        ];
-        let (mut fused, mut single) = (Pending::new(&req), Pending::new(&req));
-        let (mut taken_fused, mut taken_single) = (Vec::new(), Vec::new());
-        for n in 1..=20u64 {
-            if single.due(n, n as f64 * dt) {
-                taken_single.push(n);
-            }
-        }
-        let mut n = 1;
-        while n <= 20 {
-            let Some(s) = fused.next_due(n, dt) else {
-                break;
-            };
-            if s > 20 {
-                break;
-            }
-            assert!(fused.due(s, s as f64 * dt), "next_due said {s}");
-            taken_fused.push(s);
-            n = s + 1;
-        }
-        assert_eq!(taken_fused, taken_single);
-        // And on to the end: the same steps, then nothing left.
-        for n in 21..=200u64 {
-            if single.due(n, n as f64 * dt) {
-                taken_single.push(n);
-            }
-        }
-        let mut n = 21;
-        while let Some(s) = fused.next_due(n, dt) {
-            assert!(fused.due(s, s as f64 * dt), "next_due said {s}");
-            taken_fused.push(s);
-            n = s + 1;
-        }
-        assert_eq!(taken_fused, taken_single);
-        assert!(taken_single.len() >= 5, "{taken_single:?}");
     }
 }

@@ -1,12 +1,12 @@
 //! Velocity Verlet (eq 19) over the system's arrays: the kicks and the drift, and the energy
 //! check of every step (SPEC §1.7).
 //!
-//! Why the passes are fused: the second kick of step n and the first kick and drift of step
-//! n + 1 read the same F^{n+1}. As two passes they stream v and F twice; [`PdSystem::run`]
-//! does them in one pass per band (issue 19), 10 array streams a step instead of 16. Each
-//! element sees the same operations in the same order, so n steps of one `run(n)` are bit for
-//! bit n calls of [`PdSystem::step`] (`tests/solver_physics.rs`), and between calls the state
-//! is always a whole step: observers never see a half kick.
+//! One kernel per half of eq 19, v ← a·v + h·F, serves the damped and the undamped run (a = 1
+//! exactly when undamped). Fusing the second half kick of a step with the first half kick and
+//! drift of the next (they read the same F; 10 array streams a step instead of 16) was tried in
+//! round 13 and not kept: bit for bit the same for runs that end well, its gain was not
+//! measurable on a shared machine, and a run stopped as unstable would have been left half a
+//! step further on, changing the diagnostics recorded for it (README, *Two force loops*).
 
 use crate::solver::system::{Instability, PdSystem, finish_band_forces};
 use rayon::prelude::*;
@@ -20,7 +20,8 @@ use rayon::prelude::*;
 const BLOW_UP: f64 = 1.5;
 
 /// One half kick of eq 19, v ← a·v + h·F. Undamped, a = 1 exactly, and 1·v is v to the bit,
-/// so one kernel serves both (the undamped loops computed v + h·F before; the same numbers).
+/// so one kernel serves both (the undamped loops computed v + h·F before round 13; the same
+/// numbers).
 #[derive(Clone, Copy)]
 struct Kick {
     a: f64,
@@ -34,25 +35,12 @@ enum Pass {
     Open,
     /// Finish F^{n+1} (halos, loads), the second kick, and K^{n+1}.
     Close,
-    /// [`Pass::Close`] of step n, then [`Pass::Open`] of step n + 1.
-    CloseOpen,
 }
 
 impl PdSystem {
     /// One velocity-Verlet step (eq 19). Stops with [`Instability`] when values are no longer
     /// finite or the kinetic energy exceeds what was put in (SPEC §1.7).
     pub fn step(&mut self) -> Result<(), Instability> {
-        self.run(1)
-    }
-
-    /// `n` steps, stopping at the first instability; the same numbers as `n` calls of
-    /// [`PdSystem::step`], with the passes between steps fused. After an [`Instability`] the
-    /// state has the next step's first half kick and drift applied (the run is over; only the
-    /// error is meant to be read).
-    pub fn run(&mut self, n: u64) -> Result<(), Instability> {
-        if n == 0 {
-            return Ok(());
-        }
         // E₀ = K₀ + U₀ before the first force pass, which may break over-stretched bonds of
         // the initial state (their energy then goes to D, and E₀ must include it).
         if self.start_energy.is_none() {
@@ -62,17 +50,20 @@ impl PdSystem {
         if !self.forces_current {
             self.compute_forces();
         }
+        // Kick and drift with F^n; then F^{n+1}, the second kick and K.
         let (_, work) = self.verlet_pass(Pass::Open);
         self.external_work += work;
-        for s in 1..=n {
-            self.pair_forces();
-            let pass = if s == n { Pass::Close } else { Pass::CloseOpen };
-            let (kinetic, work) = self.verlet_pass(pass);
-            self.kinetic = kinetic;
-            self.steps += 1;
-            self.check_energy()?;
-            // The next step's W_ext, counted after this step's check as when unfused.
-            self.external_work += work;
+        self.pair_forces();
+        let (kinetic, _) = self.verlet_pass(Pass::Close);
+        self.kinetic = kinetic;
+        self.steps += 1;
+        self.check_energy()
+    }
+
+    /// `n` steps, stopping at the first instability.
+    pub fn run(&mut self, n: u64) -> Result<(), Instability> {
+        for _ in 0..n {
+            self.step()?;
         }
         Ok(())
     }
@@ -129,10 +120,6 @@ impl PdSystem {
                         (0.0, 0.0)
                     }
                     Pass::Close => (kick(vx, fx, close), kick(vy, fy, close)),
-                    Pass::CloseOpen => (
-                        kick_kick_drift(ux, vx, fx, close, open, dt),
-                        kick_kick_drift(uy, vy, fy, close, open, dt),
-                    ),
                 };
                 // W_ext: b · Δu with Δu = Δt·v^{n+½} (constant b).
                 let work = if pass == Pass::Close {
@@ -184,31 +171,11 @@ fn kick_drift(u: &mut [f64], v: &mut [f64], f: &[f64], k: Kick, dt: f64) {
     }
 }
 
-/// The closing half: v ← a·v + h·F; returns Σ v² in element order.
+/// The closing half: v ← a·v + h·F; returns Σ v² in element order. (The sum is a loop of its
+/// own: a strict sequential sum inside the kick would keep the kick from being vectorised.)
 fn kick(v: &mut [f64], f: &[f64], k: Kick) -> f64 {
-    let mut s = 0.0;
     for (v, f) in v.iter_mut().zip(f) {
         *v = k.a * *v + k.h * f;
-        s += *v * *v;
     }
-    s
-}
-
-/// [`kick`] with `close`, then [`kick_drift`] with `open`, element by element.
-fn kick_kick_drift(
-    u: &mut [f64],
-    v: &mut [f64],
-    f: &[f64],
-    close: Kick,
-    open: Kick,
-    dt: f64,
-) -> f64 {
-    let mut s = 0.0;
-    for ((u, v), f) in u.iter_mut().zip(v.iter_mut()).zip(f) {
-        let w = close.a * *v + close.h * f;
-        s += w * w;
-        *v = open.a * w + open.h * f;
-        *u += dt * *v;
-    }
-    s
+    v.iter().map(|x| x * x).sum()
 }
