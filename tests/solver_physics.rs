@@ -241,6 +241,44 @@ fn energy_is_conserved() {
     }
 }
 
+// eq 19 with damping C > 0: velocity-proportional damping ρü = F − C u̇ takes the energy of
+// every deformation mode down as E(t) = E₀ exp(−C t/ρ) when C/ρ ≪ ω (dE/dt = −2(C/ρ)K and K
+// averages E/2 over a period). The smooth field of `smooth_velocity` holds no rigid motion (its
+// mean velocity and angular momentum vanish over whole periods). With C·t/ρ = 1 at the end
+// of 4000 steps (~20 periods), ln(E/E₀) must be −C t/ρ within 3 %: the oscillation of K
+// about E/2 leaves a relative error of order C/(ρω) ≈ 0.01, the O(Δt) of the damped kicks
+// far less. A factor 2 in C (or damping left out of a kick) misses by ≥ 25 %.
+#[test]
+fn damping_takes_the_energy_down_at_the_rate_c_over_rho() {
+    for floop in LOOPS {
+        let n = 40;
+        let steps = 4000;
+        let probe = plate(n, 3.0, homogeneous(), vec![]);
+        let dt = 0.7 * probe.critical_time_step();
+        let rho = probe.material.density;
+        let c = rho / (steps as f64 * dt);
+        let mut sys = PdSystem::new(SystemSpec {
+            lattice: pdstudy::model::Lattice::new(n, n, 1e-3, 3).unwrap(),
+            horizon_factor: 3.0,
+            material: Material::paper_plate(),
+            bonds: homogeneous(),
+            loads: vec![],
+            damping: c,
+        })
+        .unwrap();
+        sys.set_force_loop(floop);
+        sys.set_time_step(dt, false).unwrap();
+        smooth_velocity(&mut sys);
+        let e0 = sys.kinetic_energy() + sys.elastic_energy();
+        sys.run(steps).unwrap();
+        let e = sys.energies();
+        assert_eq!(e.dissipated, 0.0, "no bond may break here");
+        let rate = -((e.kinetic + e.elastic) / e0).ln() / (c * sys.time() / rho);
+        println!("{floop:?}: ln(E/E0) / (-C t/rho) = {rate:.4}");
+        assert!((rate - 1.0).abs() < 0.03, "{floop:?}: {rate}");
+    }
+}
+
 /// The force loops every verification test runs.
 const LOOPS: [ForceLoop; 2] = [ForceLoop::Exact, ForceLoop::Fast];
 
