@@ -523,4 +523,61 @@ mod tests {
         let e = pair((0.0, &ga), (0.1, &gc));
         assert_eq!((e.test, e.diff, e.p), ("exact", Some(0.5), None));
     }
+
+    /// A beam run's force curve, sampled every `du` (m) up to a peak at `peak` and on beyond it
+    /// at `after` (a cut-back increment), with `displacement_at_peak` read off it.
+    fn beam_run(seed: u64, du: f64, peak: f64, after: f64, copy_of: Option<u64>) -> RunRecord {
+        let n = (peak / du).round() as usize;
+        let mut curve: Vec<(f64, f64)> = (0..=n).map(|k| (k as f64 * du, k as f64)).collect();
+        curve.push((n as f64 * du + after, n as f64 - 3.0));
+        curve.push((n as f64 * du + 2.0 * after, 1.0));
+        let mut r = rec(seed, 0.0, copy_of);
+        r.metrics = vec![(
+            "displacement_at_peak".into(),
+            Some(MetricValue::Float(n as f64 * du)),
+        )];
+        r.curve = curve;
+        r
+    }
+
+    // The load-point displacement at the peak is known to one load increment: the peak lies
+    // within the increment either side of the sample that carries it. With 2 µm increments
+    // (the 1 mm beam study's), a difference of 0.4 µm between levels is below resolution and
+    // one of 4 µm (two increments) is not.
+    #[test]
+    fn the_peak_displacement_is_resolved_to_one_load_increment() {
+        let m = "displacement_at_peak";
+        let du = 2e-6;
+        // One run cut its increment to 1 µm after the peak: the coarser neighbour (2 µm)
+        // counts. The copy's 10 µm increments count for nothing.
+        let a = compact(&[
+            beam_run(0, du, 130e-6, du, None),
+            beam_run(1, du, 130e-6, 0.5 * du, None),
+            beam_run(2, 10e-6, 130e-6, 10e-6, Some(0)),
+        ]);
+        let ga = group(0.0, placed(&a), false);
+        assert!((resolution(m, &ga).unwrap() - du).abs() < 1e-18);
+        let near = compact(&[
+            beam_run(0, 0.4e-6, 130.4e-6, du, None),
+            beam_run(1, 0.4e-6, 130.4e-6, du, None),
+        ]);
+        let far = compact(&[
+            beam_run(0, du, 134e-6, du, None),
+            beam_run(1, du, 134e-6, du, None),
+        ]);
+        let (gn, gf) = (
+            group(0.025, placed(&near), false),
+            group(0.2, placed(&far), false),
+        );
+        let row = |g: &Group, mb: f64| {
+            pair_row(m, &[], &level_of(m, 0.0, &ga), &level_of(m, mb, g), 0.95)
+        };
+        let r = row(&gn, 0.025);
+        assert!((r.diff.unwrap() - 0.4e-6).abs() < 1e-15);
+        assert!((r.resolution.unwrap() - du).abs() < 1e-18);
+        assert_eq!(r.below_resolution, Some(true));
+        let r = row(&gf, 0.2);
+        assert!((r.diff.unwrap() - 4e-6).abs() < 1e-15);
+        assert_eq!(r.below_resolution, Some(false));
+    }
 }

@@ -327,7 +327,7 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
             }
             let tail = match (below, res) {
                 (true, Some(q)) => format!(
-                    " (largest difference between levels {}, resolution {}: below the lattice resolution)",
+                    " (largest difference between levels {}: below its resolution, {})",
                     num(spread),
                     num(Some(q))
                 ),

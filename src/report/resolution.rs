@@ -6,7 +6,11 @@
 //!   so it is a metric of its own ([`crate::record::resolution_metric`]); a grid point's
 //!   resolution is the mean over its runs;
 //! - lengths, positions and lateral offsets: the lattice spacing Δx;
-//! - branching times: the crack sampling interval.
+//! - branching times: the crack sampling interval;
+//! - the load-point displacement at the peak load: the curve's sample interval at its peak
+//!   (one load increment of a quasi-static run, one sampling interval of an explicit one), the
+//!   mean over the grid point's runs. The peak lies somewhere within that interval, so two
+//!   levels closer than it are not told apart.
 //!
 //! Counts, proportions, indices, energies and loads have no lattice resolution here (None).
 
@@ -36,7 +40,33 @@ pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
     if metric == "branching_time" {
         return g.sample_interval;
     }
+    if metric == "displacement_at_peak" {
+        let v: Vec<f64> = g
+            .distinct()
+            .filter(|r| r.value(metric).is_some())
+            .filter_map(|r| peak_interval(r.curve()))
+            .collect();
+        return (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+    }
     None
+}
+
+/// The coarser of the two sample intervals next to a force curve's peak (the first largest
+/// force, as the beam scene picks it), m; None for a curve of fewer than two points.
+fn peak_interval(curve: &[(f64, f64)]) -> Option<f64> {
+    let (i, _) = curve
+        .iter()
+        .enumerate()
+        .fold(None, |m: Option<(usize, f64)>, (i, &(_, f))| match m {
+            Some((_, pf)) if pf >= f => m,
+            _ => Some((i, f)),
+        })?;
+    let before = i.checked_sub(1).map(|h| curve[i].0 - curve[h].0);
+    let after = curve.get(i + 1).map(|q| q.0 - curve[i].0);
+    match (before, after) {
+        (Some(x), Some(y)) => Some(x.max(y)),
+        (x, y) => x.or(y),
+    }
 }
 
 /// The resolution of a comparison of two grid points, from theirs: the coarser of the two
