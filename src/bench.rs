@@ -156,11 +156,14 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         }
         t.elapsed().as_secs_f64()
     };
+    // Both timings run on a worker of their pool (`install`, `rayon::scope`), as a study's runs
+    // and `pdstudy scene` do: from the main thread every parallel pass would first be handed
+    // into the pool and wait for a worker to wake, a cost no run pays.
     for _ in 0..rounds {
         t1.push(single.install(|| time_steps(&mut sys, cfg.steps)));
-        tn.push(time_steps(&mut sys, cfg.steps));
+        tn.push(rayon::scope(|_| time_steps(&mut sys, cfg.steps)));
         tf.push(single.install(|| force_pass(&mut sys)));
-        tfn.push(force_pass(&mut sys));
+        tfn.push(rayon::scope(|_| force_pass(&mut sys)));
     }
     let best = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let median = |v: &mut Vec<f64>| {

@@ -117,9 +117,14 @@ pub fn prepare_scene(req: &SceneRequest) -> Result<PreparedScene, Error> {
 
 /// Runs a prepared scene and measures it; `watcher`, if any, sees every crack sample too (the
 /// command line's heartbeat).
+///
+/// The run goes on a worker of the thread pool (`rayon::scope`), as a study's runs do: called
+/// from the main thread, each of the solver's parallel passes (three a time step) would be
+/// handed into the pool and wait for a worker to wake, which cost a fifth of the 2-thread
+/// speed of a 400 × 200, m = 3 plate (`pdstudy bench` measures the same way, issue 19).
 pub fn run_scene(
     p: PreparedScene,
-    watcher: Option<&mut dyn Observer>,
+    watcher: Option<&mut (dyn Observer + Send)>,
 ) -> Result<SceneResult, Error> {
     let mut history = p.wanted.needs_history().then(CrackHistory::new);
     let outcome = {
@@ -128,12 +133,15 @@ pub fn run_scene(
             watcher,
         };
         let watched = both.history.is_some() || both.watcher.is_some();
-        p.scene.run(RunRequest {
-            params: &p.params,
-            seed: p.seed,
-            snapshots: p.snapshots,
-            deadline: None,
-            observer: watched.then_some(&mut both as &mut dyn Observer),
+        let (scene, params, seed, snapshots) = (p.scene, &p.params, p.seed, p.snapshots);
+        rayon::scope(|_| {
+            scene.run(RunRequest {
+                params,
+                seed,
+                snapshots,
+                deadline: None,
+                observer: watched.then_some(&mut both as &mut dyn Observer),
+            })
         })?
     };
     let metrics = p
@@ -146,7 +154,7 @@ pub fn run_scene(
 /// The history the metrics need and the caller's watcher, each shown every sample.
 struct Both<'h, 'w> {
     history: Option<&'h mut CrackHistory>,
-    watcher: Option<&'w mut dyn Observer>,
+    watcher: Option<&'w mut (dyn Observer + Send)>,
 }
 
 impl Observer for Both<'_, '_> {
