@@ -143,8 +143,9 @@ pub fn render(r: &ReportInput) -> String {
          Every run counts once: a deterministic grid point (M = 0) is one run with an exact value, \
          its seeds' records are copies, and a level is compared with it by a one-sample test. \
          A difference smaller than the metric's resolution (the angle one Δx makes over the \
-         fitted length, one Δx for lengths and offsets, the sample interval for times) is \
-         reported as below resolution, not as an effect.\n"
+         fitted length, one Δx for lengths and offsets, the sample interval for times, the \
+         curve's sample interval at the peak for the peak's displacement) is reported as below \
+         resolution, not as an effect.\n"
     );
     findings(&mut o, r, &physical);
     let main: Vec<&crate::report::charts::Written> = r.figures.iter().filter(|f| f.main).collect();
