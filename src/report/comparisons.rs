@@ -472,6 +472,7 @@ mod tests {
             spacing: 1e-3,
             sample_interval: None,
             thickness: 1e-3,
+            rayleigh_speed: None,
         }
     }
 
@@ -522,6 +523,33 @@ mod tests {
         let gc = group(0.1, placed(&other), true);
         let e = pair((0.0, &ga), (0.1, &gc));
         assert_eq!((e.test, e.diff, e.p), ("exact", Some(0.5), None));
+    }
+
+    // A speed ratio v/c_R is resolved to its speed's resolution over c_R: runs whose largest
+    // speed is known to 100 and 140 m/s at c_R = 1309.1 m/s give the ratio a resolution of
+    // 120/1309.1 = 0.0917, not 120 (the m/s of the speed read as a ratio).
+    #[test]
+    fn a_speed_ratio_is_resolved_in_units_of_the_rayleigh_speed() {
+        let run = |seed: u64, q: f64| {
+            let mut r = rec(seed, 0.0, None);
+            r.metrics = vec![
+                ("max_speed_ratio".into(), Some(MetricValue::Float(0.5))),
+                ("max_speed_resolution".into(), Some(MetricValue::Float(q))),
+            ];
+            r
+        };
+        let c = compact(&[run(0, 100.0), run(1, 140.0)]);
+        let mut g = group(0.05, placed(&c), false);
+        assert_eq!(
+            resolution("max_speed_ratio", &g),
+            None,
+            "no c_R, no resolution"
+        );
+        g.rayleigh_speed = Some(1309.1);
+        let q = resolution("max_speed_ratio", &g).unwrap();
+        assert!((q - 120.0 / 1309.1).abs() < 1e-15, "ratio resolution {q}");
+        // The speed itself keeps its resolution in m/s.
+        assert!((resolution("max_crack_speed", &g).unwrap() - 120.0).abs() < 1e-12);
     }
 
     /// A beam run's force curve, sampled every `du` (m) up to a peak at `peak` and on beyond it

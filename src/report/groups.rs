@@ -24,6 +24,9 @@ pub struct Group<'a> {
     pub sample_interval: Option<f64>,
     /// The out-of-plane thickness that turned its forces into N, m (default Δx).
     pub thickness: f64,
+    /// The material's Rayleigh speed c_R, m/s: the unit of the crack-speed ratios, and so what
+    /// turns a speed's resolution into a ratio's.
+    pub rayleigh_speed: Option<f64>,
 }
 
 impl<'a> Group<'a> {
@@ -81,6 +84,7 @@ pub fn groups<'a>(plan: &Plan, recs: &[Option<PlacedRecord<'a>>]) -> Vec<Group<'
                 .params
                 .opt_f64("scene.thickness")
                 .unwrap_or_else(|| crate::scene::spacing(&p.params)),
+            rayleigh_speed: crate::scene::rayleigh_speed(&p.params),
         })
         .collect();
     for (run, rec) in plan.runs.iter().zip(recs) {

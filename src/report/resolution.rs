@@ -4,7 +4,7 @@
 //!
 //! - angles and speeds: their resolution depends on the run (the fitted length, the sampling),
 //!   so it is a metric of its own ([`crate::record::resolution_metric`]); a grid point's
-//!   resolution is the mean over its runs;
+//!   resolution is the mean over its runs; a speed ratio's is its speed's over c_R;
 //! - lengths, positions and lateral offsets: the lattice spacing Δx;
 //! - branching times: the crack sampling interval;
 //! - the load-point displacement at the peak load: the curve's sample interval at its peak
@@ -32,7 +32,12 @@ const LENGTHS: [&str; 7] = [
 pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
     if let Some(r) = resolution_metric(metric) {
         let v = g.values(r);
-        return (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+        let mean = (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+        // A speed ratio v/c_R carries its speed's resolution (m/s) over c_R.
+        if metric.ends_with("_speed_ratio") {
+            return mean.zip(g.rayleigh_speed).map(|(q, c)| q / c);
+        }
+        return mean;
     }
     if LENGTHS.contains(&metric) {
         return Some(g.spacing);

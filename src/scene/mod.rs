@@ -28,7 +28,7 @@ pub use crack::{CrackFrame, Mirror, NotchShape, crack_threshold};
 pub use outcome::{Estimate, Profile, RunOutcome, SetupError, Status, Validation};
 pub use params::{ParamError, ParamSpec, Params, Value};
 pub use request::{CrackSample, Observer, RunRequest};
-pub use setup::spacing;
+pub use setup::{rayleigh_speed, spacing};
 pub use snapshot::{Snapshot, SnapshotAt};
 pub use warnings::cost_warning;
 

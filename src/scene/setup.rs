@@ -35,6 +35,18 @@ pub fn spacing(p: &Params) -> f64 {
     p.f64("scene.spacing") / p.f64("scene.resolution")
 }
 
+/// The material's Rayleigh wave speed c_R, m/s, as a run's metrics compute it: the reference of
+/// the crack-speed ratios. None for an invalid material.
+pub fn rayleigh_speed(p: &Params) -> Option<f64> {
+    let m = material(p).ok()?;
+    crate::metrics::rayleigh_speed(
+        m.youngs_modulus,
+        m.density,
+        m.plane.poisson_ratio(),
+        m.plane == PlaneMode::Stress,
+    )
+}
+
 /// Number of cells along an extent; the extent must hold at least `min` cells.
 pub(crate) fn cells(p: &Params, key: &str, dx: f64, min: usize) -> Result<usize, SetupError> {
     let n = (p.f64(key) / dx).round();
