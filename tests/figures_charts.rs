@@ -1,6 +1,7 @@
 //! The chart API (`pdstudy::figures::chart`) measured on its pixels: error bars span the CI,
 //! a deterministic point has no bar, log axes space decades equally, a horizontal interval
-//! spans its CI, the legend stays right of the plot, reruns give the same bytes.
+//! spans its CI, a strip group's band spans mean ± resolution, the legend stays right of the plot,
+//! reruns give the same bytes.
 //!
 //! Pixel positions are compared with the linear map of the axis range onto the plot frame.
 //! The axis range is known exactly: the data lie inside `include`, and the renderer pads
@@ -17,7 +18,8 @@ use std::path::Path;
 
 use pdstudy::figures::FigureError;
 use pdstudy::figures::chart::{
-    Axis, Band, Chart, Color, Curve, HInterval, Interval, Layer, Point, Series,
+    Axis, Band, Chart, Color, Curve, HInterval, Interval, Layer, Point, Series, StripChart,
+    StripGroup,
 };
 
 fn decode(path: &Path) -> image::RgbImage {
@@ -154,6 +156,64 @@ fn error_bars_span_the_ci_and_an_exact_point_has_none() -> Result<(), FigureErro
     assert!(
         edges.iter().all(|&x| x > fx1),
         "legend box must lie right of the plot frame (x > {fx1}): {edges:?}"
+    );
+    Ok(())
+}
+
+// A strip group with a resolution q gets a band from mean − q to mean + q behind its dots
+// (grey 222); a group without one gets none. Values 1, 2, 3 (mean 2) with q = 0.5: the band
+// spans 1.5..2.5 on an axis that includes 0..4.
+#[test]
+fn a_strip_group_shows_its_mean_plus_minus_resolution() -> Result<(), FigureError> {
+    let d = Dir::new("charts", "strip");
+    let groups = vec![
+        StripGroup {
+            label: "M = 2.5 %".into(),
+            values: vec![1.0, 2.0, 3.0],
+            resolution: Some(0.5),
+        },
+        StripGroup {
+            label: "M = 5 %".into(),
+            values: vec![1.0, 2.0, 3.0],
+            resolution: None,
+        },
+    ];
+    let chart = StripChart::new(
+        "strip",
+        Axis::linear("deflection (°)").including(&[0.0, 4.0]),
+        groups,
+    );
+    let png = d.path("strip.png");
+    chart.write(&png)?;
+    let img = decode(&png);
+    let (fx0, fy0, fx1, fy1) = frame(&img);
+    let y_of = |v: f64| px(v, padded(0.0, 4.0), (fy1, fy0));
+    let band = [222, 222, 222];
+    let mid = (fx0 + fx1) / 2;
+    // Inside the frame only (anti-aliased text outside it may hit the same grey).
+    let inside = image::RgbImage::from_fn(img.width(), img.height(), |x, y| {
+        if y > fy0 && y < fy1 {
+            *img.get_pixel(x, y)
+        } else {
+            image::Rgb([255, 255, 255])
+        }
+    });
+    let img = inside;
+    let (top, bottom, n) = rows_of(&img, band, fx0 + 1, mid).expect("band drawn");
+    assert!(n > 1000, "band of {n} px");
+    assert!(
+        (top as f64 - y_of(2.5)).abs() <= 2.0,
+        "band top {top} px, mean + q maps to {:.1} px",
+        y_of(2.5)
+    );
+    assert!(
+        (bottom as f64 - y_of(1.5)).abs() <= 2.0,
+        "band bottom {bottom} px, mean − q maps to {:.1} px",
+        y_of(1.5)
+    );
+    assert!(
+        rows_of(&img, band, mid + 1, fx1 - 1).is_none(),
+        "no band for the group without a resolution"
     );
     Ok(())
 }

@@ -168,6 +168,8 @@ fn chart_gallery_of_a_study_report() -> Result<(), FigureError> {
             values: (0..12)
                 .map(|_| 28.0 - 2.0 * l + 0.5 * m + 3.0 * rng.next())
                 .collect(),
+            // The crack sampling interval, 1 µs.
+            resolution: Some(1.0),
         })
         .collect();
     let mut strip = StripChart::new(

@@ -144,6 +144,7 @@ mod shapes {
             .map(|g| StripGroup {
                 label: g.label.clone(),
                 values: g.values.clone(),
+                resolution: None,
             })
             .collect();
         StripChart::new(title, Axis::linear(y_label), groups).write(path)

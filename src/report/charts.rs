@@ -16,6 +16,7 @@ use crate::figures::chart::{
 use crate::report::ReportError;
 use crate::report::groups::{Group, summarised};
 use crate::report::present::{self, grid_label};
+use crate::report::resolution::resolution;
 use crate::report::summary::Row;
 use crate::stats::half_width_series;
 use crate::study::StudyFile;
@@ -344,6 +345,7 @@ pub fn write(
                 StripGroup {
                     label: grid_label(&g.grid),
                     values: g.values(metric).iter().map(|v| v * k).collect(),
+                    resolution: resolution(metric, g).map(|q| q * k),
                 }
             })
             .collect();

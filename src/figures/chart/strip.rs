@@ -1,6 +1,8 @@
 //! Strip plot: the values of each group as a column of dots with deterministic jitter, the
 //! group's mean (black bar) and median (hollow diamond), the group labels under the plot
-//! (written vertically when they do not fit across) and n per group over it.
+//! (written vertically when they do not fit across) and n per group over it. A group with a
+//! resolution gets a grey band of mean ± resolution behind its dots: two groups whose means lie
+//! in each other's band differ by less than the metric can tell apart (SPEC §3 revision 2).
 
 use std::path::Path;
 
@@ -29,6 +31,8 @@ pub struct StripGroup {
     /// Values; non-finite values (and values ≤ 0 on a log axis) are skipped and not
     /// counted in n.
     pub values: Vec<f64>,
+    /// The resolution of the values at this group, in their unit; None: no band.
+    pub resolution: Option<f64>,
 }
 
 /// A strip plot of values per group.
@@ -80,13 +84,19 @@ impl StripChart {
         } else {
             AxisPlan::new(&self.y, values.iter().flatten().copied(), 6)?
         };
-        let legend = vec![
+        let mut legend = vec![
             LegendEntry::new("mean", Glyph::Bar(BLACK.to_rgba())),
             LegendEntry::new(
                 "median",
                 Glyph::Marker(Marker::Diamond, BLACK.to_rgba(), false),
             ),
         ];
+        if self.groups.iter().any(|g| g.resolution.is_some()) {
+            legend.push(LegendEntry::new(
+                "mean ± resolution",
+                Glyph::Patch(RESOLUTION_BAND.to_rgba()),
+            ));
+        }
         let right = legend::width(&legend);
         let y_area = frame::y_area(
             y.iter()
@@ -225,6 +235,9 @@ fn n_area() -> i32 {
 /// Longest vertical group label (px).
 const VLABEL_MAX: i32 = 230;
 
+/// Fill of the mean ± resolution band: light enough for the dots to read over it.
+const RESOLUTION_BAND: RGBColor = RGBColor(222, 222, 222);
+
 struct StripFigure<'a> {
     chart: &'a StripChart,
     /// Drawable values per group.
@@ -357,6 +370,19 @@ impl StripFigure<'_> {
             let cx = k as f64;
             let color = palette(k).mix(0.55);
             let r = if vals.len() > 300 { 2 } else { 4 };
+            let mean = vals.iter().sum::<f64>() / vals.len() as f64;
+            let res = self.chart.groups[k].resolution.filter(|q| q.is_finite());
+            if let Some(q) = res {
+                // Clamped to the axis: the band never widens the value range.
+                if let (Some(a), Some(b)) = (y.t_clamped(mean - q), y.t_clamped(mean + q)) {
+                    chart
+                        .draw_series(std::iter::once(Rectangle::new(
+                            [(cx - half, a), (cx + half, b)],
+                            RESOLUTION_BAND.filled(),
+                        )))
+                        .map_err(draw_err)?;
+                }
+            }
             // Golden-ratio jitter: deterministic, evenly spread, the same on every rerun.
             let dots = vals.iter().enumerate().filter_map(|(i, &v)| {
                 let off = ((i as f64 * 0.618_033_988_749_895 + 0.5) % 1.0 - 0.5) * jitter;
@@ -364,7 +390,6 @@ impl StripFigure<'_> {
                     .map(|c| Circle::new((cx + off, c), r, color.filled()))
             });
             chart.draw_series(dots).map_err(draw_err)?;
-            let mean = vals.iter().sum::<f64>() / vals.len() as f64;
             if let Some(m) = y.t(mean) {
                 chart
                     .draw_series(std::iter::once(PathElement::new(
