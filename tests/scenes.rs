@@ -174,6 +174,28 @@ fn homogeneous_plate_cracks_straight_and_symmetric() {
         m.mean_crack_speed.unwrap() < m.rayleigh_speed.unwrap(),
         "{m:?}"
     );
+    // The report turns speed resolutions into ratio resolutions with the c_R it computes from
+    // the grid point's parameters: it must be the run's (1309.1 m/s for the paper's plate).
+    assert_eq!(pdstudy::scene::rayleigh_speed(&p), m.rayleigh_speed);
+    assert!((m.rayleigh_speed.unwrap() - 1309.12).abs() < 0.01, "{m:?}");
+}
+
+// The same under plane strain (ν = 1/4 for bond-based PD, a different c_R): the tension plate,
+// the cheapest scene, in both planes.
+#[test]
+fn the_rayleigh_speed_of_the_parameters_is_the_runs() {
+    for plane in ["stress", "strain"] {
+        let mut p = TensionPlate.defaults();
+        p.set_text("material.plane", plane).unwrap();
+        if plane == "strain" {
+            p.set_text("material.poisson_ratio", "0.25").unwrap();
+        }
+        let o = try_run(&TensionPlate, &p).unwrap();
+        let m = RunMetrics::of(&o, None);
+        let c = pdstudy::scene::rayleigh_speed(&p);
+        assert!(c.is_some_and(|c| c > 500.0 && c < 5000.0), "{plane}: {c:?}");
+        assert_eq!(c, m.rayleigh_speed, "{plane}");
+    }
 }
 
 // The crack threshold follows m (scene::crack_threshold): beside a straight crack between two

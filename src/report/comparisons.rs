@@ -577,11 +577,15 @@ mod tests {
         let m = "displacement_at_peak";
         let du = 2e-6;
         // One run cut its increment to 1 µm after the peak: the coarser neighbour (2 µm)
-        // counts. The copy's 10 µm increments count for nothing.
+        // counts. The copy's 10 µm increments count for nothing, nor do those of a run with a
+        // curve but no value (failed, or a peak ≤ 0).
+        let mut failed = beam_run(3, 10e-6, 130e-6, 10e-6, None);
+        failed.metrics = vec![("displacement_at_peak".into(), None)];
         let a = compact(&[
             beam_run(0, du, 130e-6, du, None),
             beam_run(1, du, 130e-6, 0.5 * du, None),
             beam_run(2, 10e-6, 130e-6, 10e-6, Some(0)),
+            failed,
         ]);
         let ga = group(0.0, placed(&a), false);
         assert!((resolution(m, &ga).unwrap() - du).abs() < 1e-18);

@@ -57,7 +57,9 @@ pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
 }
 
 /// The coarser of the two sample intervals next to a force curve's peak (the first largest
-/// force, as the beam scene picks it), m; None for a curve of fewer than two points.
+/// force, as the beam scene picks it), m; None for a curve of fewer than two points. A peak at
+/// the first or last sample has one neighbour (the curves start at the first load increment's
+/// displacement, not at the origin; a peak at the last sample is a run stopped on the rise).
 fn peak_interval(curve: &[(f64, f64)]) -> Option<f64> {
     let (i, _) = curve
         .iter()
@@ -80,5 +82,31 @@ pub fn coarser(a: Option<f64>, b: Option<f64>) -> Option<f64> {
     match (a, b) {
         (Some(x), Some(y)) => Some(x.max(y)),
         (x, y) => x.or(y),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::peak_interval;
+
+    // Displacements in µm, forces in N: the interval is read next to the first largest force.
+    #[test]
+    fn the_peak_interval_is_the_coarser_neighbour_of_the_first_peak() {
+        let um = |c: &[(f64, f64)]| -> Vec<(f64, f64)> {
+            c.iter().map(|&(d, f)| (d * 1e-6, f)).collect()
+        };
+        let near = |c: &[(f64, f64)], want: f64| {
+            let got = peak_interval(&um(c)).unwrap();
+            assert!((got - want * 1e-6).abs() < 1e-18, "{c:?}: {got}");
+        };
+        // Two equal peaks: the first (1 µm either side), not the second (1 before, 3 after).
+        near(&[(1.0, 0.0), (2.0, 5.0), (3.0, 5.0), (6.0, 1.0)], 1.0);
+        // A cut-back after the peak: the coarser interval, before it.
+        near(&[(2.0, 1.0), (4.0, 5.0), (4.5, 2.0)], 2.0);
+        // A peak at the first or the last sample has one neighbour.
+        near(&[(2.0, 5.0), (5.0, 1.0)], 3.0);
+        near(&[(2.0, 1.0), (3.5, 5.0)], 1.5);
+        assert_eq!(peak_interval(&um(&[(2.0, 5.0)])), None);
+        assert_eq!(peak_interval(&[]), None);
     }
 }

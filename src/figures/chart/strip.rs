@@ -1,8 +1,9 @@
 //! Strip plot: the values of each group as a column of dots with deterministic jitter, the
 //! group's mean (black bar) and median (hollow diamond), the group labels under the plot
 //! (written vertically when they do not fit across) and n per group over it. A group with a
-//! resolution gets a grey band of mean ± resolution behind its dots: two groups whose means lie
-//! in each other's band differ by less than the metric can tell apart (SPEC §3 revision 2).
+//! resolution gets a grey band of mean ± resolution behind its dots (not below 0 when no value
+//! of the chart is negative): two groups of which either mean lies in the other's band differ by less
+//! than the metric can tell apart (SPEC §3 revision 2).
 
 use std::path::Path;
 
@@ -91,7 +92,10 @@ impl StripChart {
                 Glyph::Marker(Marker::Diamond, BLACK.to_rgba(), false),
             ),
         ];
-        if self.groups.iter().any(|g| g.resolution.is_some()) {
+        let banded = |g: &StripGroup, v: &Vec<f64>| {
+            !v.is_empty() && g.resolution.is_some_and(f64::is_finite)
+        };
+        if self.groups.iter().zip(&values).any(|(g, v)| banded(g, v)) {
             legend.push(LegendEntry::new(
                 "mean ± resolution",
                 Glyph::Patch(RESOLUTION_BAND.to_rgba()),
@@ -363,6 +367,7 @@ impl StripFigure<'_> {
         let px = 1.0 / (plot_w / ng as f64).max(1.0); // one pixel in column units
         let jitter = (0.55 * self.slot).min(120.0) * px;
         let half = (0.4 * self.slot).min(90.0) * px;
+        let nonnegative = self.values.iter().flatten().all(|v| *v >= 0.0);
         for (k, vals) in self.values.iter().enumerate() {
             if vals.is_empty() {
                 continue;
@@ -373,8 +378,14 @@ impl StripFigure<'_> {
             let mean = vals.iter().sum::<f64>() / vals.len() as f64;
             let res = self.chart.groups[k].resolution.filter(|q| q.is_finite());
             if let Some(q) = res {
-                // Clamped to the axis: the band never widens the value range.
-                if let (Some(a), Some(b)) = (y.t_clamped(mean - q), y.t_clamped(mean + q)) {
+                // A metric that is never negative in the chart (|deflection|, lengths) has no
+                // band below 0; clamped to the axis, the band never widens the value range.
+                let low = if nonnegative {
+                    (mean - q).max(0.0)
+                } else {
+                    mean - q
+                };
+                if let (Some(a), Some(b)) = (y.t_clamped(low), y.t_clamped(mean + q)) {
                     chart
                         .draw_series(std::iter::once(Rectangle::new(
                             [(cx - half, a), (cx + half, b)],
