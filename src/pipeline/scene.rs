@@ -121,7 +121,7 @@ pub fn prepare_scene(req: &SceneRequest) -> Result<PreparedScene, Error> {
 /// The run goes on a worker of the thread pool (`rayon::scope`), as a study's runs do: called
 /// from the main thread, each of the solver's parallel passes (three a time step) is handed
 /// into the pool and waits for a worker to wake. On one thread that took the m = 3 plate's
-/// solver time from 3.1–3.5 s to 3.7–4.9 s (README, issue 19); `pdstudy bench` times the same
+/// solver time from 2.7–3.5 s to 3.6–4.9 s (README, issue 19); `pdstudy bench` times the same
 /// way.
 pub fn run_scene(
     p: PreparedScene,
