@@ -201,16 +201,19 @@ def main():
     print(f"LAMMPS version: {version} (PyPI wheel, 1 MPI rank, 1 OpenMP thread)")
     print(f"lattice {NX} x {NY}, {STEPS} steps, constant (PMB) kernel; BUPS = directed bond updates/s")
     print(f"{'m':>2} {'peri/pmb':>9} {'bpm/spring':>10} {'exact 1t':>9} {'fast 1t':>9} "
-          f"{'fast/peri':>9} {'exact/bpm':>9} {'fast/bpm':>8} {'2t speed-up exact, fast':>24}")
+          f"{'fast/peri':>9} {'exact/bpm':>9} {'fast/bpm':>8} {'2t speed-up exact, fast':>24} "
+          f"{'(round by round)':>17}")
     ok = True
     for m, lb, bb, ex, fa in rows:
         sx, sf = ex["bups_all"] / ex["bups_single"], fa["bups_all"] / fa["bups_single"]
         print(f"{m:>2} {lb:>9.3e} {bb:>10.3e} {ex['bups_single']:>9.3e} {fa['bups_single']:>9.3e} "
               f"{fa['bups_single'] / lb:>9.1f} {ex['bups_single'] / bb:>9.2f} "
-              f"{fa['bups_single'] / bb:>8.2f} {sx:>12.2f}, {sf:.2f}")
+              f"{fa['bups_single'] / bb:>8.2f} {sx:>12.2f}, {sf:.2f} "
+              f"{ex['speedup_round_median']:>11.2f}, {fa['speedup_round_median']:.2f}")
         ok &= fa["bups_single"] / bb >= 10.0 and sf >= 1.85
-    print("target (fast loop >= 10x bpm/spring and 2-thread speed-up >= 1.85 at every m):",
+    print("target (fast loop >= 10x bpm/spring and 2-thread speed-up >= 1.85 best/best at every m):",
           "met" if ok else "NOT met")
+    print("(round by round: the median over rounds of a round's 1-thread over its 2-thread time)")
 
 
 if __name__ == "__main__":

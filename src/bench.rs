@@ -40,6 +40,10 @@ pub struct BenchReport {
     pub bups_force_all: f64,
     /// Best all-thread round over best 1-thread round, divided by the threads.
     pub parallel_efficiency: f64,
+    /// The median over rounds of each round's 1-thread time over its all-thread time: the two
+    /// halves of a round run seconds apart, so a disturbance of one round moves one ratio, where
+    /// a single lucky 1-thread round moves the best/best speed-up.
+    pub speedup_round_median: f64,
     /// Bond state bytes per directed bond.
     pub bytes_per_bond: f64,
     /// All solver arrays (state, displacement, velocity, force, halos) per directed bond.
@@ -179,6 +183,8 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
     let work = bonds as f64 * cfg.steps as f64;
     let (state, total) = sys.memory_bytes();
     let (b1, bn) = (best(&t1), best(&tn));
+    let mut per_round: Vec<f64> = t1.iter().zip(&tn).map(|(a, b)| a / b).collect();
+    let speedup_round_median = median(&mut per_round);
     Ok(BenchReport {
         points: sys.point_count(),
         bonds,
@@ -194,6 +200,7 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         bups_force_single: work / best(&tf),
         bups_force_all: work / best(&tfn),
         parallel_efficiency: b1 / bn / threads as f64,
+        speedup_round_median,
         bytes_per_bond: state as f64 / bonds as f64,
         total_bytes_per_bond: total as f64 / bonds as f64,
     })

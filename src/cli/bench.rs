@@ -52,12 +52,13 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         r.bups_single, r.rounds, r.bups_single_median
     );
     println!(
-        "  {} threads: {:.3e} bond updates/s (median {:.3e}); speed-up {:.2} best/best, {:.2} median/median, parallel efficiency {:.0} %",
+        "  {} threads: {:.3e} bond updates/s (median {:.3e}); speed-up {:.2} best/best, {:.2} median/median, {:.2} round by round (median), parallel efficiency {:.0} %",
         r.threads,
         r.bups_all,
         r.bups_all_median,
         r.bups_all / r.bups_single,
         r.bups_all_median / r.bups_single_median,
+        r.speedup_round_median,
         100.0 * r.parallel_efficiency
     );
     if let Some(c) = c_ref {
