@@ -473,6 +473,20 @@ fn an_unconverged_increment_is_cut_then_marked() {
         "{inc:?}"
     );
     assert_eq!(inc.bonds_broken, 0);
+    // The peak the driver keeps, which the beam scene reports as peak_load, is the largest force
+    // of a converged equilibrium only (an unconverged one's is not the beam's).
+    let converged = run
+        .increments
+        .iter()
+        .filter(|i| i.converged())
+        .map(|i| i.force)
+        .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f))));
+    // Here the one increment is unconverged: no peak, where its force (0.19 N) is the curve's
+    // largest.
+    assert_eq!(run.increments.len(), 1);
+    assert!(run.increments[0].force > 0.0);
+    assert_eq!(run.peak.map(|p| p.0), converged);
+    assert_eq!(run.peak, None);
 }
 
 /// Three points in a row, Δx apart, nearest neighbours only (m = 1.2), no bond may break.

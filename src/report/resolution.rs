@@ -48,26 +48,24 @@ pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
     if metric == "displacement_at_peak" {
         let v: Vec<f64> = g
             .distinct()
-            .filter(|r| r.value(metric).is_some())
-            .filter_map(|r| peak_interval(r.curve()))
+            .filter_map(|r| peak_interval(r.curve(), r.value(metric)?))
             .collect();
         return (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
     }
     None
 }
 
-/// The coarser of the two sample intervals next to a force curve's peak (the first largest
-/// force, as the beam scene picks it), m; None for a curve of fewer than two points. A peak at
-/// the first or last sample has one neighbour (the curves start at the first load increment's
-/// displacement, not at the origin; a peak at the last sample is a run stopped on the rise).
-fn peak_interval(curve: &[(f64, f64)]) -> Option<f64> {
+/// The coarser of the two sample intervals next to the sample of a force curve at the peak's
+/// displacement `at` (the run's `displacement_at_peak`: the scene, not this, decides which
+/// sample is the peak), m; None for a curve of fewer than two points. A peak at the first or
+/// last sample has one neighbour (the curves start at the first load increment's displacement,
+/// not at the origin; a peak at the last sample is a run stopped on the rise).
+fn peak_interval(curve: &[(f64, f64)], at: f64) -> Option<f64> {
     let (i, _) = curve
         .iter()
         .enumerate()
-        .fold(None, |m: Option<(usize, f64)>, (i, &(_, f))| match m {
-            Some((_, pf)) if pf >= f => m,
-            _ => Some((i, f)),
-        })?;
+        .map(|(i, &(d, _))| (i, (d - at).abs()))
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
     let before = i.checked_sub(1).map(|h| curve[i].0 - curve[h].0);
     let after = curve.get(i + 1).map(|q| q.0 - curve[i].0);
     match (before, after) {
@@ -89,24 +87,23 @@ pub fn coarser(a: Option<f64>, b: Option<f64>) -> Option<f64> {
 mod tests {
     use super::peak_interval;
 
-    // Displacements in µm, forces in N: the interval is read next to the first largest force.
+    // Displacements in µm: the interval is read next to the sample at the peak's displacement.
     #[test]
-    fn the_peak_interval_is_the_coarser_neighbour_of_the_first_peak() {
-        let um = |c: &[(f64, f64)]| -> Vec<(f64, f64)> {
-            c.iter().map(|&(d, f)| (d * 1e-6, f)).collect()
+    fn the_peak_interval_is_the_coarser_neighbour_of_the_peak_sample() {
+        let um = |c: &[f64]| -> Vec<(f64, f64)> { c.iter().map(|&d| (d * 1e-6, 1.0)).collect() };
+        let near = |c: &[f64], at: f64, want: f64| {
+            let got = peak_interval(&um(c), at * 1e-6).unwrap();
+            assert!((got - want * 1e-6).abs() < 1e-18, "{c:?} at {at}: {got}");
         };
-        let near = |c: &[(f64, f64)], want: f64| {
-            let got = peak_interval(&um(c)).unwrap();
-            assert!((got - want * 1e-6).abs() < 1e-18, "{c:?}: {got}");
-        };
-        // Two equal peaks: the first (1 µm either side), not the second (1 before, 3 after).
-        near(&[(1.0, 0.0), (2.0, 5.0), (3.0, 5.0), (6.0, 1.0)], 1.0);
+        // Of two samples the one at the peak: 1 µm either side, not 1 before and 3 after.
+        near(&[1.0, 2.0, 3.0, 6.0], 2.0, 1.0);
+        near(&[1.0, 2.0, 3.0, 6.0], 3.0, 3.0);
         // A cut-back after the peak: the coarser interval, before it.
-        near(&[(2.0, 1.0), (4.0, 5.0), (4.5, 2.0)], 2.0);
+        near(&[2.0, 4.0, 4.5], 4.0, 2.0);
         // A peak at the first or the last sample has one neighbour.
-        near(&[(2.0, 5.0), (5.0, 1.0)], 3.0);
-        near(&[(2.0, 1.0), (3.5, 5.0)], 1.5);
-        assert_eq!(peak_interval(&um(&[(2.0, 5.0)])), None);
-        assert_eq!(peak_interval(&[]), None);
+        near(&[2.0, 5.0], 2.0, 3.0);
+        near(&[2.0, 3.5], 3.5, 1.5);
+        assert_eq!(peak_interval(&um(&[2.0]), 2e-6), None);
+        assert_eq!(peak_interval(&[], 2e-6), None);
     }
 }

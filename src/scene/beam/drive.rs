@@ -20,6 +20,11 @@ pub(super) struct Driven {
     pub(super) message: Option<String>,
     pub(super) stop_reason: String,
     pub(super) curve: Vec<(f64, f64)>,
+    /// (displacement m, force N) of the peak: for the quasi-static drivers the one they kept,
+    /// the largest force of an equilibrium (Newton leaves out equilibria kept unconverged, whose
+    /// force is not the beam's); for the explicit ramp its largest sample, the first of equal
+    /// ones (the curve is what the record keeps).
+    pub(super) peak: Option<(f64, f64)>,
     pub(super) steps: u64,
     pub(super) increments: u64,
     pub(super) time: f64,
@@ -149,6 +154,7 @@ pub(super) fn drive_quasi_static(
                 message: Some(e.to_string()),
                 stop_reason: "unstable".into(),
                 curve: Vec::new(),
+                peak: None,
                 steps: 0,
                 increments: 0,
                 time: 0.0,
@@ -212,6 +218,7 @@ pub(super) fn drive_quasi_static(
             .iter()
             .map(|i| (i.displacement, i.force))
             .collect(),
+        peak: run.peak.map(|(f, d)| (d, f)),
         steps: run.force_evaluations,
         increments: run.increments.len() as u64,
         time: 0.0,
@@ -270,15 +277,24 @@ pub(super) fn drive_explicit(
         RampStop::MaxDisplacement => (Status::Ok, "maximum displacement".to_string()),
         RampStop::Unstable { step } => (Status::Unstable, format!("unstable at step {step}")),
     };
+    let curve: Vec<(f64, f64)> = run
+        .samples
+        .iter()
+        .map(|s| (s.displacement, s.force))
+        .collect();
+    let peak = curve
+        .iter()
+        .copied()
+        .fold(None, |m: Option<(f64, f64)>, (x, f)| match m {
+            Some((_, pf)) if pf >= f => m,
+            _ => Some((x, f)),
+        });
     Ok(Driven {
         status,
         message: None,
         stop_reason,
-        curve: run
-            .samples
-            .iter()
-            .map(|s| (s.displacement, s.force))
-            .collect(),
+        curve,
+        peak,
         steps: run.steps,
         increments: 0,
         time: last.map_or(0.0, |s| s.time),

@@ -533,14 +533,7 @@ fn load_to_fracture(req: RunRequest) -> Result<RunOutcome, SetupError> {
     out.status = d.status;
     out.message = d.message;
     out.stop_reason = d.stop_reason;
-    let peak = d
-        .curve
-        .iter()
-        .copied()
-        .fold(None, |m: Option<(f64, f64)>, (x, f)| match m {
-            Some((_, pf)) if pf >= f => m,
-            _ => Some((x, f)),
-        });
+    let peak = d.peak;
     out.peak_load = peak.map(|p| p.1).filter(|f| *f > 0.0);
     out.displacement_at_peak = peak.filter(|p| p.1 > 0.0).map(|p| p.0);
     out.curve = d.curve;
