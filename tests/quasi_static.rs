@@ -211,6 +211,19 @@ fn fewer_force_evaluations_than_adr_to_complete_fracture() {
         peak
     };
     let (pn, pa) = (first_peak(&newton), first_peak(&adr));
+    // Every equilibrium of these runs converges, so the reported peak is the curve's largest
+    // force and its displacement, under both drivers.
+    for o in [&newton, &adr] {
+        let top = o
+            .curve
+            .iter()
+            .copied()
+            .fold((0.0, f64::MIN), |m, p| if p.1 > m.1 { p } else { m });
+        assert_eq!(
+            (o.displacement_at_peak, o.peak_load),
+            (Some(top.0), Some(top.1))
+        );
+    }
     println!(
         "Newton: {} increments, {} force evaluations, peak {pn} N ({}); ADR: {} increments, {} \
          iterations, peak {pa} N ({})",
@@ -650,6 +663,13 @@ fn correlated_beam_reaches_complete_fracture(lambda: &str, seed_index: u64, hard
     req.seed.seed_index = seed_index;
     let o = ThreePointBending.run(req).unwrap();
     let message = o.message.clone().unwrap_or_default();
+    // The reported peak (the driver's: converged equilibria only) is a point of the curve, as
+    // (displacement, force); at four horizons one equilibrium is kept unconverged.
+    let (d, f) = (o.displacement_at_peak.unwrap(), o.peak_load.unwrap());
+    assert!(
+        o.curve.iter().any(|&(x, y)| x == d && y == f),
+        "λ = {lambda}: peak ({d}, {f}) is not on the curve"
+    );
     assert_eq!(
         o.stop_reason, "crack reached the boundary",
         "λ = {lambda}: {message}"

@@ -254,6 +254,12 @@ fn beam_extrapolation_reaches_the_same_elastic_equilibria_in_fewer_iterations() 
     };
     let (with, without) = (run("true"), run("false"));
     assert_eq!(with.curve.len(), 10);
+    // The force rises to the last increment: that is the peak, as (displacement, force).
+    let last = *with.curve.last().unwrap();
+    assert_eq!(
+        (with.displacement_at_peak, with.peak_load),
+        (Some(last.0), Some(last.1))
+    );
     // No bond broke: the range is elastic.
     let dmg = with
         .final_damage
