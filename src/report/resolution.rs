@@ -31,10 +31,9 @@ const LENGTHS: [&str; 7] = [
 /// The resolution of `metric` at grid point `g`, in the metric's unit, if it has one.
 pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
     if let Some(r) = resolution_metric(metric) {
-        let v = g.values(r);
-        let mean = (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+        let mean = mean(&g.values(r));
         // A speed ratio v/c_R carries its speed's resolution (m/s) over c_R.
-        if metric.ends_with("_speed_ratio") {
+        if matches!(metric, "max_speed_ratio" | "mean_speed_ratio") {
             return mean.zip(g.rayleigh_speed).map(|(q, c)| q / c);
         }
         return mean;
@@ -50,9 +49,14 @@ pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
             .distinct()
             .filter_map(|r| peak_interval(r.curve(), r.value(metric)?))
             .collect();
-        return (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64);
+        return mean(&v);
     }
     None
+}
+
+/// The mean of a grid point's per-run resolutions; None without runs.
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
 /// The coarser of the two sample intervals next to the sample of a force curve at the peak's
