@@ -2,8 +2,8 @@
 //! group's mean (black bar) and median (hollow diamond), the group labels under the plot
 //! (written vertically when they do not fit across) and n per group over it. A group with a
 //! resolution gets a grey band of mean ± resolution behind its dots (not below 0 when no value
-//! of the chart is negative): two groups of which either mean lies in the other's band differ by less
-//! than the metric can tell apart (SPEC §3 revision 2).
+//! of the chart is negative): two groups of which either mean lies in the other's band differ
+//! by less than the metric can tell apart (SPEC §3 revision 2).
 
 use std::path::Path;
 
