@@ -4,7 +4,13 @@
 Two LAMMPS routes: the PERI package (pair_style peri/pmb, issue 8) and the same PMB bond law
 as permanent bonds (bond_style bpm/spring, ../shared/bench/lammps/in.bpm_block, each pair once,
 breaking at s0), which is LAMMPS's fastest bond-based route. pdstudy runs both of its force
-loops (`pdstudy bench --loop exact|fast`), best of 3 rounds; the bpm run is the best of 2.
+loops (`pdstudy bench --loop exact|fast`); bpm and the two pdstudy loops alternate twice, and
+each keeps its best (pdstudy: the best of its 2 x 5 rounds; bpm: the best of 2 runs).
+
+The 2-thread speed-up is printed beside what the machine gives two independent one-thread
+copies of the same run at once, timed in the same rounds (`pdstudy bench`'s "independent
+copies"): on a shared host the cores' speeds drift by tens of per cent within minutes, and a
+speed-up can only be judged against what the machine offers in the same minutes.
 
 Run through bench/lammps_compare.sh, which makes the virtual environment with LAMMPS and
 calls this file with that environment's python. Not part of CI.
@@ -139,12 +145,12 @@ def run_lammps(m):
     }
 
 
-def run_bpm(m):
+def run_bpm(m, runs):
     """LAMMPS bpm/spring on the nx x ny x 1 lattice of in.bpm_block (its own spacing and
     material; bonds to |xi| <= 1.01 m h, the same family as pdstudy's): directed bonds x steps
-    over the loop time, the best of 2 runs."""
+    over the loop time: the best of `runs` runs."""
     best = None
-    for _ in range(2):
+    for _ in range(runs):
         with tempfile.TemporaryDirectory() as d:
             env = dict(os.environ, OMP_NUM_THREADS="1")
             p = subprocess.run([LMP, "-in", BPM_INPUT, "-log", "none", "-nocite",
@@ -166,12 +172,24 @@ def run_bpm(m):
 
 def run_pdstudy(m, floop):
     cmd = [PDSTUDY, "bench", "--nx", str(NX), "--ny", str(NY), "--m", str(m),
-           "--steps", str(STEPS), "--json", "--kernel", "constant", "--rounds", "3",
+           "--steps", str(STEPS), "--json", "--kernel", "constant", "--rounds", "5",
            "--loop", floop]
     p = subprocess.run(cmd, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"pdstudy failed: {' '.join(cmd)}\n{p.stdout}{p.stderr}")
     return json.loads(p.stdout.strip().splitlines()[-1])
+
+
+def pooled(runs):
+    """Several `pdstudy bench --json` reports as one: the best rounds over all of them, the
+    mean of their round-by-round medians."""
+    out = dict(runs[0])
+    for key in ("bups_single", "bups_all", "bups_force_single", "bups_force_all",
+                "bups_independent"):
+        out[key] = max(r[key] for r in runs)
+    out["speedup_independent"] = out["bups_independent"] / out["bups_single"]
+    out["speedup_round_median"] = sum(r["speedup_round_median"] for r in runs) / len(runs)
+    return out
 
 
 def main():
@@ -186,14 +204,20 @@ def main():
                      f"{expect}: the slab is not the 2D family")
         if lmp["atoms"] != NX * NY or lmp["procs"] != 1 or lmp["steps"] != STEPS:
             sys.exit(f"m = {m}: unexpected LAMMPS run {lmp}")
-        bpm = run_bpm(m)
+        # bpm and pdstudy alternate, twice, and each keeps its best: the two codes see the same
+        # minutes of a machine whose speed drifts (by up to a quarter, measured).
+        bpm, exact, fast = None, [], []
+        for _ in range(2):
+            b = run_bpm(m, 1)
+            bpm = b if bpm is None or b["time"] < bpm["time"] else bpm
+            exact.append(run_pdstudy(m, "exact"))
+            fast.append(run_pdstudy(m, "fast"))
+        exact, fast = pooled(exact), pooled(fast)
         if bpm["bonds"] != expect or bpm["procs"] != 1:
             sys.exit(f"m = {m}: LAMMPS bpm has {bpm['bonds']} directed bonds on {bpm['procs']} "
                      f"procs, the 2D lattice family {expect}")
         lmp_bups = lmp["bonds"] * STEPS / lmp["time"]
         bpm_bups = bpm["bonds"] * STEPS / bpm["time"]
-        exact = run_pdstudy(m, "exact")
-        fast = run_pdstudy(m, "fast")
         for pd in (exact, fast):
             if pd["bonds"] != expect:
                 print(f"note: m = {m}: pdstudy reports {pd['bonds']} directed bonds, lattice {expect}")
@@ -202,18 +226,27 @@ def main():
     print(f"lattice {NX} x {NY}, {STEPS} steps, constant (PMB) kernel; BUPS = directed bond updates/s")
     print(f"{'m':>2} {'peri/pmb':>9} {'bpm/spring':>10} {'exact 1t':>9} {'fast 1t':>9} "
           f"{'fast/peri':>9} {'exact/bpm':>9} {'fast/bpm':>8} {'2t speed-up exact, fast':>24} "
-          f"{'(round by round)':>17}")
-    ok = True
+          f"{'(round by round)':>17} {'2 copies at once exact, fast':>29}")
+    ok, okf, machine = True, True, True
     for m, lb, bb, ex, fa in rows:
         sx, sf = ex["bups_all"] / ex["bups_single"], fa["bups_all"] / fa["bups_single"]
         print(f"{m:>2} {lb:>9.3e} {bb:>10.3e} {ex['bups_single']:>9.3e} {fa['bups_single']:>9.3e} "
               f"{fa['bups_single'] / lb:>9.1f} {ex['bups_single'] / bb:>9.2f} "
               f"{fa['bups_single'] / bb:>8.2f} {sx:>12.2f}, {sf:.2f} "
-              f"{ex['speedup_round_median']:>11.2f}, {fa['speedup_round_median']:.2f}")
-        ok &= fa["bups_single"] / bb >= 10.0 and sf >= 1.85
-    print("target (fast loop >= 10x bpm/spring and 2-thread speed-up >= 1.85 best/best at every m):",
-          "met" if ok else "NOT met")
-    print("(round by round: the median over rounds of a round's 1-thread over its 2-thread time)")
+              f"{ex['speedup_round_median']:>11.2f}, {fa['speedup_round_median']:.2f} "
+              f"{ex['speedup_independent']:>23.2f}, {fa['speedup_independent']:.2f}")
+        ok &= ex["bups_single"] / bb >= 10.0 and sx >= 1.85
+        okf &= fa["bups_single"] / bb >= 10.0 and sf >= 1.85
+        machine &= min(ex["speedup_independent"], fa["speedup_independent"]) >= 1.85
+    print("target (the default loop, exact: >= 10x bpm/spring and a 2-thread speed-up >= 1.85 "
+          "best/best at every m):", "met" if ok else "NOT met")
+    print("  the same for the fast loop:", "met" if okf else "NOT met")
+    if not machine:
+        print("  note: in these minutes two independent one-thread copies at once ran below 1.85x "
+              "one copy at some m: the machine did not offer the speed-up the target asks")
+    print("(round by round: the median over rounds of a round's 1-thread over its 2-thread time;"
+          " 2 copies at once: two independent one-thread runs together over one alone, best"
+          " rounds)")
 
 
 if __name__ == "__main__":

@@ -44,6 +44,15 @@ pub struct BenchReport {
     /// halves of a round run seconds apart, so a disturbance of one round moves one ratio, where
     /// a single lucky 1-thread round moves the best/best speed-up.
     pub speedup_round_median: f64,
+    /// `threads` independent copies of the run, each on its own one-thread pool, at once (what
+    /// a study does with its threads), best round: directed bond updates per second of all of
+    /// them together. Timed in the same rounds as the rest, it is the speed-up this machine
+    /// gives to work with no synchronisation at all, in the same minutes: on a shared host the
+    /// cores' speeds drift by tens of per cent, and a 2-thread speed-up below 1.85 means little
+    /// when two independent runs do no better.
+    pub bups_independent: f64,
+    /// `bups_independent` over `bups_single`.
+    pub speedup_independent: f64,
     /// Bond state bytes per directed bond.
     pub bytes_per_bond: f64,
     /// All solver arrays (state, displacement, velocity, force, halos) per directed bond.
@@ -140,19 +149,52 @@ fn time_steps(sys: &mut PdSystem, steps: u64) -> f64 {
     t.elapsed().as_secs_f64()
 }
 
+/// Wall time of `steps` steps of `sys` and of each copy, all at once, each on its own
+/// one-thread pool (`pools[0]` for `sys`).
+fn independent(
+    sys: &mut PdSystem,
+    copies: &mut [PdSystem],
+    pools: &[rayon::ThreadPool],
+    steps: u64,
+) -> f64 {
+    let t = Instant::now();
+    std::thread::scope(|s| {
+        for (c, p) in copies.iter_mut().zip(&pools[1..]) {
+            s.spawn(move || p.install(|| time_steps(c, steps)));
+        }
+        pools[0].install(|| time_steps(sys, steps));
+    });
+    t.elapsed().as_secs_f64()
+}
+
 /// Times `rounds` pairs of measurements, alternating one thread and all threads so that both
 /// see the same machine load; reports the best round of each (the least disturbed on a shared
-/// machine, the usual estimator of a loop's speed) and the median.
+/// machine, the usual estimator of a loop's speed) and the median. Each round also times as
+/// many independent copies of the run as there are threads, at once, one thread each
+/// ([`BenchReport::bups_independent`]).
 pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
     let threads = rayon::current_num_threads();
-    let single = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .expect("a one-thread pool");
     let mut sys = plate_system(cfg)?;
     sys.run(3).ok(); // warm up caches and page in the arrays
+    // The other independent copies, and one one-thread pool per copy.
+    let mut copies = (1..threads)
+        .map(|_| {
+            let mut s = plate_system(cfg)?;
+            s.run(3).ok();
+            Ok(s)
+        })
+        .collect::<Result<Vec<_>, ModelError>>()?;
+    let pools: Vec<rayon::ThreadPool> = (0..threads)
+        .map(|_| {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(1)
+                .build()
+                .expect("a one-thread pool")
+        })
+        .collect();
     let rounds = cfg.rounds.max(1);
     let (mut t1, mut tn, mut tf, mut tfn) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
+    let mut ti = Vec::new();
     let force_pass = |sys: &mut PdSystem| {
         let t = Instant::now();
         for _ in 0..cfg.steps {
@@ -164,10 +206,12 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
     // and `pdstudy scene` do: from the main thread every parallel pass would first be handed
     // into the pool and wait for a worker to wake, a cost no run pays.
     for _ in 0..rounds {
+        let single = &pools[0];
         t1.push(single.install(|| time_steps(&mut sys, cfg.steps)));
         tn.push(rayon::scope(|_| time_steps(&mut sys, cfg.steps)));
         tf.push(single.install(|| force_pass(&mut sys)));
         tfn.push(rayon::scope(|_| force_pass(&mut sys)));
+        ti.push(independent(&mut sys, &mut copies, &pools, cfg.steps));
     }
     let best = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let median = |v: &mut Vec<f64>| {
@@ -200,6 +244,8 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         bups_force_single: work / best(&tf),
         bups_force_all: work / best(&tfn),
         parallel_efficiency: b1 / bn / threads as f64,
+        bups_independent: threads as f64 * work / best(&ti),
+        speedup_independent: threads as f64 * b1 / best(&ti),
         speedup_round_median,
         bytes_per_bond: state as f64 / bonds as f64,
         total_bytes_per_bond: total as f64 / bonds as f64,
