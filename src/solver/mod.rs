@@ -9,6 +9,8 @@ pub mod damage;
 pub mod energy;
 pub mod explicit;
 pub mod force;
+#[cfg(test)]
+mod force_sum_tests;
 pub mod pair_arith;
 pub mod quasi_static;
 pub mod system;
