@@ -13,6 +13,14 @@
 //!   levels closer than it are not told apart.
 //!
 //! Counts, proportions, indices, energies and loads have no lattice resolution here (None).
+//!
+//! Why the mean of the runs' resolutions, not their median: the comparisons are of means
+//! (Welch's difference, `comparisons.rs`), and a mean of values each known to ±r_i is known to
+//! ±mean(r_i). A single poorly resolved run (the largest crack speed of a run whose crack
+//! jumped: one grid point of results/correlation/plate has a mean max-speed resolution of
+//! 7.4 km/s against a median of 463 m/s) moves its group's mean by up to r_i/n, so it must
+//! widen the group's resolution by as much; the median would call a difference resolved that
+//! such a run alone can make.
 
 use crate::record::resolution_metric;
 use crate::report::groups::Group;
