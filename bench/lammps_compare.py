@@ -4,13 +4,15 @@
 Two LAMMPS routes: the PERI package (pair_style peri/pmb, issue 8) and the same PMB bond law
 as permanent bonds (bond_style bpm/spring, ../shared/bench/lammps/in.bpm_block, each pair once,
 breaking at s0), which is LAMMPS's fastest bond-based route. pdstudy runs both of its force
-loops (`pdstudy bench --loop exact|fast`); bpm and the two pdstudy loops alternate twice, and
-each keeps its best (pdstudy: the best of its 2 x 5 rounds; bpm: the best of 2 runs).
+loops (`pdstudy bench --threads 2 --loop exact|fast`); bpm and the two pdstudy loops alternate
+twice, and each keeps its best (pdstudy: the best of its 2 x 5 rounds; bpm: the best of 2 runs).
+peri/pmb runs once, before them.
 
 The 2-thread speed-up is printed beside what the machine gives two independent one-thread
 copies of the same run at once, timed in the same rounds (`pdstudy bench`'s "independent
 copies"): on a shared host the cores' speeds drift by tens of per cent within minutes, and a
-speed-up can only be judged against what the machine offers in the same minutes.
+speed-up is best judged against what the machine gives work with no synchronisation in the same
+minutes (a reference, not a ceiling: the copies also hold twice the memory).
 
 Run through bench/lammps_compare.sh, which makes the virtual environment with LAMMPS and
 calls this file with that environment's python. Not part of CI.
@@ -171,7 +173,7 @@ def run_bpm(m, runs):
 
 
 def run_pdstudy(m, floop):
-    cmd = [PDSTUDY, "bench", "--nx", str(NX), "--ny", str(NY), "--m", str(m),
+    cmd = [PDSTUDY, "bench", "--threads", "2", "--nx", str(NX), "--ny", str(NY), "--m", str(m),
            "--steps", str(STEPS), "--json", "--kernel", "constant", "--rounds", "5",
            "--loop", floop]
     p = subprocess.run(cmd, capture_output=True, text=True)
@@ -182,8 +184,8 @@ def run_pdstudy(m, floop):
 
 def pooled(runs):
     """Several `pdstudy bench --json` reports as one: the best rounds over all of them, the
-    mean of their round-by-round medians."""
-    out = dict(runs[0])
+    mean of their round-by-round medians (the fields printed; the others are dropped)."""
+    out = {k: runs[0][k] for k in ("bonds", "threads", "isa", "force_loop")}
     for key in ("bups_single", "bups_all", "bups_force_single", "bups_force_all",
                 "bups_independent"):
         out[key] = max(r[key] for r in runs)
@@ -227,7 +229,8 @@ def main():
     print(f"{'m':>2} {'peri/pmb':>9} {'bpm/spring':>10} {'exact 1t':>9} {'fast 1t':>9} "
           f"{'fast/peri':>9} {'exact/bpm':>9} {'fast/bpm':>8} {'2t speed-up exact, fast':>24} "
           f"{'(round by round)':>17} {'2 copies at once exact, fast':>29}")
-    ok, okf, machine = True, True, True
+    met = {"exact": True, "fast": True}
+    slow = {"exact": [], "fast": []}
     for m, lb, bb, ex, fa in rows:
         sx, sf = ex["bups_all"] / ex["bups_single"], fa["bups_all"] / fa["bups_single"]
         print(f"{m:>2} {lb:>9.3e} {bb:>10.3e} {ex['bups_single']:>9.3e} {fa['bups_single']:>9.3e} "
@@ -235,18 +238,20 @@ def main():
               f"{fa['bups_single'] / bb:>8.2f} {sx:>12.2f}, {sf:.2f} "
               f"{ex['speedup_round_median']:>11.2f}, {fa['speedup_round_median']:.2f} "
               f"{ex['speedup_independent']:>23.2f}, {fa['speedup_independent']:.2f}")
-        ok &= ex["bups_single"] / bb >= 10.0 and sx >= 1.85
-        okf &= fa["bups_single"] / bb >= 10.0 and sf >= 1.85
-        machine &= min(ex["speedup_independent"], fa["speedup_independent"]) >= 1.85
-    print("target (the default loop, exact: >= 10x bpm/spring and a 2-thread speed-up >= 1.85 "
-          "best/best at every m):", "met" if ok else "NOT met")
-    print("  the same for the fast loop:", "met" if okf else "NOT met")
-    if not machine:
-        print("  note: in these minutes two independent one-thread copies at once ran below 1.85x "
-              "one copy at some m: the machine did not offer the speed-up the target asks")
-    print("(round by round: the median over rounds of a round's 1-thread over its 2-thread time;"
-          " 2 copies at once: two independent one-thread runs together over one alone, best"
-          " rounds)")
+        for name, pd, sp in (("exact", ex, sx), ("fast", fa, sf)):
+            met[name] &= pd["bups_single"] / bb >= 10.0 and sp >= 1.85
+            if pd["speedup_independent"] < 1.85:
+                slow[name].append(f"{pd['speedup_independent']:.2f}x one copy at m = {m}")
+    for name, label in (("exact", "target (the default loop, exact"), ("fast", "the same for the fast loop")):
+        what = ": >= 10x bpm/spring and a 2-thread speed-up >= 1.85 best/best at every m):" \
+            if name == "exact" else ":"
+        print(f"{label}{what}", "met" if met[name] else "NOT met")
+        if not met[name] and slow[name]:
+            print(f"  note: in these minutes two independent one-thread copies of the {name} loop's "
+                  f"run at once reached only {', '.join(slow[name])}")
+    print("(round by round: the mean over the two invocations of the median over rounds of a "
+          "round's 1-thread over its 2-thread time; 2 copies at once: two independent one-thread "
+          "runs together over one alone, best rounds)")
 
 
 if __name__ == "__main__":

@@ -44,15 +44,15 @@ pub struct BenchReport {
     /// halves of a round run seconds apart, so a disturbance of one round moves one ratio, where
     /// a single lucky 1-thread round moves the best/best speed-up.
     pub speedup_round_median: f64,
-    /// `threads` independent copies of the run, each on its own one-thread pool, at once (what
-    /// a study does with its threads), best round: directed bond updates per second of all of
-    /// them together. Timed in the same rounds as the rest, it is the speed-up this machine
-    /// gives to work with no synchronisation at all, in the same minutes: on a shared host the
-    /// cores' speeds drift by tens of per cent, and a 2-thread speed-up below 1.85 means little
-    /// when two independent runs do no better.
-    pub bups_independent: f64,
+    /// `threads` independent copies of the run, each on its own one-thread pool, at once (as a
+    /// study runs several runs side by side), best round: directed bond updates per second of
+    /// all of them together; None on one thread. Timed in the same rounds as the rest, it is
+    /// what this machine gives work with no synchronisation at all, in the same minutes: on a
+    /// shared host the cores' speeds drift by tens of per cent, and a run's speed-up is judged
+    /// against it. A reference, not a ceiling: the copies also hold `threads` times the memory.
+    pub bups_independent: Option<f64>,
     /// `bups_independent` over `bups_single`.
-    pub speedup_independent: f64,
+    pub speedup_independent: Option<f64>,
     /// Bond state bytes per directed bond.
     pub bytes_per_bond: f64,
     /// All solver arrays (state, displacement, velocity, force, halos) per directed bond.
@@ -157,6 +157,7 @@ fn independent(
     pools: &[rayon::ThreadPool],
     steps: u64,
 ) -> f64 {
+    debug_assert_eq!(pools.len(), copies.len() + 1, "one pool per copy");
     let t = Instant::now();
     std::thread::scope(|s| {
         for (c, p) in copies.iter_mut().zip(&pools[1..]) {
@@ -167,7 +168,7 @@ fn independent(
     t.elapsed().as_secs_f64()
 }
 
-/// Times `rounds` pairs of measurements, alternating one thread and all threads so that both
+/// Times `rounds` rounds of measurements, alternating one thread and all threads so that both
 /// see the same machine load; reports the best round of each (the least disturbed on a shared
 /// machine, the usual estimator of a loop's speed) and the median. Each round also times as
 /// many independent copies of the run as there are threads, at once, one thread each
@@ -211,7 +212,9 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         tn.push(rayon::scope(|_| time_steps(&mut sys, cfg.steps)));
         tf.push(single.install(|| force_pass(&mut sys)));
         tfn.push(rayon::scope(|_| force_pass(&mut sys)));
-        ti.push(independent(&mut sys, &mut copies, &pools, cfg.steps));
+        if threads > 1 {
+            ti.push(independent(&mut sys, &mut copies, &pools, cfg.steps));
+        }
     }
     let best = |v: &[f64]| v.iter().copied().fold(f64::INFINITY, f64::min);
     let median = |v: &mut Vec<f64>| {
@@ -244,8 +247,8 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         bups_force_single: work / best(&tf),
         bups_force_all: work / best(&tfn),
         parallel_efficiency: b1 / bn / threads as f64,
-        bups_independent: threads as f64 * work / best(&ti),
-        speedup_independent: threads as f64 * b1 / best(&ti),
+        bups_independent: (threads > 1).then(|| threads as f64 * work / best(&ti)),
+        speedup_independent: (threads > 1).then(|| threads as f64 * b1 / best(&ti)),
         speedup_round_median,
         bytes_per_bond: state as f64 / bonds as f64,
         total_bytes_per_bond: total as f64 / bonds as f64,

@@ -61,10 +61,12 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         r.speedup_round_median,
         100.0 * r.parallel_efficiency
     );
-    println!(
-        "  {} independent copies at once, one thread each (a study's way; this machine's own scaling in these minutes): {:.3e} bond updates/s in all, {:.2} × one run",
-        r.threads, r.bups_independent, r.speedup_independent
-    );
+    if let (Some(all), Some(speedup)) = (r.bups_independent, r.speedup_independent) {
+        println!(
+            "  {} independent copies at once, one thread each (work with no synchronisation, as a study runs runs side by side; the machine's own scaling in these minutes): {all:.3e} bond updates/s in all, {speedup:.2} × one run",
+            r.threads
+        );
+    }
     if let Some(c) = c_ref {
         println!(
             "  C half-stencil reference, same lattice, just after: {c:.3e} bond updates/s; pdstudy 1 thread / C = {:.2}",

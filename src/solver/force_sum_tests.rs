@@ -3,15 +3,17 @@
 //! threads run the bands.
 
 use crate::model::{BondRules, BondState, HeterogeneitySeed, Lattice, Material, Segment};
-use crate::solver::{BodyLoad, PdSystem, SystemSpec};
+use crate::solver::pair_arith::{Arith, Exact};
+use crate::solver::{BodyLoad, Isa, PdSystem, SystemSpec};
 
 /// A 30 × 70 notched plate, m = 3, 10 % pre-broken bonds, a body load on the top and
-/// bottom rows, and a displacement field that stretches bonds of every offset by up to
-/// ~2·10⁻⁴ (below s0 = 8.1·10⁻⁴ of the paper's plate: nothing breaks).
-fn system() -> PdSystem {
+/// bottom rows, and a displacement field that stretches bonds of every offset by up to ~10⁻⁴,
+/// well below s0 (the reference checks that no bond reaches its critical length); and its
+/// loads.
+fn system() -> (PdSystem, Vec<BodyLoad>) {
     let (nx, ny, dx) = (30, 70, 1e-3);
     let lattice = Lattice::new(nx, ny, dx, 3).unwrap();
-    let loads = (0..nx)
+    let loads: Vec<BodyLoad> = (0..nx)
         .flat_map(|i| [(i, 0, -1e8), (i, ny - 1, 1e8)])
         .map(|(i, j, by)| BodyLoad { i, j, bx: 3e7, by })
         .collect();
@@ -32,7 +34,7 @@ fn system() -> PdSystem {
         horizon_factor: 3.0,
         material: Material::paper_plate(),
         bonds,
-        loads,
+        loads: loads.clone(),
         damping: 0.0,
     })
     .unwrap();
@@ -42,15 +44,16 @@ fn system() -> PdSystem {
             1e-7 * (700.0 * y + 1.0).sin(),
         )
     });
-    sys
+    (sys, loads)
 }
 
-/// F at every point as a plain sum over its bonds (eq 7, 9) plus its load, in another order
-/// than the force pass's, and the sum of the terms' magnitudes (the scale of its round-off).
-/// Each pair force is computed with the loop's own operations (ξ + (u_q − u_p), then the
-/// exact arithmetic): (r − |ξ|) cancels to the stretch, so any other rounding of ξ + η would
-/// differ by ~10⁻¹² of a term, far above the round-off of the sum.
-fn direct_forces(sys: &PdSystem) -> (Vec<(f64, f64)>, Vec<f64>) {
+/// F at every point as a plain sum over its bonds (eq 7, 9) plus its load (from the loads as
+/// given, by cell), in another order than the force pass's, and the sum of the terms'
+/// magnitudes (the scale of its round-off). Each pair force is computed with the loop's own
+/// operations (ξ + (u_q − u_p), then the exact arithmetic): (r − |ξ|) cancels to the stretch,
+/// so any other rounding of ξ + η would differ by ~10⁻¹² of a term, far above the round-off of
+/// the sum.
+fn direct_forces(sys: &PdSystem, loads: &[BodyLoad]) -> (Vec<(f64, f64)>, Vec<f64>) {
     let l = &sys.lattice;
     let mut f = vec![(0.0, 0.0); l.nx * l.ny];
     let mut scale = vec![0.0; l.nx * l.ny];
@@ -66,9 +69,9 @@ fn direct_forces(sys: &PdSystem) -> (Vec<(f64, f64)>, Vec<f64>) {
                 }
                 let (up, uq) = (sys.displacement(i, j), sys.displacement(qi as usize, qj));
                 let (ex, ey) = (c.ax + (uq.0 - up.0), c.ay + (uq.1 - up.1));
-                let r = (ex * ex + ey * ey).sqrt();
+                let r = Exact::measure(ex, ey);
                 assert!(r < c.rcrit, "no bond may break in this test");
-                let g = c.cfl * (r - c.len) / r;
+                let g = Exact::factor(r, c);
                 let (p, q) = (j * l.nx + i, qj * l.nx + qi as usize);
                 f[p].0 += g * ex;
                 f[p].1 += g * ey;
@@ -80,13 +83,11 @@ fn direct_forces(sys: &PdSystem) -> (Vec<(f64, f64)>, Vec<f64>) {
             }
         }
     }
-    for b in &sys.loads {
-        for &(p, bx, by) in b {
-            let (i, j) = l.cell_of(p).unwrap();
-            f[j * l.nx + i].0 += bx;
-            f[j * l.nx + i].1 += by;
-            scale[j * l.nx + i] += bx.abs() + by.abs();
-        }
+    for b in loads {
+        let p = b.j * l.nx + b.i;
+        f[p].0 += b.bx;
+        f[p].1 += b.by;
+        scale[p] += b.bx.abs() + b.by.abs();
     }
     (f, scale)
 }
@@ -94,21 +95,27 @@ fn direct_forces(sys: &PdSystem) -> (Vec<(f64, f64)>, Vec<f64>) {
 // A pair whose ends lie in two bands is computed by the lower band, which keeps the upper
 // end's reaction in its halo until the upper band adds it; a lost, doubled or misplaced halo
 // row, or a load on the wrong band, changes whole pair forces (~10⁻³ of the largest |F| and
-// more). Correct, each point's force is the direct sum's up to the order of its terms: the
-// same terms (computed with the same operations), summed in another order, differ by at most
-// n·2⁻⁵³ of the sum of their magnitudes, with n ≤ 29 terms (28 bonds at m = 3 and a load):
-// below 4·10⁻¹⁵ of it; the test allows 10⁻¹³.
+// more). Correct, each point's force is the direct sum's up to the order of its terms: any
+// order of n terms is within (n − 1)·2⁻⁵³ of the sum of their magnitudes of the exact sum, so
+// two orders differ by at most 2(n − 1)·2⁻⁵³ of it; with n ≤ 29 terms (28 bonds at m = 3 and
+// a load) that is 6.2·10⁻¹⁵; the test allows 10⁻¹³. On 1 and 2 threads, and with the portable
+// loop.
 #[test]
 fn each_point_gets_every_bond_and_its_load_on_one_and_two_threads() {
-    let (reference, scale) = direct_forces(&system());
+    let (sys, loads) = system();
+    assert_eq!(sys.pairs.len(), 14, "m = 3: 14 offsets of the half stencil");
+    let (reference, scale) = direct_forces(&sys, &loads);
     // Pair forces of ~10⁸ N/m³ here: the test is not vacuous.
     assert!(scale.iter().all(|&s| s > 1e7), "a point without force");
-    for threads in [1, 2] {
+    for (threads, isa) in [(1, None), (2, None), (1, Some(Isa::Portable))] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap();
-        let mut sys = system();
+        let (mut sys, _) = system();
+        if let Some(isa) = isa {
+            sys.force_isa(isa);
+        }
         assert!(sys.bands.len() >= 3, "{} bands", sys.bands.len());
         pool.install(|| sys.compute_forces());
         let l = sys.lattice.clone();
@@ -123,7 +130,7 @@ fn each_point_gets_every_bond_and_its_load_on_one_and_two_threads() {
         }
         assert!(
             worst <= 1e-13,
-            "{threads} threads: worst |ΔF| {worst:e} of the sum of the terms' magnitudes"
+            "{threads} threads, {isa:?}: worst |ΔF| {worst:e} of the sum of the terms' magnitudes"
         );
     }
 }
