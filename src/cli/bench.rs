@@ -47,13 +47,18 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         "plate lattice {}x{} m={} ({} points, {} directed bonds/step), {} steps, isa {}, {} loop",
         a.nx, a.ny, a.m, r.points, r.bonds, r.steps, r.isa, r.force_loop
     );
+    // "2 threads", and on one thread "1 thread" (both timings then run on one).
+    let all = match r.threads {
+        1 => "1 thread".to_string(),
+        t => format!("{t} threads"),
+    };
     println!(
         "  1 thread : {:.3e} bond updates/s (best of {} rounds; median {:.3e})",
         r.bups_single, r.rounds, r.bups_single_median
     );
     println!(
-        "  {} threads: {:.3e} bond updates/s (median {:.3e}); speed-up {:.2} best/best, {:.2} median/median, {:.2} round by round (median), parallel efficiency {:.0} %",
-        r.threads,
+        "  {}: {:.3e} bond updates/s (median {:.3e}); speed-up {:.2} best/best, {:.2} median/median, {:.2} round by round (median), parallel efficiency {:.0} %",
+        all,
         r.bups_all,
         r.bups_all_median,
         r.bups_all / r.bups_single,
@@ -74,9 +79,9 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         );
     }
     println!(
-        "  force pass alone (no kicks, no drift): 1 thread {:.3e}, {} threads {:.3e} bond updates/s (best rounds); speed-up {:.2}",
+        "  force pass alone (no kicks, no drift): 1 thread {:.3e}, {} {:.3e} bond updates/s (best rounds); speed-up {:.2}",
         r.bups_force_single,
-        r.threads,
+        all,
         r.bups_force_all,
         r.bups_force_all / r.bups_force_single
     );
