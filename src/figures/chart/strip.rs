@@ -110,15 +110,8 @@ impl StripChart {
         let slot = (w - y_area - right - PAD - PAD / 2) as f64 / ng as f64;
         let labels = GroupLabels::layout(&self.groups, slot);
         let label_h = labels.height();
-        let n_labels: Vec<String> = values
-            .iter()
-            .map(|v| {
-                [format!("n = {}", v.len()), v.len().to_string()]
-                    .into_iter()
-                    .find(|t| text_size(t, frame::SMALL).0 as f64 <= slot - 4.0)
-                    .unwrap_or_default()
-            })
-            .collect();
+        let counts: Vec<usize> = values.iter().map(Vec::len).collect();
+        let n_labels = NLabels::layout(&counts, slot, |t| text_size(t, frame::SMALL).0);
         let fig = StripFigure {
             chart: self,
             values,
@@ -231,9 +224,45 @@ fn wrap(text: &str, max_w: i32) -> Vec<String> {
     lines
 }
 
-/// Height of the n labels over the plot (px).
-fn n_area() -> i32 {
-    text_size("n = 0", frame::SMALL).1 + 8
+/// The n of each group over its column: "n = 10" where it fits, else "10"; where even that is
+/// wider than a column (many groups: a design's points), the labels go on two staggered rows,
+/// every other group on the upper one, each with two columns' width.
+#[derive(Debug, Clone, PartialEq)]
+struct NLabels {
+    /// Text and row (0: the one next to the plot) per group; "" where nothing fits.
+    labels: Vec<(String, i32)>,
+    /// 1 or 2.
+    rows: i32,
+}
+
+impl NLabels {
+    /// From the groups' counts, the column width `slot` (px) and a text width measure.
+    fn layout(counts: &[usize], slot: f64, width: impl Fn(&str) -> i32) -> Self {
+        let fit = |n: usize, room: f64| {
+            [format!("n = {n}"), n.to_string()]
+                .into_iter()
+                .find(|t| width(t) as f64 <= room - 4.0)
+        };
+        let one: Vec<Option<String>> = counts.iter().map(|&n| fit(n, slot)).collect();
+        if one.iter().all(Option::is_some) {
+            let labels = one
+                .into_iter()
+                .map(|t| (t.unwrap_or_default(), 0))
+                .collect();
+            return Self { labels, rows: 1 };
+        }
+        let labels = counts
+            .iter()
+            .enumerate()
+            .map(|(k, &n)| (fit(n, 2.0 * slot).unwrap_or_default(), (k % 2) as i32))
+            .collect();
+        Self { labels, rows: 2 }
+    }
+
+    /// Height (px) of the rows over the plot.
+    fn height(&self) -> i32 {
+        self.rows * (text_size("n = 0", frame::SMALL).1 + 2) + 6
+    }
 }
 
 /// Longest vertical group label (px).
@@ -248,7 +277,7 @@ struct StripFigure<'a> {
     values: Vec<Vec<f64>>,
     y: Option<AxisPlan>,
     labels: GroupLabels,
-    n_labels: Vec<String>,
+    n_labels: NLabels,
     legend: Vec<LegendEntry>,
     right: i32,
     y_area: i32,
@@ -267,7 +296,11 @@ impl Renderable for StripFigure<'_> {
         let area = frame::titles(root, &self.chart.title, &self.chart.subtitle)?;
         let (w, _) = area.dim_in_pixel();
         let (area, side) = area.split_horizontally(w as i32 - self.right);
-        legend::draw(&side, &self.legend, frame::PLOT_TOP + n_area())?;
+        legend::draw(
+            &side,
+            &self.legend,
+            frame::PLOT_TOP + self.n_labels.height(),
+        )?;
         let ng = self.chart.groups.len();
         let y = match &self.y {
             Some(y) if ng > 0 => y.clone(),
@@ -299,7 +332,7 @@ impl StripFigure<'_> {
     {
         let ng = self.chart.groups.len();
         let mut chart = ChartBuilder::on(area)
-            .margin_top(frame::PLOT_TOP + if ng > 0 { n_area() } else { 0 })
+            .margin_top(frame::PLOT_TOP + if ng > 0 { self.n_labels.height() } else { 0 })
             .margin_left(PAD)
             .margin_bottom(PAD / 2)
             .margin_right(PAD / 2)
@@ -441,8 +474,9 @@ impl StripFigure<'_> {
         let n_style = font(frame::SMALL)
             .color(&grey)
             .pos(Pos::new(HPos::Center, VPos::Bottom));
-        for (k, t) in self.n_labels.iter().enumerate() {
-            root.draw_text(t, &n_style, (col(k), yr.start - 4))
+        let row_h = text_size("n = 0", frame::SMALL).1 + 2;
+        for (k, (t, row)) in self.n_labels.labels.iter().enumerate() {
+            root.draw_text(t, &n_style, (col(k), yr.start - 4 - row * row_h))
                 .map_err(draw_err)?;
         }
         let line = text_size("Ag", TICK).1;
@@ -502,7 +536,28 @@ fn median(v: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::median;
+    use super::{NLabels, median};
+
+    // Widths of a 6 px-per-character font: "n = 10" is 36 px, "10" 12 px.
+    fn width(t: &str) -> i32 {
+        6 * t.chars().count() as i32
+    }
+
+    #[test]
+    fn every_group_gets_its_n_on_one_row_or_two() {
+        // Wide columns: "n = 10" on one row.
+        let l = NLabels::layout(&[10, 3], 60.0, width);
+        assert_eq!(l.rows, 1);
+        assert_eq!(l.labels, vec![("n = 10".into(), 0), ("n = 3".into(), 0)]);
+        // 14 px columns: "9" fits one (6 ≤ 10) but "10" does not (12 > 10), so all go on two
+        // staggered rows with 24 px each: every group is labelled, none is left blank.
+        let l = NLabels::layout(&[1, 10, 9, 10], 14.0, width);
+        assert_eq!(l.rows, 2);
+        let texts: Vec<&str> = l.labels.iter().map(|(t, _)| t.as_str()).collect();
+        assert_eq!(texts, ["1", "10", "9", "10"]);
+        let rows: Vec<i32> = l.labels.iter().map(|&(_, r)| r).collect();
+        assert_eq!(rows, [0, 1, 0, 1]);
+    }
 
     #[test]
     fn median_of_even_and_odd() {
