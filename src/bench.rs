@@ -3,6 +3,7 @@
 //! pre-broken bonds, the step traction on three rows at each end and free edges — the work
 //! of a real run, not of a bare loop.
 
+use crate::common::Choice;
 use crate::model::{BondRules, HeterogeneitySeed, Kernel, Lattice, Material, ModelError, Segment};
 use crate::solver::{BodyLoad, ForceLoop, PdSystem, SystemSpec};
 use serde::Serialize;

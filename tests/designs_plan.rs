@@ -428,7 +428,7 @@ fn no_scene_changes_its_size_or_steps_with_m_or_the_load() {
         let mut b = a.clone();
         b.set("heterogeneity", pdstudy::common::Value::Float(0.2))
             .unwrap();
-        if let Some(l) = b.opt_f64("loading.load") {
+        if let Some(l) = b.value("loading.load").and_then(|v| v.as_f64()) {
             b.set("loading.load", pdstudy::common::Value::Float(3.0 * l + 1.0))
                 .unwrap();
         }

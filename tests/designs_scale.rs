@@ -66,8 +66,9 @@ fn synthesize(dir: &Path, points: usize, seeds: usize, figures: bool) -> usize {
     let store = Store::open(dir).unwrap();
     plan.runs.par_iter().for_each(|run| {
         let p = plan.point_of(run);
-        let m = p.params.f64("heterogeneity");
-        let load = p.params.f64("loading.load");
+        let number = |k: &str| p.params.value(k).and_then(|v| v.as_f64()).unwrap();
+        let m = number("heterogeneity");
+        let load = number("loading.load");
         let mut r = ChaCha8Rng::seed_from_u64(run.index as u64);
         // P(branched) rises from 0 to 1 around 3.5 MPa; times, speeds and lengths around the
         // paper plate's (results/paper-plate).

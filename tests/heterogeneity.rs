@@ -579,6 +579,10 @@ fn bad_parameters_are_errors() {
             "heterogeneity.weibull_shape"
         );
     }
-    assert_eq!(Covariance::parse("matern"), None);
-    assert_eq!(Covariance::parse("gaussian"), Some(Covariance::Gaussian));
+    use pdstudy::common::Choice;
+    assert_eq!(Covariance::from_name("matern"), None);
+    assert_eq!(
+        Covariance::from_name("gaussian"),
+        Some(Covariance::Gaussian)
+    );
 }

@@ -206,9 +206,9 @@ fn the_rayleigh_speed_of_the_parameters_is_the_runs() {
 #[test]
 fn a_crack_is_found_at_small_m_too() {
     let mut p = NotchedPlate.defaults();
-    assert!((pdstudy::scene::crack_threshold(&p) - 0.4).abs() < 1e-15);
+    assert!((pdstudy::scene::crack_threshold(&p).unwrap() - 0.4).abs() < 1e-15);
     p.set_text("scene.horizon_factor", "3").unwrap();
-    let t3 = pdstudy::scene::crack_threshold(&p);
+    let t3 = pdstudy::scene::crack_threshold(&p).unwrap();
     // 0.4 × 0.3942/0.4470, the disc-cap fractions at h = 1/6 and 1/12.
     assert!((t3 - 0.4 * 0.39425 / 0.44699).abs() < 2e-4, "{t3}");
     for m in ["3", "6"] {
@@ -436,7 +436,9 @@ fn dry_run_estimates_count_what_the_runs_do() {
     beam.set_text("scene.spacing", "4e-3").unwrap();
     beam.set_text("scene.horizon_factor", "3").unwrap();
     let e = ThreePointBending.estimate(&beam).unwrap();
-    let step = beam.f64("loading.displacement_increment");
+    let step = beam
+        .get(&pdstudy::scene::quasi_static::DISPLACEMENT_INCREMENT)
+        .unwrap();
     assert_eq!(e.steps, (0.75e-3 / step).ceil() as u64 * 24);
     assert!(e.seconds.is_some_and(|s| s > 0.0), "{e:?}");
     let mut fine = ThreePointBending.defaults();
@@ -449,7 +451,12 @@ fn dry_run_estimates_count_what_the_runs_do() {
     let e = NotchedPlate.estimate(&plate).unwrap();
     assert_eq!(
         e.steps,
-        (plate.f64("loading.end_time") / e.dt).ceil() as u64
+        (plate
+            .value("loading.end_time")
+            .and_then(|v| v.as_f64())
+            .unwrap()
+            / e.dt)
+            .ceil() as u64
     );
     assert!(e.seconds.is_some_and(|s| s > 0.0), "{e:?}");
 }

@@ -42,7 +42,10 @@ fn the_good_file_expands_to_the_full_factorial() {
     assert_eq!(keys.len(), 6, "keys");
     for pair in p.runs.chunks(2) {
         let point = p.point_of(&pair[0]);
-        let m0 = point.params.f64("heterogeneity") == 0.0;
+        let m0 = point
+            .params
+            .get(&pdstudy::scene::heterogeneity::HETEROGENEITY)
+            == Ok(0.0);
         assert_eq!(point.deterministic, m0);
         assert_eq!(pair[0].key == pair[1].key, m0, "{:?}", point.values);
     }

@@ -3,19 +3,24 @@
 use crate::cli::Failure;
 use crate::cli::args::BenchArgs;
 use pdstudy::bench::{self, BenchConfig};
+use pdstudy::common::Choice;
+use pdstudy::model::Kernel;
+use pdstudy::solver::ForceLoop;
 
 /// `pdstudy bench`.
 pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
-    let Some(kernel) = pdstudy::model::Kernel::parse(&a.kernel) else {
+    let Some(kernel) = Kernel::from_name(&a.kernel) else {
         return Err(Failure::User(format!(
-            "--kernel: `{}` is not one of quadratic, constant, conical",
-            a.kernel
+            "--kernel: `{}` is not one of {}",
+            a.kernel,
+            Kernel::NAMES.join(", ")
         )));
     };
-    let Some(force_loop) = pdstudy::solver::ForceLoop::parse(&a.force_loop) else {
+    let Some(force_loop) = ForceLoop::from_name(&a.force_loop) else {
         return Err(Failure::User(format!(
-            "--loop: `{}` is not one of exact, fast",
-            a.force_loop
+            "--loop: `{}` is not one of {}",
+            a.force_loop,
+            ForceLoop::NAMES.join(", ")
         )));
     };
     let cfg = BenchConfig {

@@ -35,16 +35,41 @@ pub enum HeterogeneityModel {
     Weibull(WeibullStrength),
 }
 
-impl HeterogeneityModel {
-    /// Names of the models (study key `heterogeneity.model`).
-    pub const NAMES: [&'static str; 3] = ["bonds", "correlated", "weibull"];
+/// Which model a study names (study key `heterogeneity.model`), without its parameters.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ModelKind {
+    /// [`HeterogeneityModel::Bonds`].
+    Bonds,
+    /// [`HeterogeneityModel::Correlated`].
+    Correlated,
+    /// [`HeterogeneityModel::Weibull`].
+    Weibull,
+}
 
-    /// The study-file name of this model.
-    pub fn name(&self) -> &'static str {
+crate::choices!(ModelKind {
+    Bonds = "bonds",
+    Correlated = "correlated",
+    Weibull = "weibull",
+});
+
+impl HeterogeneityModel {
+    /// Which model this is.
+    pub fn kind(&self) -> ModelKind {
         match self {
-            HeterogeneityModel::Bonds => "bonds",
-            HeterogeneityModel::Correlated(_) => "correlated",
-            HeterogeneityModel::Weibull(_) => "weibull",
+            HeterogeneityModel::Bonds => ModelKind::Bonds,
+            HeterogeneityModel::Correlated(_) => ModelKind::Correlated,
+            HeterogeneityModel::Weibull(_) => ModelKind::Weibull,
+        }
+    }
+
+    /// Whether a run with this model and a pre-broken fraction M draws nothing random, so that
+    /// every seed gives the same run (SPEC §5: one observation, not replicates). Pre-broken
+    /// bonds, independent or from a field, draw nothing at M = 0; Weibull strengths are random
+    /// at any M.
+    pub fn is_deterministic(&self, fraction: f64) -> bool {
+        match self {
+            HeterogeneityModel::Bonds | HeterogeneityModel::Correlated(_) => fraction == 0.0,
+            HeterogeneityModel::Weibull(_) => false,
         }
     }
 }
@@ -117,7 +142,7 @@ impl BondRules {
     pub fn strength(&self) -> Option<&WeibullStrength> {
         match &self.model {
             HeterogeneityModel::Weibull(w) => Some(w),
-            _ => None,
+            HeterogeneityModel::Bonds | HeterogeneityModel::Correlated(_) => None,
         }
     }
 

@@ -43,19 +43,11 @@ pub enum BondSampling {
     EndPoints,
 }
 
-impl BondSampling {
-    /// Names accepted by [`BondSampling::parse`] (study key `heterogeneity.sampling`).
-    pub const NAMES: [&'static str; 2] = ["midpoint", "endpoints"];
-
-    /// The sampling named `name`, if any.
-    pub fn parse(name: &str) -> Option<BondSampling> {
-        match name {
-            "midpoint" => Some(BondSampling::Midpoint),
-            "endpoints" => Some(BondSampling::EndPoints),
-            _ => None,
-        }
-    }
-}
+// Study key `heterogeneity.sampling`.
+crate::choices!(BondSampling {
+    Midpoint = "midpoint",
+    EndPoints = "endpoints",
+});
 
 /// Which M-quantile the bond values are cut at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -66,19 +58,11 @@ pub enum Quantile {
     Normal,
 }
 
-impl Quantile {
-    /// Names accepted by [`Quantile::parse`] (study key `heterogeneity.quantile`).
-    pub const NAMES: [&'static str; 2] = ["empirical", "normal"];
-
-    /// The quantile named `name`, if any.
-    pub fn parse(name: &str) -> Option<Quantile> {
-        match name {
-            "empirical" => Some(Quantile::Empirical),
-            "normal" => Some(Quantile::Normal),
-            _ => None,
-        }
-    }
-}
+// Study key `heterogeneity.quantile`.
+crate::choices!(Quantile {
+    Empirical = "empirical",
+    Normal = "normal",
+});
 
 /// Parameters of the correlated model.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -25,19 +25,6 @@ pub enum Kernel {
 }
 
 impl Kernel {
-    /// The kernels' names (study key `material.kernel`).
-    pub const NAMES: [&'static str; 3] = ["quadratic", "constant", "conical"];
-
-    /// The kernel of that name.
-    pub fn parse(name: &str) -> Option<Kernel> {
-        match name {
-            "quadratic" => Some(Kernel::Quadratic),
-            "constant" => Some(Kernel::Constant),
-            "conical" => Some(Kernel::Conical),
-            _ => None,
-        }
-    }
-
     /// κ(t) for t = ξ/δ ∈ [0, 1].
     pub fn shape(self, t: f64) -> f64 {
         match self {
@@ -66,6 +53,13 @@ impl Kernel {
     }
 }
 
+// Study key `material.kernel`.
+crate::choices!(Kernel {
+    Quadratic = "quadratic",
+    Constant = "constant",
+    Conical = "conical",
+});
+
 /// 2D idealisation.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PlaneMode {
@@ -85,6 +79,12 @@ impl PlaneMode {
     }
 }
 
+// Study key `material.plane`.
+crate::choices!(PlaneMode {
+    Stress = "stress",
+    Strain = "strain",
+});
+
 /// How s0 is derived from G0.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum CriticalStretch {
@@ -93,6 +93,12 @@ pub enum CriticalStretch {
     /// The paper's eq 14 (quadratic kernel only), to reproduce its numbers: 3.4 % lower s0.
     PaperEq14,
 }
+
+// Study key `material.critical_stretch`.
+crate::choices!(CriticalStretch {
+    Consistent = "consistent",
+    PaperEq14 = "paper-eq14",
+});
 
 /// Isotropic elastic-brittle material, per unit thickness, SI units.
 #[derive(Debug, Clone, PartialEq)]

@@ -16,7 +16,7 @@ pub mod notch;
 pub mod random_field;
 pub mod weibull;
 
-pub use bonds::{BondRules, BondState, HeterogeneityModel};
+pub use bonds::{BondRules, BondState, HeterogeneityModel, ModelKind};
 pub use correlated::{BondSampling, CorrelatedField, Quantile};
 pub use heterogeneity::HeterogeneitySeed;
 pub use horizon::{Horizon, Offset};

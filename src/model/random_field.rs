@@ -41,27 +41,13 @@ pub enum Covariance {
     Gaussian,
 }
 
+// Study key `heterogeneity.covariance`.
+crate::choices!(Covariance {
+    Exponential = "exponential",
+    Gaussian = "gaussian",
+});
+
 impl Covariance {
-    /// Names accepted by [`Covariance::parse`] (study key `heterogeneity.covariance`).
-    pub const NAMES: [&'static str; 2] = ["exponential", "gaussian"];
-
-    /// The covariance named `name`, if any.
-    pub fn parse(name: &str) -> Option<Covariance> {
-        match name {
-            "exponential" => Some(Covariance::Exponential),
-            "gaussian" => Some(Covariance::Gaussian),
-            _ => None,
-        }
-    }
-
-    /// The study-file name.
-    pub fn name(self) -> &'static str {
-        match self {
-            Covariance::Exponential => "exponential",
-            Covariance::Gaussian => "gaussian",
-        }
-    }
-
     /// ρ(r) for correlation length λ ≥ 0; λ = 0 is white noise (ρ = 1 at r = 0, else 0).
     pub fn correlation(self, r: f64, lambda: f64) -> f64 {
         if r == 0.0 {

@@ -36,19 +36,11 @@ pub enum StrengthSupport {
     Point,
 }
 
-impl StrengthSupport {
-    /// Names accepted by [`StrengthSupport::parse`] (study key `heterogeneity.weibull_support`).
-    pub const NAMES: [&'static str; 2] = ["bond", "point"];
-
-    /// The support named `name`, if any.
-    pub fn parse(name: &str) -> Option<StrengthSupport> {
-        match name {
-            "bond" => Some(StrengthSupport::Bond),
-            "point" => Some(StrengthSupport::Point),
-            _ => None,
-        }
-    }
-}
+// Study key `heterogeneity.weibull_support`.
+crate::choices!(StrengthSupport {
+    Bond = "bond",
+    Point = "point",
+});
 
 /// Weibull-distributed critical stretch s_c = s0·X with E[X²] = 1.
 #[derive(Debug, Clone, Copy, PartialEq)]

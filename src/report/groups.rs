@@ -72,19 +72,20 @@ pub fn groups<'a>(plan: &Plan, recs: &[Option<PlacedRecord<'a>>]) -> Vec<Group<'
     let mut out: Vec<Group> = plan
         .points
         .iter()
-        .map(|p| Group {
-            point: p.index,
-            grid: p.values.clone(),
-            runs: Vec::new(),
-            planned: 0,
-            deterministic: p.deterministic,
-            spacing: crate::scene::spacing(&p.params),
-            sample_interval: p.params.opt_f64("metrics.sample_interval"),
-            thickness: p
-                .params
-                .opt_f64("scene.thickness")
-                .unwrap_or_else(|| crate::scene::spacing(&p.params)),
-            rayleigh_speed: crate::scene::rayleigh_speed(&p.params),
+        .map(|p| {
+            // A grid point's parameters were checked when the plan was made.
+            let scales = crate::scene::Scales::of(&p.params).ok();
+            Group {
+                point: p.index,
+                grid: p.values.clone(),
+                runs: Vec::new(),
+                planned: 0,
+                deterministic: p.deterministic,
+                spacing: scales.map_or(f64::NAN, |s| s.spacing),
+                sample_interval: scales.and_then(|s| s.sample_interval),
+                thickness: scales.map_or(f64::NAN, |s| s.thickness),
+                rayleigh_speed: crate::scene::rayleigh_speed(&p.params),
+            }
         })
         .collect();
     for (run, rec) in plan.runs.iter().zip(recs) {

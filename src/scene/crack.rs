@@ -5,7 +5,8 @@
 
 use crate::common::Field2D;
 use crate::metrics::{self, CrackGeometry, CrackMetrics, MirrorAxis};
-use crate::scene::{CrackSample, Observer, Params};
+use crate::scene::spec::{CRACK_THRESHOLD, HORIZON_FACTOR};
+use crate::scene::{CrackSample, Observer, ParamError, Params};
 use crate::solver::PdSystem;
 
 /// Where the crack starts and how its direction and symmetry are judged (SPEC §3).
@@ -91,14 +92,14 @@ fn beside_crack_damage(m: f64) -> f64 {
 /// run's m against m = 6, so that the same crack is found at every m. A fixed 0.4 would lose
 /// every crack below m ≈ 3.2, where that damage is under 0.4 (found by studies/convergence.toml).
 /// At m = 6 it is the parameter itself.
-pub fn crack_threshold(params: &Params) -> f64 {
-    let m = params.f64("scene.horizon_factor");
-    let t = params.f64("metrics.crack_threshold");
-    if m == 6.0 {
+pub fn crack_threshold(params: &Params) -> Result<f64, ParamError> {
+    let m = params.get(&HORIZON_FACTOR)?;
+    let t = params.get(&CRACK_THRESHOLD)?;
+    Ok(if m == 6.0 {
         t
     } else {
         (t * beside_crack_damage(m) / beside_crack_damage(6.0)).min(1.0)
-    }
+    })
 }
 
 /// The `load_damage` field of the system's current state.

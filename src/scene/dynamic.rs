@@ -1,67 +1,71 @@
 //! The dynamic driver shared by the plate and the wave scenes: velocity Verlet to an absolute
-//! simulated time, serving snapshots and the crack watch, stopping early on instability, the
-//! scene's stop rule (the crack crossed the specimen) or the deadline.
+//! simulated time, its snapshots, crack samples and deadline served by the run's
+//! [`Sampler`], stopping early on instability, the scene's stop rule (the crack crossed the
+//! specimen) or the deadline.
 
-use crate::scene::crack::CrackWatch;
-use crate::scene::snapshot::Pending;
-use crate::scene::{Profile, Snapshot, SnapshotAt, Status};
+use crate::scene::sampler::{ARRIVED, Sampler};
+use crate::scene::{Profile, Status};
 use crate::solver::PdSystem;
 use std::time::Instant;
 
-/// What a dynamic segment did.
+/// What a dynamic segment did (its snapshots and sample counts are in the sampler).
 pub(crate) struct Dynamic {
     pub status: Status,
     pub message: Option<String>,
     pub stop_reason: String,
-    pub snapshots: Vec<Snapshot>,
-    pub damage_evaluations: u64,
     pub wall_s: f64,
-    pub profile: Profile,
+    /// Time stepping of this segment, s (sampling and snapshots are the sampler's).
+    pub solver_s: f64,
 }
 
-/// The crack watch of a dynamic run and its interval in seconds.
-pub(crate) struct Sampling<'w, 'a> {
-    pub watch: &'w mut CrackWatch<'a>,
-    pub interval: f64,
+impl Dynamic {
+    /// The run's profile: this segment's solver time and the sampler's shares.
+    pub fn profile(&self, sampler: &Sampler, setup_s: f64) -> Profile {
+        Profile {
+            setup_s,
+            solver_s: self.solver_s,
+            sampling_s: sampler.sampling_s,
+            snapshot_s: sampler.snapshot_s,
+        }
+    }
 }
 
-/// Steps `sys` to the simulated time `end_time` (absolute), taking the requested snapshots and,
-/// with `sampling`, a crack sample every `interval` seconds (rounded to whole steps, at least
-/// one); stops when a sample finds the crack across the specimen.
+/// Steps between deadline checks: a clock read per step would cost nothing measurable, but a
+/// run need not stop within a step of its limit.
+const DEADLINE_EVERY: u64 = 64;
+
+/// Steps `sys` to the simulated time `end_time` (absolute), taking the sampler's snapshots
+/// and, every `interval` seconds (rounded to whole steps, at least one; 0: never), a crack
+/// sample; stops when a sample finds the crack across the specimen.
 pub(crate) fn drive(
     sys: &mut PdSystem,
     end_time: f64,
-    snapshots: &[SnapshotAt],
-    deadline: Option<Instant>,
-    mut sampling: Option<Sampling>,
+    interval: f64,
+    sampler: &mut Sampler,
 ) -> Dynamic {
     let start = Instant::now();
     let dt = sys.time_step();
     let total = (end_time / dt).ceil() as u64;
     let first = sys.steps() + 1;
-    let interval = sampling
-        .as_ref()
-        .map_or(0, |s| ((s.interval / dt).round() as u64).max(1));
-    let mut pending = Pending::new(snapshots);
+    let every = if interval > 0.0 {
+        ((interval / dt).round() as u64).max(1)
+    } else {
+        0
+    };
     let mut out = Dynamic {
         status: Status::Ok,
         message: None,
         stop_reason: "end time".to_string(),
-        snapshots: Vec::new(),
-        damage_evaluations: 0,
         wall_s: 0.0,
-        profile: Profile::default(),
+        solver_s: 0.0,
     };
-    if first == 1 && pending.due(0, 0.0) {
-        let t = Instant::now();
-        out.snapshots.push(Snapshot::take(sys, 0, 0.0));
-        out.profile.snapshot_s += t.elapsed().as_secs_f64();
-        out.damage_evaluations += 1;
+    if first == 1 {
+        sampler.snapshot_if_due(sys, 0, 0.0);
     }
     for n in first..=total {
         let t0 = Instant::now();
         let stepped = sys.step();
-        out.profile.solver_s += t0.elapsed().as_secs_f64();
+        out.solver_s += t0.elapsed().as_secs_f64();
         if let Err(e) = stepped {
             out.status = Status::Unstable;
             out.message = Some(e.to_string());
@@ -69,36 +73,22 @@ pub(crate) fn drive(
             break;
         }
         let t = sys.time();
-        if !pending.is_empty() && pending.due(n, t) {
-            let t0 = Instant::now();
-            out.snapshots.push(Snapshot::take(sys, n, t));
-            out.profile.snapshot_s += t0.elapsed().as_secs_f64();
-            out.damage_evaluations += 1;
+        if sampler.expects_snapshots() {
+            sampler.snapshot_if_due(sys, n, t);
         }
-        if interval > 0
-            && n.is_multiple_of(interval)
-            && let Some(s) = sampling.as_mut()
-        {
-            out.damage_evaluations += 1;
-            let t0 = Instant::now();
-            let arrived = s.watch.sample(sys, n, t, None);
-            out.profile.sampling_s += t0.elapsed().as_secs_f64();
-            if arrived {
-                out.stop_reason = "crack reached the boundary".into();
-                break;
-            }
+        if every > 0 && n.is_multiple_of(every) && sampler.sample_crack(sys, n, t, None) {
+            out.stop_reason = ARRIVED.into();
+            break;
         }
-        if n % 64 == 0 && deadline.is_some_and(|d| Instant::now() >= d) {
+        if n.is_multiple_of(DEADLINE_EVERY) && sampler.past_deadline() {
             out.status = Status::Timeout;
             out.message = Some(format!("wall-time limit reached at step {n} of {total}"));
             out.stop_reason = "timeout".into();
             break;
         }
     }
-    if pending.want_final && out.status != Status::Unstable {
-        out.snapshots
-            .push(Snapshot::take(sys, sys.steps(), sys.time()));
-        out.damage_evaluations += 1;
+    if out.status != Status::Unstable {
+        sampler.finish(sys, sys.steps(), sys.time());
     }
     out.wall_s = start.elapsed().as_secs_f64();
     out

@@ -16,19 +16,22 @@
 
 mod crack;
 mod dynamic;
+pub mod heterogeneity;
 mod outcome;
 pub mod params;
+pub mod quasi_static;
 mod request;
+mod sampler;
 mod setup;
 mod snapshot;
-mod spec;
+pub mod spec;
 mod warnings;
 
 pub use crack::{CrackFrame, Mirror, NotchShape, crack_threshold};
 pub use outcome::{Estimate, Profile, RunOutcome, SetupError, Status, Validation};
 pub use params::{ParamError, ParamSpec, Params, Value};
 pub use request::{CrackSample, Observer, RunRequest};
-pub use setup::{rayleigh_speed, spacing};
+pub use setup::{Scales, rayleigh_speed, spacing};
 pub use snapshot::{Snapshot, SnapshotAt};
 pub use warnings::cost_warning;
 
@@ -74,10 +77,11 @@ pub trait Scene: Sync {
     }
 
     /// Whether a run with these parameters cannot depend on the seed: then every seed of a grid
-    /// point is the same run, run once and counted once (SPEC §5). Pre-broken bonds (independent
-    /// or from a correlated field) draw nothing at M = 0; Weibull strengths are random at any M.
-    fn is_deterministic(&self, params: &Params) -> bool {
-        params.f64("heterogeneity") == 0.0 && params.text("heterogeneity.model") != "weibull"
+    /// point is the same run, run once and counted once (SPEC §5). A property of the
+    /// heterogeneity model ([`crate::model::HeterogeneityModel::is_deterministic`]).
+    fn is_deterministic(&self, params: &Params) -> Result<bool, ParamError> {
+        let h = heterogeneity::Heterogeneity::read(params, 0.0)?;
+        Ok(h.is_deterministic())
     }
 }
 
@@ -149,12 +153,12 @@ pub fn warnings(scene: &dyn Scene, params: &Params) -> Vec<String> {
 /// starts: the material (ν, kernel, s0 rule) and Δt above Δt_c without opting in. The error
 /// names the key.
 pub fn preflight(params: &Params) -> Result<(), ParamError> {
-    setup::material(params).map_err(|e| match e {
+    let c = setup::Common::read(params).map_err(|e| match e {
         SetupError::Model(m) => ParamError::new(&m.key, m.reason),
         SetupError::Param(p) => p,
     })?;
-    let f = params.f64("solver.dt_factor");
-    if f > 1.0 && !params.bool("solver.allow_unstable_dt") {
+    let f = c.dt_factor;
+    if c.dt.is_none() && f > 1.0 && !c.allow_unstable_dt {
         return Err(ParamError::new(
             "solver.dt_factor",
             format!(

@@ -2,59 +2,8 @@
 //! default, so that the CLI (`--set key=value`), study files and reports all speak the same
 //! dotted names, and every bad value gets an error naming the key and the reason.
 
-pub use crate::common::Value;
+pub use crate::common::{Choice, Key, Kind, NON_NEGATIVE, POSITIVE, ParamSpec, ParamType, Value};
 use std::collections::BTreeMap;
-
-/// What a key accepts.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Kind {
-    /// A finite number in [min, max]; `open_min` excludes min itself.
-    Float {
-        /// Lower bound.
-        min: f64,
-        /// Upper bound (inclusive).
-        max: f64,
-        /// Whether `min` itself is excluded.
-        open_min: bool,
-    },
-    /// An integer in [min, max].
-    Int {
-        /// Lower bound (inclusive).
-        min: i64,
-        /// Upper bound (inclusive).
-        max: i64,
-    },
-    /// true or false.
-    Bool,
-    /// One of a list of words.
-    Choice(&'static [&'static str]),
-}
-
-/// One accepted key.
-#[derive(Debug, Clone, Copy)]
-pub struct ParamSpec {
-    /// Dotted key, e.g. `material.youngs_modulus`.
-    pub key: &'static str,
-    /// SI unit, empty for a pure number.
-    pub unit: &'static str,
-    /// One line on what it is.
-    pub doc: &'static str,
-    /// What it accepts.
-    pub kind: Kind,
-}
-
-/// A number > 0.
-pub const POSITIVE: Kind = Kind::Float {
-    min: 0.0,
-    max: f64::INFINITY,
-    open_min: true,
-};
-/// A number ≥ 0.
-pub const NON_NEGATIVE: Kind = Kind::Float {
-    min: 0.0,
-    max: f64::INFINITY,
-    open_min: false,
-};
 
 /// A parameter the scene cannot accept.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -164,43 +113,43 @@ impl Params {
         self.set(key, value)
     }
 
-    /// A number. The scene's own code asks only for keys it declared with their type, so a
-    /// wrong key or type here is a bug in the scene, not a user error: it panics.
-    pub fn f64(&self, key: &str) -> f64 {
-        match self.values.get(key) {
-            Some(Value::Float(x)) => *x,
-            Some(Value::Int(x)) => *x as f64,
-            other => panic!("scene parameter {key} is not a number: {other:?}"),
+    /// The value of a typed key. A scene reads only keys it declared, so an error here is a
+    /// bug in the scene (a key it forgot to declare or to give a default), refused like a bad
+    /// value rather than a panic; every scene's defaults are read in the tests.
+    pub fn get<T: ParamType>(&self, key: &Key<T>) -> Result<T, ParamError> {
+        self.opt(key)?.ok_or_else(|| {
+            ParamError::new(
+                key.name(),
+                "has no value (the scene declares no default for it)",
+            )
+        })
+    }
+
+    /// The value of a key that may be left unset (derived defaults such as the thickness).
+    pub fn opt<T: ParamType>(&self, key: &Key<T>) -> Result<Option<T>, ParamError> {
+        if !self.specs.iter().any(|s| s.key == key.name()) {
+            return Err(ParamError::new(
+                key.name(),
+                "is not a key of this scene (an internal error: the scene reads a key it does not declare)",
+            ));
+        }
+        match self.values.get(key.name()) {
+            None => Ok(None),
+            Some(v) => T::from_value(v).map(Some).ok_or_else(|| {
+                ParamError::new(key.name(), format!("holds {v}, not a value of its kind"))
+            }),
         }
     }
 
-    /// A float that may be left unset (derived defaults such as the thickness).
-    pub fn opt_f64(&self, key: &str) -> Option<f64> {
-        self.values.contains_key(key).then(|| self.f64(key))
+    /// Whether these parameters have that key.
+    pub fn declares<T>(&self, key: &Key<T>) -> bool {
+        self.specs.iter().any(|s| s.key == key.name())
     }
 
-    /// An integer (panics like [`Params::f64`] on a key or type the scene did not declare).
-    pub fn int(&self, key: &str) -> i64 {
-        match self.values.get(key) {
-            Some(Value::Int(x)) => *x,
-            other => panic!("scene parameter {key} is not an integer: {other:?}"),
-        }
-    }
-
-    /// A yes/no (panics like [`Params::f64`] on a key or type the scene did not declare).
-    pub fn bool(&self, key: &str) -> bool {
-        match self.values.get(key) {
-            Some(Value::Bool(x)) => *x,
-            other => panic!("scene parameter {key} is not a boolean: {other:?}"),
-        }
-    }
-
-    /// A word (panics like [`Params::f64`] on a key or type the scene did not declare).
-    pub fn text(&self, key: &str) -> &str {
-        match self.values.get(key) {
-            Some(Value::Text(x)) => x,
-            other => panic!("scene parameter {key} is not text: {other:?}"),
-        }
+    /// The value set for a key given by name, if any (for readers that list keys generically,
+    /// e.g. reports).
+    pub fn value(&self, key: &str) -> Option<&Value> {
+        self.values.get(key)
     }
 }
 
@@ -289,24 +238,16 @@ fn levenshtein(a: &str, b: &str) -> usize {
 mod tests {
     use super::*;
 
-    static SPECS: [ParamSpec; 2] = [
-        ParamSpec {
-            key: "material.youngs_modulus",
-            unit: "Pa",
-            doc: "",
-            kind: POSITIVE,
-        },
-        ParamSpec {
-            key: "material.kernel",
-            unit: "",
-            doc: "",
-            kind: Kind::Choice(&["quadratic", "constant"]),
-        },
-    ];
+    use crate::model::Kernel;
+
+    const E: Key<f64> = Key::number("material.youngs_modulus", "Pa", "", POSITIVE);
+    const KERNEL: Key<Kernel> = Key::choice("material.kernel", "");
+    const UNDECLARED: Key<f64> = Key::number("material.density", "kg/m³", "", POSITIVE);
+    static SPECS: [ParamSpec; 2] = [E.spec, KERNEL.spec];
 
     #[test]
     fn errors_name_the_key_and_the_reason() {
-        let mut p = Params::new(&SPECS, &[("material.youngs_modulus", Value::Float(1.0))]);
+        let mut p = Params::new(&SPECS, &[E.with(1.0)]);
         let e = p
             .set("material.youngs_modulus", Value::Float(-1.0))
             .unwrap_err();
@@ -322,6 +263,13 @@ mod tests {
         let e = p.set_text("material.kernel", "cubic").unwrap_err();
         assert!(e.reason.contains("`quadratic`"), "{e}");
         assert!(p.set_text("material.youngs_modulus", "7.2e9").is_ok());
-        assert_eq!(p.f64("material.youngs_modulus"), 7.2e9);
+        assert_eq!(p.get(&E), Ok(7.2e9));
+        // A typed read of a key without a value, or of a key the scene does not declare, is a
+        // refusal naming the key, not a panic.
+        assert_eq!(p.get(&KERNEL).unwrap_err().key, "material.kernel");
+        assert_eq!(p.opt(&KERNEL), Ok(None));
+        p.set_text("material.kernel", "constant").unwrap();
+        assert_eq!(p.get(&KERNEL), Ok(Kernel::Constant));
+        assert_eq!(p.get(&UNDECLARED).unwrap_err().key, "material.density");
     }
 }

@@ -5,59 +5,109 @@
 //! undamped; runs to `end_time` or until the crack reaches a boundary (sampled every
 //! `metrics.sample_interval`, whatever metrics the caller wants).
 
-use crate::model::{BondRules, Segment};
+use crate::common::{Key, NON_NEGATIVE, POSITIVE, ParamSpec};
+use crate::model::Segment;
 use crate::scene::crack::{CrackFrame, CrackWatch, Mirror, NotchShape};
-use crate::scene::dynamic::{self, Sampling};
+use crate::scene::dynamic;
+use crate::scene::sampler::Sampler;
 use crate::scene::outcome::outcome;
-use crate::scene::params::{Kind, NON_NEGATIVE, POSITIVE, ParamSpec, Params, Value};
-use crate::scene::spec::{CRACK_THRESHOLD, common_defaults, f, spec, with_common};
+use crate::scene::params::Params;
+use crate::scene::setup::Common;
+use crate::scene::spec::{
+    CRACK_THRESHOLD, HEIGHT, LENGTH, SAMPLE_INTERVAL, SPACING, common_defaults, with_common,
+};
 use crate::scene::{
-    Estimate, ParamError, Profile, RunOutcome, RunRequest, Scene, SetupError, crack_threshold,
+    Estimate, ParamError, RunOutcome, RunRequest, Scene, SetupError, crack_threshold,
     setup,
 };
-use crate::solver::{PdSystem, SystemSpec};
+use crate::solver::PdSystem;
 use std::sync::OnceLock;
 
+/// How the step traction σ becomes a body force (SPEC §2: the paper does not state it).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BodyForce {
+    /// σ/(rows·Δx) on each loaded row: σ per unit length of edge in all.
+    Traction,
+    /// σ/Δx on each row: rows·σ in all.
+    PerRow,
+}
+
+crate::choices!(BodyForce {
+    Traction = "traction",
+    PerRow = "per-row",
+});
+
+const NOTCH_LENGTH: Key<f64> = Key::number(
+    "scene.notch_length",
+    "m",
+    "notch from the left edge along mid-height",
+    NON_NEGATIVE,
+);
+const LOAD: Key<f64> = Key::number(
+    "loading.load",
+    "Pa",
+    "step traction σ on top and bottom",
+    NON_NEGATIVE,
+);
+const LOAD_ROWS: Key<i64> = Key::count(
+    "loading.load_rows",
+    "rows carrying the body force at each end",
+    1,
+    1000,
+);
+const BODY_FORCE: Key<BodyForce> = Key::choice(
+    "loading.body_force",
+    "traction: σ/(rows·Δx) on each loaded row, σ per unit length of edge in all (SPEC §2); per-row: σ/Δx on each row, rows·σ in all (the other reading of the paper, under which its homogeneous statements hold at its loads)",
+);
+const END_TIME: Key<f64> = Key::number("loading.end_time", "s", "simulated time", POSITIVE);
+const NO_FAIL: Key<bool> = Key::flag(
+    "scene.no_fail",
+    "protect bonds of the loaded rows from pre-breaking and failure",
+);
+
 const OWN: &[ParamSpec] = &[
-    CRACK_THRESHOLD,
-    spec(
-        "metrics.sample_interval",
-        "s",
-        "time between crack samples (the resolution of branching time and speeds)",
-        POSITIVE,
-    ),
-    spec(
-        "scene.notch_length",
-        "m",
-        "notch from the left edge along mid-height",
-        NON_NEGATIVE,
-    ),
-    spec(
-        "loading.load",
-        "Pa",
-        "step traction σ on top and bottom",
-        NON_NEGATIVE,
-    ),
-    spec(
-        "loading.load_rows",
-        "",
-        "rows carrying the body force at each end",
-        Kind::Int { min: 1, max: 1000 },
-    ),
-    spec(
-        "loading.body_force",
-        "",
-        "traction: σ/(rows·Δx) on each loaded row, σ per unit length of edge in all (SPEC §2); per-row: σ/Δx on each row, rows·σ in all (the other reading of the paper, under which its homogeneous statements hold at its loads)",
-        Kind::Choice(&["traction", "per-row"]),
-    ),
-    spec("loading.end_time", "s", "simulated time", POSITIVE),
-    spec(
-        "scene.no_fail",
-        "",
-        "protect bonds of the loaded rows from pre-breaking and failure",
-        Kind::Bool,
-    ),
+    CRACK_THRESHOLD.spec,
+    SAMPLE_INTERVAL.spec,
+    NOTCH_LENGTH.spec,
+    LOAD.spec,
+    LOAD_ROWS.spec,
+    BODY_FORCE.spec,
+    END_TIME.spec,
+    NO_FAIL.spec,
 ];
+
+/// The plate's parameters, read once.
+struct Plate {
+    common: Common,
+    length: f64,
+    height: f64,
+    notch_length: f64,
+    load: f64,
+    load_rows: usize,
+    body_force: BodyForce,
+    end_time: f64,
+    no_fail: bool,
+    sample_interval: f64,
+    crack_threshold: f64,
+}
+
+impl Plate {
+    fn read(p: &Params) -> Result<Plate, SetupError> {
+        Ok(Plate {
+            common: Common::read(p)?,
+            length: p.get(&LENGTH)?,
+            height: p.get(&HEIGHT)?,
+            notch_length: p.get(&NOTCH_LENGTH)?,
+            load: p.get(&LOAD)?,
+            load_rows: p.get(&LOAD_ROWS)? as usize,
+            body_force: p.get(&BODY_FORCE)?,
+            end_time: p.get(&END_TIME)?,
+            no_fail: p.get(&NO_FAIL)?,
+            sample_interval: p.get(&SAMPLE_INTERVAL)?,
+            crack_threshold: crack_threshold(p)?,
+        })
+    }
+}
 
 /// The paper's notched plate (§4.2).
 pub struct NotchedPlate;
@@ -76,17 +126,17 @@ impl Scene for NotchedPlate {
     fn defaults(&self) -> Params {
         let mut d = common_defaults(2460.0, 13.3e9, 85.0);
         d.extend([
-            f("scene.length", 0.1),
-            f("scene.height", 0.05),
-            f("scene.spacing", 0.25e-3),
-            f("scene.notch_length", 0.05),
-            f("loading.load", 1.0e6),
-            ("loading.load_rows", Value::Int(3)),
-            ("loading.body_force", Value::Text("traction".into())),
-            f("loading.end_time", 300e-6),
-            ("scene.no_fail", Value::Bool(false)),
-            f("metrics.crack_threshold", 0.4),
-            f("metrics.sample_interval", 0.5e-6),
+            LENGTH.with(0.1),
+            HEIGHT.with(0.05),
+            SPACING.with(0.25e-3),
+            NOTCH_LENGTH.with(0.05),
+            LOAD.with(1.0e6),
+            LOAD_ROWS.with(3),
+            BODY_FORCE.with(BodyForce::Traction),
+            END_TIME.with(300e-6),
+            NO_FAIL.with(false),
+            CRACK_THRESHOLD.with(0.4),
+            SAMPLE_INTERVAL.with(0.5e-6),
         ]);
         Params::new(self.specs(), &d)
     }
@@ -97,37 +147,26 @@ impl Scene for NotchedPlate {
 
     fn run(&self, req: RunRequest) -> Result<RunOutcome, SetupError> {
         let t0 = std::time::Instant::now();
-        let (mut sys, frame) = build(&req)?;
+        let plate = Plate::read(req.params)?;
+        let (mut sys, frame) = build(&plate, &req)?;
         let setup_s = t0.elapsed().as_secs_f64();
-        let p = req.params;
         let initial_damage = sys.damage().mean_damage();
-        let mut watch = CrackWatch::new(frame, crack_threshold(p), req.observer);
-        let d = dynamic::drive(
-            &mut sys,
-            p.f64("loading.end_time"),
-            &req.snapshots,
-            req.deadline,
-            Some(Sampling {
-                watch: &mut watch,
-                interval: p.f64("metrics.sample_interval"),
-            }),
-        );
+        let mut watch = CrackWatch::new(frame, plate.crack_threshold, req.observer);
+        let mut sampler = Sampler::new(&req.snapshots, Some(&mut watch), req.deadline);
+        let d = dynamic::drive(&mut sys, plate.end_time, plate.sample_interval, &mut sampler);
         let mut out = outcome(
             &sys,
             Some(frame),
-            setup::thickness(p, sys.lattice.dx),
+            plate.common.thickness(),
             initial_damage,
             d.wall_s,
         );
+        out.profile = d.profile(&sampler, setup_s);
+        out.damage_evaluations = sampler.evaluations;
+        out.snapshots = sampler.taken;
         out.status = d.status;
         out.message = d.message;
         out.stop_reason = d.stop_reason;
-        out.snapshots = d.snapshots;
-        out.profile = Profile {
-            setup_s,
-            ..d.profile
-        };
-        out.damage_evaluations = d.damage_evaluations;
         out.crack = Some(watch.measure(&sys));
         out.final_damage = Some(sys.damage());
         Ok(out)
@@ -144,8 +183,9 @@ impl Scene for NotchedPlate {
             deadline: None,
             observer: None,
         };
-        let (mut sys, _) = build(&req)?;
-        let steps = (params.f64("loading.end_time") / sys.time_step()).ceil() as u64;
+        let plate = Plate::read(params)?;
+        let (mut sys, _) = build(&plate, &req)?;
+        let steps = (plate.end_time / sys.time_step()).ceil() as u64;
         // A Verlet step timed on this lattice (the study's stop rule usually ends a run
         // before end_time, so this is an upper bound).
         let step = setup::time_one_thread(3, || {
@@ -163,9 +203,13 @@ impl Scene for NotchedPlate {
 
     fn warnings(&self, p: &Params) -> Vec<String> {
         let mut w = Vec::new();
-        let dx = setup::spacing(p);
-        if p.f64("scene.notch_length") > 0.0 {
-            let rows = (p.f64("scene.height") / dx).round();
+        let Ok(plate) = Plate::read(p) else {
+            // A refused parameter is the run's error, not a warning.
+            return w;
+        };
+        let dx = plate.common.dx;
+        if plate.notch_length > 0.0 {
+            let rows = (plate.height / dx).round();
             if rows % 2.0 == 1.0 {
                 w.push(format!(
                     "scene.height / Δx gives {rows} rows, an odd number: the notch at mid-height runs \
@@ -175,82 +219,64 @@ impl Scene for NotchedPlate {
                 ));
             }
         }
-        if let Ok(mat) = setup::material(p) {
-            let transit = p.f64("scene.length") / mat.longitudinal_wave_speed();
-            let end = p.f64("loading.end_time");
-            if end < transit {
-                w.push(format!(
-                    "loading.end_time = {end:.3e} s is shorter than one longitudinal wave transit \
-                     of the specimen ({transit:.3e} s): the load has not reached the whole plate"
-                ));
-            }
+        let transit = plate.length / plate.common.material.longitudinal_wave_speed();
+        let end = plate.end_time;
+        if end < transit {
+            w.push(format!(
+                "loading.end_time = {end:.3e} s is shorter than one longitudinal wave transit \
+                 of the specimen ({transit:.3e} s): the load has not reached the whole plate"
+            ));
         }
         w
     }
 }
 
 /// The plate's system and crack frame.
-pub fn build(req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
-    let p = req.params;
-    let dx = setup::spacing(p);
-    let nx = setup::cells(p, "scene.length", dx, 4)?;
-    let ny = setup::cells(p, "scene.height", dx, 4)?;
+fn build(plate: &Plate, req: &RunRequest) -> Result<(PdSystem, CrackFrame), SetupError> {
+    let c = &plate.common;
+    let dx = c.dx;
+    let nx = c.cells(&LENGTH, plate.length, 4)?;
+    let ny = c.cells(&HEIGHT, plate.height, 4)?;
     let (l, h) = (nx as f64 * dx, ny as f64 * dx);
-    let rows = p.int("loading.load_rows") as usize;
+    let rows = plate.load_rows;
     if 2 * rows >= ny {
         return Err(ParamError::new(
-            "loading.load_rows",
+            LOAD_ROWS.name(),
             format!("{rows} rows at top and bottom do not fit in {ny} rows"),
         )
         .into());
     }
-    let notch = p.f64("scene.notch_length");
+    let notch = plate.notch_length;
     if notch > l {
         return Err(ParamError::new(
-            "scene.notch_length",
+            NOTCH_LENGTH.name(),
             format!("{notch} m is longer than the plate ({l} m)"),
         )
         .into());
     }
-    let lattice = setup::lattice(p, nx, ny, dx)?;
+    let lattice = c.lattice(nx, ny)?;
     // The paper does not state its body force (SPEC §2): σ/(rows·Δx) per row puts σ on each
     // unit length of edge; σ/Δx per row, the other reading, puts rows·σ there.
-    let sigma = match p.text("loading.body_force") {
-        "per-row" => rows as f64 * p.f64("loading.load"),
-        _ => p.f64("loading.load"),
+    let sigma = match plate.body_force {
+        BodyForce::PerRow => rows as f64 * plate.load,
+        BodyForce::Traction => plate.load,
     };
     let loads = setup::edge_traction(nx, ny, rows, sigma, dx);
-    let mut no_fail = Vec::new();
-    if p.bool("scene.no_fail") {
-        no_fail = vec![false; lattice.cells()];
+    let mut bonds = c.bond_rules(req.seed);
+    if plate.no_fail {
+        bonds.no_fail = vec![false; lattice.cells()];
         for ld in &loads {
-            no_fail[lattice.index(ld.i, ld.j)] = true;
+            bonds.no_fail[lattice.index(ld.i, ld.j)] = true;
         }
     }
-    let cuts = if notch > 0.0 {
+    if notch > 0.0 {
         // Start one cell outside the plate so the edge bonds are decided like all others.
-        vec![Segment {
+        bonds.cuts = vec![Segment {
             a: (-dx, 0.5 * h),
             b: (notch, 0.5 * h),
-        }]
-    } else {
-        Vec::new()
-    };
-    let mut sys = PdSystem::new(SystemSpec {
-        lattice,
-        horizon_factor: p.f64("scene.horizon_factor"),
-        material: setup::material(p)?,
-        bonds: BondRules {
-            heterogeneity: p.f64("heterogeneity"),
-            seed: req.seed,
-            no_fail,
-            cuts,
-            model: setup::heterogeneity_model(p),
-        },
-        loads,
-        damping: 0.0,
-    })?;
-    setup::time_step(&mut sys, p)?;
+        }];
+    }
+    let sys = c.system(lattice, bonds, loads, 0.0)?;
     let frame = CrackFrame {
         notch_tip: (notch, 0.5 * h),
         notch_half_width: 0.0,

@@ -4,44 +4,42 @@
 //! strain is σ/E. Measured as the slope of u_y over the middle half of the height, averaged
 //! over the middle half of the width.
 
+use crate::common::{Key, POSITIVE, ParamSpec};
 use crate::scene::outcome::outcome;
-use crate::scene::params::{Kind, POSITIVE, ParamSpec, Params, Value};
-use crate::scene::spec::{common_defaults, f, spec, with_common};
-use crate::scene::{
-    ParamError, RunOutcome, RunRequest, Scene, SetupError, Status, Validation, setup,
-};
+use crate::scene::params::Params;
+use crate::scene::setup::Common;
+use crate::scene::spec::{HEIGHT, LENGTH, SPACING, common_defaults, with_common};
+use crate::scene::{ParamError, RunOutcome, RunRequest, Scene, SetupError, Status, Validation, setup};
 use crate::solver::adr::Relaxation;
 use std::sync::OnceLock;
 use std::time::Instant;
 
+const LOAD: Key<f64> = Key::number(
+    "loading.load",
+    "Pa",
+    "traction σ on the top and bottom rows",
+    POSITIVE,
+);
+const LOAD_ROWS: Key<i64> = Key::count(
+    "loading.load_rows",
+    "rows carrying the body force σ/(rows·Δx)",
+    1,
+    1000,
+);
+const ADR_TOLERANCE: Key<f64> = Key::number(
+    "solver.adr_tolerance",
+    "",
+    "ADR residual ‖F_free‖ / ‖loads‖",
+    POSITIVE,
+);
+const ADR_MAX_ITERATIONS: Key<i64> =
+    Key::count("solver.adr_max_iterations", "ADR iterations allowed", 1, 100_000_000);
+
 const OWN: &[ParamSpec] = &[
-    spec(
-        "loading.load",
-        "Pa",
-        "traction σ on the top and bottom rows",
-        POSITIVE,
-    ),
-    spec(
-        "loading.load_rows",
-        "",
-        "rows carrying the body force σ/(rows·Δx)",
-        Kind::Int { min: 1, max: 1000 },
-    ),
-    spec(
-        "solver.adr_tolerance",
-        "",
-        "ADR residual ‖F_free‖ / ‖loads‖",
-        POSITIVE,
-    ),
-    spec(
-        "solver.adr_max_iterations",
-        "",
-        "ADR iterations allowed",
-        Kind::Int {
-            min: 1,
-            max: 100_000_000,
-        },
-    ),
+    LOAD.spec,
+    LOAD_ROWS.spec,
+    ADR_TOLERANCE.spec,
+    ADR_MAX_ITERATIONS.spec,
 ];
 
 /// Uniaxial tension to equilibrium (validation: ε = σ/E).
@@ -60,13 +58,13 @@ impl Scene for TensionPlate {
     fn defaults(&self) -> Params {
         let mut d = common_defaults(2460.0, 13.3e9, 85.0);
         d.extend([
-            f("scene.length", 0.05),
-            f("scene.height", 0.1),
-            f("scene.spacing", 1e-3),
-            f("loading.load", 1.0e6),
-            ("loading.load_rows", Value::Int(3)),
-            f("solver.adr_tolerance", 1e-6),
-            ("solver.adr_max_iterations", Value::Int(200_000)),
+            LENGTH.with(0.05),
+            HEIGHT.with(0.1),
+            SPACING.with(1e-3),
+            LOAD.with(1.0e6),
+            LOAD_ROWS.with(3),
+            ADR_TOLERANCE.with(1e-6),
+            ADR_MAX_ITERATIONS.with(200_000),
         ]);
         Params::new(self.specs(), &d)
     }
@@ -82,27 +80,25 @@ impl Scene for TensionPlate {
 
 fn relax_to_equilibrium(req: RunRequest) -> Result<RunOutcome, SetupError> {
     let p = req.params;
-    let dx = setup::spacing(p);
-    let nx = setup::cells(p, "scene.length", dx, 8)?;
-    let ny = setup::cells(p, "scene.height", dx, 8)?;
-    let rows = p.int("loading.load_rows") as usize;
+    let c = Common::read(p)?;
+    let dx = c.dx;
+    let nx = c.cells(&LENGTH, p.get(&LENGTH)?, 8)?;
+    let ny = c.cells(&HEIGHT, p.get(&HEIGHT)?, 8)?;
+    let rows = p.get(&LOAD_ROWS)? as usize;
     if 4 * rows >= ny {
         return Err(ParamError::new(
-            "loading.load_rows",
+            LOAD_ROWS.name(),
             format!("{rows} rows leave no interior"),
         )
         .into());
     }
-    let sigma = p.f64("loading.load");
+    let sigma = p.get(&LOAD)?;
+    let tolerance = p.get(&ADR_TOLERANCE)?;
     let loads = setup::edge_traction(nx, ny, rows, sigma, dx);
-    let mut sys = setup::homogeneous_system(&req, nx, ny, dx, loads)?;
+    let mut sys = c.system(c.lattice(nx, ny)?, c.bond_rules(req.seed), loads, 0.0)?;
     let start = Instant::now();
     let mut relax = Relaxation::new(&sys, &[]);
-    let r = relax.relax(
-        &mut sys,
-        p.f64("solver.adr_tolerance"),
-        p.int("solver.adr_max_iterations") as u64,
-    );
+    let r = relax.relax(&mut sys, tolerance, p.get(&ADR_MAX_ITERATIONS)? as u64);
     // Slope of u_y between the rows at 1/4 and 3/4 of the height, middle half of the width.
     let (j1, j2) = (ny / 4, ny - 1 - ny / 4);
     let cols: Vec<usize> = (nx / 4..nx - nx / 4).collect();
@@ -113,7 +109,7 @@ fn relax_to_equilibrium(req: RunRequest) -> Result<RunOutcome, SetupError> {
         / cols.len() as f64;
     let expected = sigma / sys.material.youngs_modulus;
     let wall_s = start.elapsed().as_secs_f64();
-    let thickness = setup::thickness(p, dx);
+    let thickness = c.thickness();
     let mut out = outcome(&sys, None, thickness, 0.0, wall_s);
     out.steps = relax.iterations;
     out.used_relaxation = true;
@@ -150,7 +146,7 @@ fn relax_to_equilibrium(req: RunRequest) -> Result<RunOutcome, SetupError> {
             "ADR stopped at residual {:.3e} after {} iterations (tolerance {:e})",
             r.residual,
             r.iterations,
-            p.f64("solver.adr_tolerance")
+            tolerance
         ));
     }
     out.stop_reason = "equilibrium".into();

@@ -3,12 +3,17 @@
 //! The checks every scene shares live here; a scene adds its own in [`crate::scene::Scene::warnings`].
 
 use crate::scene::Params;
+use crate::scene::setup::Common;
 
 /// The checks every scene shares: a horizon too small for bond-based PD, a Δt far below the
 /// critical one.
 pub(crate) fn common(p: &Params) -> Vec<String> {
     let mut w = Vec::new();
-    let m = p.f64("scene.horizon_factor");
+    let Ok(c) = Common::read(p) else {
+        // A refused parameter is the run's error, not a warning.
+        return w;
+    };
+    let m = c.horizon_factor;
     if m < 2.0 {
         let n = crate::model::Horizon::new(m, 1.0).map_or(0, |h| h.family_size());
         w.push(format!(
@@ -16,8 +21,8 @@ pub(crate) fn common(p: &Params) -> Vec<String> {
              discretisation below m = 2 (fracture energy and stiffness errors of tens of %)"
         ));
     }
-    let f = p.f64("solver.dt_factor");
-    if p.opt_f64("solver.dt").is_none() && f < 0.1 {
+    let f = c.dt_factor;
+    if c.dt.is_none() && f < 0.1 {
         w.push(format!(
             "solver.dt_factor = {f}: Δt far below the critical step makes the run {:.0}× slower \
              than the default 0.7 for no accuracy a user can see",

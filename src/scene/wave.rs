@@ -6,31 +6,32 @@
 //! relief waves from the free top and bottom edges reach the mid-height row (keep
 //! H/2 > c_L·end_time).
 
+use crate::common::{Key, POSITIVE, ParamSpec};
 use crate::scene::dynamic;
 use crate::scene::outcome::outcome;
-use crate::scene::params::{POSITIVE, ParamSpec, Params};
-use crate::scene::spec::{common_defaults, f, spec, with_common};
-use crate::scene::{
-    RunOutcome, RunRequest, Scene, SetupError, Status, Validation, setup,
-};
+use crate::scene::params::Params;
+use crate::scene::sampler::Sampler;
+use crate::scene::setup::Common;
+use crate::scene::spec::{HEIGHT, LENGTH, SPACING, common_defaults, with_common};
+use crate::scene::{RunOutcome, RunRequest, Scene, SetupError, Status, Validation};
 use crate::solver::PdSystem;
 use std::sync::OnceLock;
 
-const OWN: &[ParamSpec] = &[
-    spec(
-        "loading.pulse_velocity",
-        "m/s",
-        "peak of the initial velocity pulse",
-        POSITIVE,
-    ),
-    spec(
-        "loading.pulse_width",
-        "m",
-        "standard deviation of the Gaussian pulse",
-        POSITIVE,
-    ),
-    spec("loading.end_time", "s", "simulated time", POSITIVE),
-];
+const PULSE_VELOCITY: Key<f64> = Key::number(
+    "loading.pulse_velocity",
+    "m/s",
+    "peak of the initial velocity pulse",
+    POSITIVE,
+);
+const PULSE_WIDTH: Key<f64> = Key::number(
+    "loading.pulse_width",
+    "m",
+    "standard deviation of the Gaussian pulse",
+    POSITIVE,
+);
+const END_TIME: Key<f64> = Key::number("loading.end_time", "s", "simulated time", POSITIVE);
+
+const OWN: &[ParamSpec] = &[PULSE_VELOCITY.spec, PULSE_WIDTH.spec, END_TIME.spec];
 
 /// A plane longitudinal pulse (validation: c_L).
 pub struct Wave;
@@ -48,12 +49,12 @@ impl Scene for Wave {
     fn defaults(&self) -> Params {
         let mut d = common_defaults(2460.0, 13.3e9, 85.0);
         d.extend([
-            f("scene.length", 0.2),
-            f("scene.height", 0.1),
-            f("scene.spacing", 0.5e-3),
-            f("loading.pulse_velocity", 0.1),
-            f("loading.pulse_width", 4e-3),
-            f("loading.end_time", 40e-6),
+            LENGTH.with(0.2),
+            HEIGHT.with(0.1),
+            SPACING.with(0.5e-3),
+            PULSE_VELOCITY.with(0.1),
+            PULSE_WIDTH.with(4e-3),
+            END_TIME.with(40e-6),
         ]);
         Params::new(self.specs(), &d)
     }
@@ -84,30 +85,29 @@ fn peak_position(sys: &PdSystem, j: usize, x_min: f64) -> Option<f64> {
 
 fn propagate(req: RunRequest) -> Result<RunOutcome, SetupError> {
     let p = req.params;
-    let dx = setup::spacing(p);
-    let nx = setup::cells(p, "scene.length", dx, 16)?;
-    let ny = setup::cells(p, "scene.height", dx, 4)?;
-    let mut sys = setup::homogeneous_system(&req, nx, ny, dx, Vec::new())?;
-    let (v0, w) = (
-        p.f64("loading.pulse_velocity"),
-        p.f64("loading.pulse_width"),
-    );
+    let c = Common::read(p)?;
+    let nx = c.cells(&LENGTH, p.get(&LENGTH)?, 16)?;
+    let ny = c.cells(&HEIGHT, p.get(&HEIGHT)?, 4)?;
+    let (v0, w, end) = (p.get(&PULSE_VELOCITY)?, p.get(&PULSE_WIDTH)?, p.get(&END_TIME)?);
+    let mut sys = c.system(c.lattice(nx, ny)?, c.bond_rules(req.seed), Vec::new(), 0.0)?;
+    let dx = c.dx;
     let xc = 0.25 * nx as f64 * dx;
     sys.set_velocity(|x, _| (v0 * (-(x - xc).powi(2) / (2.0 * w * w)).exp(), 0.0));
-    let end = p.f64("loading.end_time");
     let t1 = 0.2 * end;
     let mid = ny / 2;
-    // Run to t1, measure, run to 3·t1, measure: the speed is the distance over the time.
-    let d1 = dynamic::drive(&mut sys, t1, &[], req.deadline, None);
+    // Run to t1, measure, run to 3·t1, measure: the speed is the distance over the time. The
+    // snapshots are of the last segment only.
+    let mut none = Sampler::new(&[], None, req.deadline);
+    let d1 = dynamic::drive(&mut sys, t1, 0.0, &mut none);
     let (s1, x1) = (sys.time(), peak_position(&sys, mid, xc));
-    let d2 = dynamic::drive(&mut sys, 3.0 * t1, &[], req.deadline, None);
+    let d2 = dynamic::drive(&mut sys, 3.0 * t1, 0.0, &mut none);
     let (s2, x2) = (sys.time(), peak_position(&sys, mid, xc));
-    let d3 = dynamic::drive(&mut sys, end, &req.snapshots, req.deadline, None);
-    let thickness = setup::thickness(p, dx);
+    let mut sampler = Sampler::new(&req.snapshots, None, req.deadline);
+    let d3 = dynamic::drive(&mut sys, end, 0.0, &mut sampler);
     let mut out = outcome(
         &sys,
         None,
-        thickness,
+        c.thickness(),
         0.0,
         d1.wall_s + d2.wall_s + d3.wall_s,
     );
@@ -117,8 +117,8 @@ fn propagate(req: RunRequest) -> Result<RunOutcome, SetupError> {
             out.message = d.message.clone();
         }
     }
-    out.snapshots = d3.snapshots;
-    out.damage_evaluations = d3.damage_evaluations;
+    out.damage_evaluations = sampler.evaluations;
+    out.snapshots = sampler.taken;
     out.stop_reason = "end time".into();
     let expected = sys.material.longitudinal_wave_speed();
     if let (Some(a), Some(b)) = (x1, x2) {

@@ -201,27 +201,11 @@ pub enum ForceLoop {
     Fast,
 }
 
-impl ForceLoop {
-    /// The study-file names, in the order of [`ForceLoop::parse`].
-    pub const NAMES: [&'static str; 2] = ["exact", "fast"];
-
-    /// From its study-file name.
-    pub fn parse(s: &str) -> Option<ForceLoop> {
-        match s {
-            "exact" => Some(ForceLoop::Exact),
-            "fast" => Some(ForceLoop::Fast),
-            _ => None,
-        }
-    }
-
-    /// Its study-file name.
-    pub fn name(self) -> &'static str {
-        match self {
-            ForceLoop::Exact => "exact",
-            ForceLoop::Fast => "fast",
-        }
-    }
-}
+// Study key `solver.force_loop`.
+crate::choices!(ForceLoop {
+    Exact = "exact",
+    Fast = "fast",
+});
 
 /// Instruction set chosen once at start-up.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

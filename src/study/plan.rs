@@ -326,7 +326,14 @@ fn draft(
         key: e.key,
         reason: e.reason,
     })?;
-    let deterministic = study.scene.is_deterministic(&params);
+    let deterministic = study
+        .scene
+        .is_deterministic(&params)
+        .map_err(|e| StudyError {
+            file: file(),
+            key: e.key,
+            reason: e.reason,
+        })?;
     let stage = match study.seed_rule {
         SeedRule::ToTarget { .. } if !deterministic => SeedStage::Pilot,
         _ => SeedStage::Fixed,

@@ -77,12 +77,11 @@ pub fn convergence_rows<'a>(suite: &Suite, results: &'a [CaseResult]) -> Vec<Con
             .collect();
         let geometry = |cr: &CaseResult| -> (f64, f64) {
             match &cr.case.planned {
-                Ok((_, plan)) => plan.points.first().map_or((f64::NAN, f64::NAN), |p| {
-                    (
-                        crate::scene::spacing(&p.params),
-                        p.params.f64("scene.horizon_factor"),
-                    )
-                }),
+                Ok((_, plan)) => plan
+                    .points
+                    .first()
+                    .and_then(|p| crate::scene::Scales::of(&p.params).ok())
+                    .map_or((f64::NAN, f64::NAN), |s| (s.spacing, s.horizon_factor)),
                 Err(_) => (f64::NAN, f64::NAN),
             }
         };

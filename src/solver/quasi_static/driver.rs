@@ -1,6 +1,7 @@
-//! The quasi-static driver: load increments of a prescribed displacement to a stop rule.
-//! (Longer than 500 lines: the increment loop, step cutting and the stop rules share the
-//! loop's state; one equilibrium, the linear solver and breaking are in their own files.)
+//! The quasi-static driver: load increments of a prescribed displacement to a stop rule, one
+//! loop for both methods. The loop owns the schedule, step cutting, the peak, the callback and
+//! the stop rules; a method ([`Stepper`]) brings one increment to equilibrium: Newton in
+//! `newton_steps`, ADR in `adr_steps`.
 //!
 //! Per increment (method [`Method::Newton`]):
 //! 1. predictor: the last equilibrium scaled by d_{n+1}/d_n. For a fixed bond set the
@@ -23,16 +24,19 @@
 //! the schedule's step; [`Event::StepCut`]); if it still does not converge, the increment is
 //! kept and marked [`Event::Unconverged`].
 //!
-//! [`Method::Adr`] runs today's adaptive dynamic relaxation ([`crate::solver::adr`]) through
-//! the same increments, records and callback, for comparison: its bonds break during the
-//! fictitious iterations.
+//! [`Method::Adr`] runs adaptive dynamic relaxation ([`crate::solver::adr`]) through the same
+//! increments, records and callback, for comparison: its bonds break during the fictitious
+//! iterations, and its increments are never cut (an unconverged one is kept and marked).
+//!
+//! The peak is the largest force of a converged increment, for both methods: the force of an
+//! equilibrium kept unconverged is not a force of the specimen (a diverging Newton state once
+//! reported 10¹⁴³ N).
 
 use crate::solver::PdSystem;
-use crate::solver::adr::{Prescribed, Relaxation};
-use crate::solver::quasi_static::breaking::{BrokenPair, break_flagged, restore_bonds};
-use crate::solver::quasi_static::constraints::Constraints;
-use crate::solver::quasi_static::newton::{Equilibrium, Limits, Newton};
-use crate::solver::quasi_static::predictor::Predictor;
+use crate::solver::adr::Prescribed;
+use crate::solver::quasi_static::adr_steps::AdrSteps;
+use crate::solver::quasi_static::breaking::BrokenPair;
+use crate::solver::quasi_static::newton_steps::NewtonSteps;
 use crate::solver::quasi_static::record::{Control, Event, Increment, Run, StopReason};
 
 /// How each increment's equilibrium is found.
@@ -40,7 +44,7 @@ use crate::solver::quasi_static::record::{Control, Event, Increment, Run, StopRe
 pub enum Method {
     /// Frozen-bond Newton–PCG equilibria, bonds broken between them (the default).
     Newton,
-    /// Today's ADR: `tolerance` on ‖F_free‖₂/‖reactions‖₂, at most `max_iterations` per
+    /// ADR: `tolerance` on ‖F_free‖₂/‖reactions‖₂, at most `max_iterations` per
     /// increment, starting from the extrapolation of the last two equilibria while the force
     /// rises when `extrapolate`.
     Adr {
@@ -148,34 +152,6 @@ fn check(name: &'static str, what: &'static str, value: f64, ok: bool) -> Result
     }
 }
 
-/// The Newton method's state between increments.
-struct NewtonState {
-    c: Constraints,
-    newton: Option<Newton>,
-    predictor: Predictor,
-    d_prev: f64,
-    f_prev: f64,
-    work: f64,
-    damped: f64,
-}
-
-/// An attempt that did not converge: what it cost and what it broke.
-struct Failed {
-    force_evaluations: u64,
-    iterations: u64,
-    broken: Vec<BrokenPair>,
-}
-
-impl Failed {
-    fn of(inc: Increment, broken: Vec<BrokenPair>) -> Failed {
-        Failed {
-            force_evaluations: inc.force_evaluations,
-            iterations: inc.iterations,
-            broken,
-        }
-    }
-}
-
 /// A quasi-static run of one system.
 pub struct QuasiStatic {
     settings: Settings,
@@ -259,7 +235,7 @@ impl QuasiStatic {
     }
 
     /// The prescribed points with the load points at displacement d.
-    fn prescribed_at(&self, d: f64, dir: (f64, f64)) -> Vec<Prescribed> {
+    pub(crate) fn prescribed_at(&self, d: f64, dir: (f64, f64)) -> Vec<Prescribed> {
         self.fixed
             .iter()
             .enumerate()
@@ -287,44 +263,35 @@ impl QuasiStatic {
     ) -> Result<Run, QsError> {
         Self::check_schedule(schedule)?;
         match self.settings.method {
-            Method::Newton => self.run_newton(sys, schedule, &mut callback),
+            Method::Newton => {
+                let mut steps = NewtonSteps::new(self, sys, schedule.direction);
+                Ok(self.run_with(sys, schedule, &mut steps, &mut callback))
+            }
             Method::Adr {
                 tolerance,
                 max_iterations,
                 extrapolate,
-            } => self.run_adr(
-                sys,
-                schedule,
-                (tolerance, max_iterations, extrapolate),
-                &mut callback,
-            ),
+            } => {
+                let mut steps = AdrSteps::new(
+                    self,
+                    sys,
+                    schedule.direction,
+                    (tolerance, max_iterations, extrapolate),
+                );
+                Ok(self.run_with(sys, schedule, &mut steps, &mut callback))
+            }
         }
     }
 
-    /// N (or J) per unit of the per-thickness internal quantities.
-    fn force_of(&self, sys: &PdSystem, f: (f64, f64), dir: (f64, f64)) -> f64 {
-        let a = sys.lattice.dx * sys.lattice.dx * self.settings.thickness;
-        -(f.0 * dir.0 + f.1 * dir.1) * a
-    }
-
-    fn run_newton(
+    /// The increment loop: the schedule, step cutting, the peak, the callback, the stop rules.
+    fn run_with(
         &self,
         sys: &mut PdSystem,
         schedule: &Schedule,
+        steps: &mut dyn Stepper,
         callback: &mut dyn FnMut(&PdSystem, &Increment) -> Control,
-    ) -> Result<Run, QsError> {
+    ) -> Run {
         let s = &self.settings;
-        let dir = schedule.direction;
-        let mut st = NewtonState {
-            c: Constraints::new(sys, &self.prescribed_at(0.0, dir), self.load_points),
-            newton: None,
-            predictor: Predictor::new(),
-            d_prev: 0.0,
-            f_prev: 0.0,
-            work: 0.0,
-            damped: 0.0,
-        };
-        st.newton = Some(Newton::new(sys, &st.c, s.coarse_spacing, s.recycled));
         let mut run = Run {
             increments: Vec::new(),
             stop: StopReason::MaxDisplacement,
@@ -335,7 +302,7 @@ impl QuasiStatic {
         };
         let mut index = 0;
         loop {
-            if st.d_prev + schedule.step > schedule.max_displacement * (1.0 + 1e-12) {
+            if steps.displacement() + schedule.step > schedule.max_displacement * (1.0 + 1e-12) {
                 run.stop = StopReason::MaxDisplacement;
                 break;
             }
@@ -345,17 +312,17 @@ impl QuasiStatic {
             let mut spent = (0, 0);
             let mut inc = loop {
                 let last = h < 2.0 * s.min_step_fraction * schedule.step * (1.0 - 1e-9);
-                match self.increment(sys, &mut st, &run, index, h, dir, last) {
+                match steps.attempt(sys, index, h, run.peak, last) {
                     Ok(inc) => break inc,
                     Err(failed) => {
                         spent.0 += failed.force_evaluations;
                         spent.1 += failed.iterations;
-                        self.undo(sys, &mut st, &failed);
-                        let from = st.d_prev + h;
+                        steps.undo(sys, &failed);
+                        let from = steps.displacement() + h;
                         h *= 0.5;
                         cuts.push(Event::StepCut {
                             from,
-                            to: st.d_prev + h,
+                            to: steps.displacement() + h,
                         });
                     }
                 }
@@ -372,11 +339,12 @@ impl QuasiStatic {
                 break;
             }
             let d = inc.displacement;
-            // The force of an equilibrium kept unconverged is not a force of the beam: it does
-            // not set the peak (a diverging state once reported 10¹⁴³ N).
+            // The force of an equilibrium kept unconverged is not a force of the specimen: it
+            // does not set the peak.
             if inc.converged() && run.peak.is_none_or(|p| inc.force > p.0) {
                 run.peak = Some((inc.force, d));
             }
+            steps.kept(&inc, run.peak);
             let control = callback(sys, &inc);
             let force = inc.force;
             run.increments.push(inc);
@@ -393,235 +361,75 @@ impl QuasiStatic {
                 break;
             }
         }
-        run.held_points = st.c.held;
-        Ok(run)
+        run.held_points = steps.held_points();
+        run
     }
 
-    /// One increment of `h` from the last equilibrium. `Err` carries what was spent and the
-    /// bonds it broke, for [`QuasiStatic::undo`]; with `last` an unconverged equilibrium is
-    /// kept (marked) instead, and no bond breaks from it.
-    #[allow(clippy::too_many_arguments)]
-    fn increment(
-        &self,
+    /// The settings.
+    pub(crate) fn settings(&self) -> &Settings {
+        &self.settings
+    }
+
+    /// How many of the prescribed points are load points.
+    pub(crate) fn load_points(&self) -> usize {
+        self.load_points
+    }
+
+    /// The prescribed points as given.
+    pub(crate) fn fixed(&self) -> &[Prescribed] {
+        &self.fixed
+    }
+
+    /// N (or J) per unit of the per-thickness internal quantities.
+    pub(crate) fn force_of(&self, sys: &PdSystem, f: (f64, f64), dir: (f64, f64)) -> f64 {
+        let a = sys.lattice.dx * sys.lattice.dx * self.settings.thickness;
+        -(f.0 * dir.0 + f.1 * dir.1) * a
+    }
+}
+
+/// What failed to converge in an attempt at an increment: what it cost and what it broke,
+/// for [`Stepper::undo`].
+pub(crate) struct Failed {
+    pub force_evaluations: u64,
+    pub iterations: u64,
+    pub broken: Vec<BrokenPair>,
+}
+
+impl Failed {
+    pub(crate) fn of(inc: Increment, broken: Vec<BrokenPair>) -> Failed {
+        Failed {
+            force_evaluations: inc.force_evaluations,
+            iterations: inc.iterations,
+            broken,
+        }
+    }
+}
+
+/// One method of bringing an increment to equilibrium, for the shared loop.
+pub(crate) trait Stepper {
+    /// The load-point displacement of the last equilibrium, m.
+    fn displacement(&self) -> f64;
+
+    /// An increment of `h` from the last equilibrium. `Err` when it did not converge and the
+    /// loop should cut the step; with `last` (the smallest step) an unconverged equilibrium is
+    /// kept, marked, instead. `peak` is the run's (force N, displacement m) so far.
+    fn attempt(
+        &mut self,
         sys: &mut PdSystem,
-        st: &mut NewtonState,
-        run: &Run,
         index: u64,
         h: f64,
-        dir: (f64, f64),
+        peak: Option<(f64, f64)>,
         last: bool,
-    ) -> Result<Increment, Failed> {
-        let s = &self.settings;
-        let t = s.thickness;
-        let area = sys.lattice.dx * sys.lattice.dx;
-        let d = st.d_prev + h;
-        let mut inc = Increment {
-            index,
-            displacement: d,
-            force: 0.0,
-            force_elastic: 0.0,
-            force_evaluations: 0,
-            iterations: 0,
-            rounds: 0,
-            bonds_broken: 0,
-            residual: 0.0,
-            elastic_energy: 0.0,
-            dissipated_energy: 0.0,
-            external_work: 0.0,
-            damped_energy: 0.0,
-            balance_measured: true,
-            events: Vec::new(),
-        };
-        let newton = st
-            .newton
-            .as_mut()
-            .expect("built before the first increment");
-        if s.extrapolate {
-            st.predictor.predict(sys, d);
-        } else {
-            st.predictor.restore(sys);
-        }
-        newton.displacements_changed();
-        st.c.set_prescribed(&self.prescribed_at(d, dir));
-        let peak_force = run.peak.map_or(0.0, |p| p.0);
-        let lim = Limits {
-            tolerance: s.tolerance,
-            reference_floor: 0.05 * peak_force / (area * t),
-            max_iterations: s.max_iterations,
-            max_newton_steps: s.max_newton_steps,
-        };
-        let mut broken_here = Vec::new();
-        let mut damped = 0.0;
-        let mut eq = newton.solve(sys, &st.c, &lim);
-        self.account(&mut inc, &eq);
-        let failed = |eq: &Equilibrium| !eq.converged || eq.breakdown;
-        if failed(&eq) && !last {
-            return Err(Failed::of(inc, broken_here));
-        }
-        inc.force_elastic = self.force_of(sys, eq.load_force, dir);
-        let mut e_prev = eq.elastic + sys.dissipated;
-        while !failed(&eq) && newton.sw.any_flagged() && inc.rounds < s.max_rounds {
-            let (broken, energy) = break_flagged(sys, &newton.sw);
-            if broken.is_empty() {
-                break;
-            }
-            inc.bonds_broken += broken.len() as u64;
-            inc.rounds += 1;
-            let held = st.c.held;
-            let free_changed = st.c.hold_fragments(sys);
-            if st.c.held > held {
-                inc.events.push(Event::Fragments { points: st.c.held });
-            }
-            newton.bonds_changed(sys, &st.c, &broken, (eq.elastic, energy), free_changed);
-            broken_here.extend_from_slice(&broken);
-            eq = newton.solve(sys, &st.c, &lim);
-            self.account(&mut inc, &eq);
-            if failed(&eq) && !last {
-                return Err(Failed::of(inc, broken_here));
-            }
-            let e = eq.elastic + sys.dissipated;
-            damped += (e_prev - e) * t;
-            e_prev = e;
-        }
-        inc.force = self.force_of(sys, eq.load_force, dir);
-        inc.residual = eq.residual;
-        if inc.rounds > 1 {
-            inc.events.push(Event::UnstableGrowth {
-                rounds: inc.rounds,
-                bonds: inc.bonds_broken,
-                force_before: inc.force_elastic,
-                force_after: inc.force,
-            });
-        }
-        st.work += 0.5 * (st.f_prev + inc.force_elastic) * h;
-        st.damped += damped;
-        inc.external_work = st.work;
-        inc.elastic_energy = eq.elastic * t;
-        inc.dissipated_energy = sys.dissipated * t;
-        inc.damped_energy = st.damped;
-        st.predictor.record(sys, d, inc.bonds_broken == 0);
-        st.d_prev = d;
-        st.f_prev = inc.force;
-        Ok(inc)
-    }
+    ) -> Result<Increment, Failed>;
 
-    /// Back to the last equilibrium: the bonds of a failed attempt restored, its displacements
-    /// dropped, the preconditioner rebuilt.
-    fn undo(&self, sys: &mut PdSystem, st: &mut NewtonState, f: &Failed) {
-        restore_bonds(sys, &f.broken);
-        st.c.hold_fragments(sys);
-        st.predictor.restore(sys);
-        let s = &self.settings;
-        st.newton = Some(Newton::new(sys, &st.c, s.coarse_spacing, s.recycled));
-    }
+    /// Back to the last equilibrium after a failed attempt.
+    fn undo(&mut self, sys: &mut PdSystem, failed: &Failed);
 
-    fn account(&self, inc: &mut Increment, eq: &Equilibrium) {
-        inc.force_evaluations += eq.evaluations + eq.iterations;
-        inc.iterations += eq.iterations;
-        if !eq.converged {
-            inc.events.push(Event::Unconverged {
-                residual: eq.residual,
-            });
-        }
-        if eq.breakdown {
-            inc.events.push(Event::Singular);
-        }
-    }
+    /// The increment was kept and the run's peak updated.
+    fn kept(&mut self, _inc: &Increment, _peak: Option<(f64, f64)>) {}
 
-    fn run_adr(
-        &self,
-        sys: &mut PdSystem,
-        schedule: &Schedule,
-        (tol, max_it, extrapolate): (f64, u64, bool),
-        callback: &mut dyn FnMut(&PdSystem, &Increment) -> Control,
-    ) -> Result<Run, QsError> {
-        let dir = schedule.direction;
-        let t = self.settings.thickness;
-        let mut relax = Relaxation::new(sys, &self.fixed);
-        let mut run = Run {
-            increments: Vec::new(),
-            stop: StopReason::MaxDisplacement,
-            force_evaluations: 0,
-            iterations: 0,
-            peak: None,
-            held_points: 0,
-        };
-        let (mut d_prev, mut f_prev, mut work) = (0.0, 0.0, 0.0);
-        let mut rising = true;
-        let mut index = 0;
-        let lp = self.load_points;
-        loop {
-            let d = d_prev + schedule.step;
-            if d > schedule.max_displacement * (1.0 + 1e-12) {
-                run.stop = StopReason::MaxDisplacement;
-                break;
-            }
-            index += 1;
-            if extrapolate {
-                relax.predict(sys, rising);
-            }
-            let at = self.prescribed_at(d, dir);
-            relax.prescribe(sys, |k| at[k].ux, |k| at[k].uy);
-            let before = sys.broken_by_load();
-            let r = relax.relax(sys, tol, max_it);
-            let fy = relax.force_y(sys, |k| k < lp);
-            let fx = relax.force_x(sys, |k| k < lp);
-            let force = self.force_of(sys, (fx, fy), dir);
-            work += 0.5 * (f_prev + force) * (d - d_prev);
-            let elastic = sys.elastic_energy() * t;
-            let dissipated = sys.dissipated * t;
-            let mut inc = Increment {
-                index,
-                displacement: d,
-                force,
-                force_elastic: force,
-                force_evaluations: r.iterations,
-                iterations: r.iterations,
-                rounds: 0,
-                bonds_broken: sys.broken_by_load() - before,
-                residual: r.residual,
-                elastic_energy: elastic,
-                dissipated_energy: dissipated,
-                external_work: work,
-                // ADR cannot tell its damping from its error: the remainder is the damped
-                // energy, and its balance error is not measured.
-                damped_energy: work - elastic - dissipated,
-                balance_measured: false,
-                events: Vec::new(),
-            };
-            if !r.converged {
-                inc.events.push(Event::Unconverged {
-                    residual: r.residual,
-                });
-            }
-            run.force_evaluations += r.iterations;
-            run.iterations += r.iterations;
-            if !r.residual.is_finite() {
-                run.stop = StopReason::NonFinite;
-                run.increments.push(inc);
-                break;
-            }
-            if run.peak.is_none_or(|p| force > p.0) {
-                run.peak = Some((force, d));
-            }
-            rising = force > f_prev && run.peak.is_some_and(|p| p.1 == d);
-            d_prev = d;
-            f_prev = force;
-            let control = callback(sys, &inc);
-            run.increments.push(inc);
-            if let Control::Stop(reason) = control {
-                run.stop = StopReason::Callback(reason);
-                break;
-            }
-            if let Some((peak, d_peak)) = run.peak
-                && d > d_peak
-                && schedule.stop_force_fraction > 0.0
-                && force < schedule.stop_force_fraction * peak
-            {
-                run.stop = StopReason::ForceDrop(schedule.stop_force_fraction);
-                break;
-            }
-        }
-        Ok(run)
+    /// Points held where they were because they lie on fragments held by nothing.
+    fn held_points(&self) -> usize {
+        0
     }
 }

@@ -6,11 +6,12 @@
 //! converged increment ([`Increment`]: displacement, force, force evaluations, iterations,
 //! break rounds, energies, [`Event`]s) with the system, and returns [`Control`] (the scene
 //! takes its snapshots and samples the crack there, and stops the run when the crack reaches
-//! the load patch region). [`Method::Newton`] is the default; [`Method::Adr`] is today's ADR
-//! through the same loop, for comparison.
+//! the load patch region). [`Method::Newton`] is the default; [`Method::Adr`] is ADR through the
+//! same loop, for comparison.
 //!
-//! Files: [`driver`] (increments, step cutting, stop rules), [`record`] (what is recorded),
-//! `newton` (one equilibrium, its convergence test), `pcg` (the linear solver), `coarse`,
+//! Files: [`driver`] (the increment loop: step cutting, the peak, stop rules), `newton_steps`
+//! and `adr_steps` (each method's increment), [`record`] (what is recorded), `newton` (one
+//! equilibrium, its convergence test), `pcg` (the linear solver), `coarse`,
 //! `banded` and `recycle` (its preconditioner, the coarse matrix's Cholesky, and its starting
 //! space), `predictor` (the starting guess), `breaking` (bonds broken at equilibrium), `kernel` (the bond sweeps: frozen residual,
 //! stiffness product, diagonal), `constraints` (prescribed points and the free set),
@@ -22,6 +23,7 @@
 //! is one pass of the stencil over all bonds (the product has no square root and costs a little
 //! less). The blocks' sweeps at a bond-set change are not counted.
 
+pub(crate) mod adr_steps;
 pub(crate) mod banded;
 pub(crate) mod breaking;
 pub(crate) mod coarse;
@@ -31,6 +33,7 @@ pub(crate) mod fragments;
 pub(crate) mod kernel;
 pub(crate) mod mechanisms;
 pub(crate) mod newton;
+pub(crate) mod newton_steps;
 pub(crate) mod pcg;
 pub(crate) mod predictor;
 pub mod record;
