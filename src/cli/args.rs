@@ -2,6 +2,7 @@
 
 use clap::{Args, Parser, Subcommand};
 use pdstudy::pipeline::SceneRequest;
+use pdstudy::study::OtherPhysics;
 use std::path::PathBuf;
 
 /// `pdstudy`.
@@ -90,6 +91,25 @@ pub struct RunArgs {
     /// Run only shard i of N (1-based), e.g. 2/8; default from SLURM_ARRAY_* when set.
     #[arg(long)]
     pub shard: Option<String>,
+    /// Run again, with this binary, the stored runs made by other physics (another physics
+    /// fingerprint, or none recorded); without this or --keep-stale such runs stop the study.
+    #[arg(long, conflicts_with = "keep_stale")]
+    pub rerun_stale: bool,
+    /// Keep the stored runs made by other physics as they are; the tables' metadata and
+    /// `runs.parquet` (columns commit, physics) record which runs they are.
+    #[arg(long)]
+    pub keep_stale: bool,
+}
+
+impl RunArgs {
+    /// What to do with stored runs of other physics.
+    pub fn other_physics(&self) -> OtherPhysics {
+        match (self.rerun_stale, self.keep_stale) {
+            (true, _) => OtherPhysics::Rerun,
+            (_, true) => OtherPhysics::Keep,
+            _ => OtherPhysics::Refuse,
+        }
+    }
 }
 
 /// `pdstudy scene`: the pipeline's request (its fields are the flags) and `--list`.

@@ -35,7 +35,14 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         None => Shard::from_slurm(|k| std::env::var(k).ok())
             .map_err(|e| Failure::User(format!("Slurm array: {e}")))?,
     };
-    let done = pipeline::run_study(&args.study, &study, shard, command_line, &print_notice)?;
+    let done = pipeline::run_study(
+        &args.study,
+        &study,
+        shard,
+        command_line,
+        args.other_physics(),
+        &print_notice,
+    )?;
     let e = &done.executed;
     eprintln!(
         "{}: {} runs in this {}: {} already stored, {} run now ({} not ok)",
@@ -53,7 +60,8 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         && (done.other_shards_missing > 0 || !done.waiting.is_empty())
     {
         eprintln!(
-            "shard {}: {} run(s) of other shards are not stored yet; this shard planned what the              stored runs decide and ran its part of it",
+            "shard {}: {} run(s) of other shards are not stored yet; this shard planned what the \
+             stored runs decide and ran its part of it",
             s.label(),
             done.other_shards_missing
         );
@@ -68,13 +76,16 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         }
     }
     match &done.collected {
-        Some(c) => println!(
-            "wrote {} ({} of {} runs, {} not ok)",
-            c.path.display(),
-            c.stored,
-            c.planned,
-            c.failed
-        ),
+        Some(c) => {
+            println!(
+                "wrote {} ({} of {} runs, {} not ok)",
+                c.path.display(),
+                c.stored,
+                c.planned,
+                c.failed
+            );
+            other_physics_note(c);
+        }
         None => println!(
             "shard done; merge with `pdstudy collect {}`",
             done.output.display()
@@ -187,7 +198,13 @@ fn run_suite(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         }
         return Ok(());
     }
-    let done = pipeline::run_suite(&args.study, &suite, command_line, &print_notice)?;
+    let done = pipeline::run_suite(
+        &args.study,
+        &suite,
+        command_line,
+        args.other_physics(),
+        &print_notice,
+    )?;
     eprintln!(
         "{}: {} runs run now ({} not ok)",
         suite.name, done.ran, done.failed
@@ -227,5 +244,18 @@ pub fn collect(folder: &Path, command_line: &str) -> Result<(), Failure> {
         c.failed,
         c.stale
     );
+    other_physics_note(&c);
     Ok(())
+}
+
+/// Says so when the tables hold runs of other physics than this binary's.
+fn other_physics_note(c: &pipeline::Collected) {
+    if c.other_physics > 0 {
+        eprintln!(
+            "note: {} of the runs in these tables were made by other physics than this binary's \
+             (kept; `runs.parquet` columns commit and physics, and the tables' metadata \
+             `runs_provenance`, say which)",
+            c.other_physics
+        );
+    }
 }

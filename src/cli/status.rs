@@ -54,6 +54,21 @@ pub fn status(folder: &Path, shards: Option<u64>) -> Result<(), Failure> {
     for w in &s.waiting {
         println!("  not planned yet: {w}");
     }
+    for (p, n) in &s.code {
+        let mark = if p.is_current() {
+            " (this binary's physics)"
+        } else {
+            ""
+        };
+        println!("  code: {n} runs by {p}{mark}");
+    }
+    if s.other_physics > 0 {
+        println!(
+            "  {} stored run(s) were made by other physics than this binary's: `pdstudy run` \
+             stops on them until given --rerun-stale or --keep-stale",
+            s.other_physics
+        );
+    }
     if s.stale > 0 {
         println!(
             "  {} stored record(s) belong to an older version of the study file",

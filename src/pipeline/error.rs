@@ -5,7 +5,7 @@ use crate::common::IoError;
 use crate::record::StoreError;
 use crate::report::ReportError;
 use crate::scene::{ParamError, SetupError};
-use crate::study::StudyError;
+use crate::study::{PhysicsCheck, RunError, StudyError};
 
 /// Why a command failed.
 #[derive(Debug, thiserror::Error)]
@@ -22,6 +22,10 @@ pub enum Error {
     /// A bad command-line value (`--shard`, `--snapshot`, `--metrics`, `--out`): the user's.
     #[error("{0}")]
     Usage(String),
+    /// Stored runs of other physics than this binary's, and neither `--rerun-stale` nor
+    /// `--keep-stale`: the user's choice to make.
+    #[error(transparent)]
+    OtherPhysics(#[from] PhysicsCheck),
     /// A run record could not be written: I/O.
     #[error(transparent)]
     Store(#[from] StoreError),
@@ -39,7 +43,21 @@ impl Error {
     pub fn is_user_error(&self) -> bool {
         matches!(
             self,
-            Error::Study(_) | Error::Param(_) | Error::Setup(_) | Error::Usage(_)
+            Error::Study(_)
+                | Error::Param(_)
+                | Error::Setup(_)
+                | Error::Usage(_)
+                | Error::OtherPhysics(_)
         )
+    }
+}
+
+impl From<RunError> for Error {
+    fn from(e: RunError) -> Error {
+        match e {
+            RunError::Store(s) => Error::Store(s),
+            RunError::Study(s) => Error::Study(s),
+            RunError::OtherPhysics(c) => Error::OtherPhysics(c),
+        }
     }
 }

@@ -11,7 +11,7 @@
 
 use crate::pipeline::Error;
 use crate::pipeline::study::{kept, waiting_text};
-use crate::record::{Store, StoredRuns};
+use crate::record::{Provenance, Store, StoredRuns};
 use crate::scene::Status as RunStatus;
 use crate::study::{Plan, shard_of};
 use std::collections::{HashMap, HashSet};
@@ -53,6 +53,11 @@ pub struct StudyStatus {
     pub waiting: Vec<String>,
     /// Stored records of no planned run (an older study file).
     pub stale: usize,
+    /// Which code made the stored runs of the plan: each (commit, physics) with its number
+    /// of distinct runs, this binary's physics first.
+    pub code: Vec<(Provenance, usize)>,
+    /// Of the stored runs of the plan, those of other physics than this binary's.
+    pub other_physics: usize,
 }
 
 /// The most common shard count among stored records (`shard = "i/N"`).
@@ -150,6 +155,22 @@ pub fn status(folder: &Path, shards: Option<u64>) -> Result<StudyStatus, Error> 
     }
     // Stored keys are distinct: the stale records are those no planned key found.
     let stale = stored.len() - found;
+    let mut code: HashMap<Provenance, usize> = HashMap::new();
+    let mut seen = HashSet::new();
+    for r in &plan.runs {
+        if seen.insert(r.key.as_str())
+            && let Some(rec) = stored.get(&r.key)
+        {
+            *code.entry((*rec.provenance).clone()).or_default() += 1;
+        }
+    }
+    let mut code: Vec<(Provenance, usize)> = code.into_iter().collect();
+    code.sort_by(|a, b| (!a.0.is_current(), &a.0).cmp(&(!b.0.is_current(), &b.0)));
+    let other_physics = code
+        .iter()
+        .filter(|(p, _)| !p.is_current())
+        .map(|(_, n)| n)
+        .sum();
     let sum = |f: &dyn Fn(&Counts) -> usize| per.iter().map(f).sum::<usize>();
     let total = Counts {
         shard: None,
@@ -172,5 +193,7 @@ pub fn status(folder: &Path, shards: Option<u64>) -> Result<StudyStatus, Error> 
         threads,
         waiting: waiting_text(&plan),
         stale,
+        code,
+        other_physics,
     })
 }

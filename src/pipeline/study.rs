@@ -8,7 +8,8 @@ use crate::record::{Store, StoredRuns};
 use crate::report::Collected;
 use crate::scene::{Estimate, Params};
 use crate::study::{
-    Executed, GridPoint, Plan, SeedRule, Shard, StudyError, StudyFile, Wait, records, records_of,
+    Executed, GridPoint, OtherPhysics, Plan, SeedRule, Shard, StudyError, StudyFile, Wait, records,
+    records_of,
 };
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -358,11 +359,15 @@ pub struct StudyDone {
 
 /// Runs the study's missing runs (of one shard, when given), then the second stages and
 /// bisection points they decide, and, unsharded, builds its tables.
+///
+/// Stored runs of other physics than this binary's stop the command before anything runs
+/// unless `physics` says to rerun or keep them ([`OtherPhysics`]).
 pub fn run_study(
     path: &Path,
     study: &StudyFile,
     shard: Option<Shard>,
     command: &str,
+    physics: OtherPhysics,
     notify: &(dyn Fn(Notice) + Sync),
 ) -> Result<StudyDone, Error> {
     // A folder that cannot be made is a bad `output` value, refused before anything runs.
@@ -374,10 +379,7 @@ pub fn run_study(
     if let Some(n) = keep_file(path, &kept_study(&study.output), "study")? {
         notify(Notice::Note(n));
     }
-    let done = crate::study::run_study(study, &store, shard, None).map_err(|e| match e {
-        crate::study::RunError::Store(s) => Error::Store(s),
-        crate::study::RunError::Study(s) => Error::Study(s),
-    })?;
+    let done = crate::study::run_study(study, &store, shard, None, physics)?;
     let other_shards_missing = match shard {
         Some(s) => {
             let mut seen = HashSet::new();

@@ -4,6 +4,7 @@
 use crate::pipeline::keep::{keep_file, kept_suite};
 use crate::pipeline::{Error, Notice};
 use crate::report::suite_tables::Written;
+use crate::study::OtherPhysics;
 use crate::study::suite::{Suite, SuiteKind};
 use std::path::Path;
 
@@ -77,13 +78,14 @@ pub fn run_suite(
     path: &Path,
     suite: &Suite,
     command: &str,
+    physics: OtherPhysics,
     notify: &dyn Fn(Notice),
 ) -> Result<SuiteDone, Error> {
     crate::report::create_dir(&suite.output)?;
     if let Some(n) = keep_file(path, &kept_suite(&suite.output), "suite")? {
         notify(Notice::Note(n));
     }
-    let (ran, failed) = suite.execute()?;
+    let (ran, failed) = suite.execute(physics)?;
     let results = suite.results()?;
     let written = crate::report::suite_tables::write(suite, &results, command)?;
     Ok(SuiteDone {

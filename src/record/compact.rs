@@ -16,7 +16,7 @@
 //! gives back the [`RunRecord`] with the plan's position and grid.
 
 use crate::common::Value;
-use crate::record::{Cost, MetricValue, RunRecord};
+use crate::record::{Cost, MetricValue, Provenance, RunRecord};
 use crate::scene::Status;
 use std::collections::HashSet;
 use std::sync::Arc;
@@ -29,6 +29,7 @@ pub type Text = Arc<str>;
 pub struct Texts {
     texts: HashSet<Text>,
     names: HashSet<Arc<[Text]>>,
+    provenances: HashSet<Arc<Provenance>>,
 }
 
 impl Texts {
@@ -40,6 +41,16 @@ impl Texts {
         let t: Text = Arc::from(s);
         self.texts.insert(t.clone());
         t
+    }
+
+    /// The shared copy of a record's provenance.
+    fn provenance(&mut self, p: Provenance) -> Arc<Provenance> {
+        if let Some(q) = self.provenances.get(&p) {
+            return q.clone();
+        }
+        let q = Arc::new(p);
+        self.provenances.insert(q.clone());
+        q
     }
 
     /// The shared copy of a record's list of metric names.
@@ -120,6 +131,8 @@ pub struct CompactRecord {
     pub curve: Box<[(f64, f64)]>,
     /// pdstudy version that ran it.
     pub version: Text,
+    /// The code that ran it (shared).
+    pub provenance: Arc<Provenance>,
     /// The shard that ran it (`i/N`), if sharded.
     pub shard: Option<Text>,
     /// As stored (see [`RunRecord::copy_of`]).
@@ -140,6 +153,7 @@ impl CompactRecord {
             cost: r.cost,
             curve: r.curve.into(),
             version: texts.text(&r.version),
+            provenance: texts.provenance(r.provenance),
             shard: r.shard.as_deref().map(|s| texts.text(s)),
             copy_of: r.copy_of,
         }
@@ -167,6 +181,7 @@ impl CompactRecord {
             cost: self.cost.clone(),
             curve: self.curve.to_vec(),
             version: self.version.to_string(),
+            provenance: (*self.provenance).clone(),
             shard: self.shard.as_deref().map(str::to_string),
             copy_of: self.copy_of,
         }
@@ -262,6 +277,11 @@ mod tests {
             cost,
             curve: vec![(0.0, 1.0), (1e-3, 2.0)],
             version: "0.1.0".into(),
+            provenance: Provenance {
+                commit: "abc".into(),
+                tree: "dirty".into(),
+                physics: "0123456789abcdef".into(),
+            },
             shard: Some("1/2".into()),
             copy_of: None,
         };
@@ -283,6 +303,7 @@ mod tests {
         let c2 = CompactRecord::new(r, &mut texts);
         assert!(Arc::ptr_eq(&c.names, &c2.names));
         assert!(Arc::ptr_eq(&c.study, &c2.study));
+        assert!(Arc::ptr_eq(&c.provenance, &c2.provenance));
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //! metric values, its cost and, for quasi-static runs, its force–displacement curve.
 
 use crate::common::Value;
+use crate::record::Provenance;
 use crate::scene::Status;
 use serde::{Deserialize, Serialize};
 
@@ -148,6 +149,10 @@ pub struct RunRecord {
     pub curve: Vec<(f64, f64)>,
     /// pdstudy version that ran it.
     pub version: String,
+    /// The code that ran it: commit, tree state, physics fingerprint (empty in records
+    /// written before it was recorded).
+    #[serde(default)]
+    pub provenance: Provenance,
     /// The shard that ran it (`i/N`), if sharded.
     pub shard: Option<String>,
     /// Set on the copies of a shared run (the seeds of a deterministic grid point, study::plan):

@@ -68,6 +68,12 @@ impl StoredRuns {
         self.get(key).is_some()
     }
 
+    /// Keeps only the records for which `keep` holds.
+    pub fn retain(&mut self, mut keep: impl FnMut(&CompactRecord) -> bool) {
+        self.digests.retain(|_, r| keep(r));
+        self.others.retain(|_, r| keep(r));
+    }
+
     /// Makes room for `n` more records with digest keys.
     pub fn reserve(&mut self, n: usize) {
         self.digests.reserve(n);

@@ -430,6 +430,7 @@ mod tests {
             cost: Cost::none(1),
             curve: Vec::new(),
             version: String::new(),
+            provenance: Default::default(),
             shard: None,
             copy_of,
         }

@@ -63,6 +63,9 @@ pub struct Collected {
     pub stale: usize,
     /// Stored runs not `ok`.
     pub failed: usize,
+    /// Distinct stored runs made by other physics than this binary's (kept: `--keep-stale`,
+    /// or `pdstudy collect` of an older folder); the tables' metadata say which.
+    pub other_physics: usize,
     /// `runs.parquet`.
     pub path: PathBuf,
 }
@@ -96,7 +99,8 @@ pub fn write_study(
     command: &str,
 ) -> Result<Collected, ReportError> {
     let present: Vec<PlacedRecord> = recs.iter().flatten().copied().collect();
-    let meta = metadata(study, command, None);
+    let (provenance, other_physics) = metadata::runs_provenance(&present);
+    let meta = metadata(study, command, None, &provenance);
     let path = folder.join("runs.parquet");
     write_parquet_rows(
         present.len(),
@@ -110,6 +114,7 @@ pub fn write_study(
         missing: plan.runs.len() - present.len(),
         stale,
         failed: present.iter().filter(|r| !r.is_ok()).count(),
+        other_physics,
         path,
     };
     let groups = groups::groups(plan, recs);

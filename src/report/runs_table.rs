@@ -112,6 +112,20 @@ pub fn table(study: &StudyFile, plan: &Plan, recs: &[PlacedRecord]) -> Result<Ta
     t.push("bond_updates_per_s", fl(&|c| c.bond_updates_per_s))?;
     t.push("threads", int(&|c| c.threads))?;
     t.push("version", text(&|r| r.version()))?;
+    // Which code made the run (null in records written before provenance was recorded).
+    let known = |r: &PlacedRecord| !r.provenance().is_unrecorded();
+    t.push(
+        "commit",
+        strs(&|r| known(r).then(|| r.provenance().commit.clone())),
+    )?;
+    t.push(
+        "tree",
+        strs(&|r| known(r).then(|| r.provenance().tree.clone())),
+    )?;
+    t.push(
+        "physics",
+        strs(&|r| known(r).then(|| r.provenance().physics.clone())),
+    )?;
     t.push("shard", strs(&|r| r.shard().map(str::to_string)))?;
     t.push(
         "copy_of",

@@ -1,15 +1,18 @@
-//! Executes the runs of a plan that are not stored yet ([`run_plan`]; [`run_study`] also
-//! plans and runs the second stages and bisection points the new records decide): in parallel over a rayon pool (outer
+//! Executes the runs of a study that are not stored yet ([`run_study`]: the plan's, then the
+//! second stages and bisection points the new records decide): in parallel over a rayon pool (outer
 //! parallelism across runs; each run's solver also splits its own work over the same pool, so
 //! when runs are fewer than threads the spare threads work inside the runs), each finished run
 //! stored at once. A failed, unstable or timed-out run is recorded with its status; the study
 //! goes on. A panic inside a run is caught and recorded as `failed` with its message.
 //!
-//! What happens to a run's fields (snapshot figures) is the caller's business: [`run_plan`]
+//! What happens to a run's fields (snapshot figures) is the caller's business: [`run_study`]
 //! hands every outcome to a callback, so this layer writes records and nothing else.
 
-use crate::record::{Cost, CrackHistory, RunMetrics, RunRecord, Store, StoreError, StoredRuns};
+use crate::record::{
+    Cost, CrackHistory, Provenance, RunMetrics, RunRecord, Store, StoreError, StoredRuns,
+};
 use crate::scene::{Observer, RunOutcome, RunRequest, Status};
+use crate::study::physics::{OtherPhysics, PhysicsCheck, drop_other_physics};
 use crate::study::plan::{GridPoint, Plan, PlannedRun};
 use crate::study::progress::Progress;
 use crate::study::{Shard, StudyError, StudyFile};
@@ -75,6 +78,7 @@ fn base_record(study: &StudyFile, plan: &Plan, run: &PlannedRun) -> RunRecord {
         cost: Cost::none(rayon::current_num_threads() as u64),
         curve: Vec::new(),
         version: env!("CARGO_PKG_VERSION").to_string(),
+        provenance: Provenance::current(),
         shard: None,
         copy_of: None,
     }
@@ -160,7 +164,7 @@ fn execute_inner(
     r
 }
 
-/// What a call of [`run_plan`] or [`run_study`] did.
+/// What a call of [`run_study`] did.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Executed {
     /// Runs of the plan in this shard.
@@ -225,35 +229,6 @@ fn execute_all(
     results.into_iter().collect()
 }
 
-/// Runs every run of the shard that has no stored record (or only a `timeout` one).
-pub fn run_plan(
-    study: &StudyFile,
-    plan: &Plan,
-    store: &Store,
-    shard: Option<Shard>,
-    on_outcome: Option<&OnOutcome>,
-) -> Result<Executed, StoreError> {
-    let (done, _) = store.all();
-    let mine = in_shard(plan, shard);
-    let todo = to_do(mine.iter().copied(), &done);
-    let recs = execute_all(study, plan, &todo, store, shard, on_outcome)?;
-    Ok(Executed {
-        in_shard: mine.len(),
-        already_done: stored_count(&mine, &done),
-        ran: todo.len(),
-        failed: recs.iter().filter(|r| !r.is_ok()).count(),
-    })
-}
-
-fn stored_count(runs: &[&PlannedRun], done: &StoredRuns) -> usize {
-    runs.iter()
-        .filter(|r| {
-            done.get(&r.key)
-                .is_some_and(|d| d.status != Status::Timeout)
-        })
-        .count()
-}
-
 /// What [`run_study`] leaves: the plan as the stored runs now decide it, and the records.
 pub struct StudyRuns {
     /// What this process ran.
@@ -272,13 +247,31 @@ pub struct StudyRuns {
 /// Unsharded, that is the whole study. A shard plans from every stored run, its own and
 /// the other shards' (re-read from the folder before every round), so all shards plan the
 /// same runs; what waits for another shard's pilot is left in [`Plan::waiting`].
+///
+/// Stored runs of other physics than this binary's are refused, rerun or kept as `physics`
+/// says ([`OtherPhysics`]); a refusal comes before anything runs.
 pub fn run_study(
     study: &StudyFile,
     store: &Store,
     shard: Option<Shard>,
     on_outcome: Option<&OnOutcome>,
+    physics: OtherPhysics,
 ) -> Result<StudyRuns, RunError> {
-    let (mut stored, _) = store.all();
+    let read = || {
+        let (mut stored, _) = store.all();
+        if physics == OtherPhysics::Rerun {
+            drop_other_physics(&mut stored);
+        }
+        stored
+    };
+    let mut stored = read();
+    if physics == OtherPhysics::Refuse {
+        let plan = Plan::resolve(study, &stored)?;
+        let check = PhysicsCheck::of(&plan, &stored, &study.output.display().to_string());
+        if check.other > 0 {
+            return Err(RunError::OtherPhysics(check));
+        }
+    }
     let before: HashSet<String> = stored
         .iter()
         .filter(|(_, r)| r.status != Status::Timeout)
@@ -313,7 +306,7 @@ pub fn run_study(
         tried.extend(recs.iter().map(|r| r.key.clone()));
         if shard.is_some() {
             // Other shards may have stored pilot runs meanwhile.
-            stored = store.all().0;
+            stored = read();
         }
         for r in recs {
             stored.insert(r);
@@ -330,4 +323,7 @@ pub enum RunError {
     /// A grid point added by the stored runs (a bisection point) has a refused parameter.
     #[error(transparent)]
     Study(#[from] StudyError),
+    /// Stored runs of other physics, and no choice made of what to do with them.
+    #[error("{0}")]
+    OtherPhysics(PhysicsCheck),
 }

@@ -7,7 +7,7 @@
 //! without compute time.
 
 use crate::common::Value;
-use crate::record::{CompactRecord, Cost, MetricValue, RunRecord, Store, StoredRuns};
+use crate::record::{CompactRecord, Cost, MetricValue, Provenance, RunRecord, Store, StoredRuns};
 use crate::scene::Status;
 use crate::study::{Plan, PlannedRun};
 use std::collections::HashMap;
@@ -101,6 +101,11 @@ impl<'a> PlacedRecord<'a> {
     /// The study's name.
     pub fn study(&self) -> &'a str {
         &self.record.study
+    }
+
+    /// The code that ran it.
+    pub fn provenance(&self) -> &'a Provenance {
+        &self.record.provenance
     }
 
     /// The pdstudy version that ran it.

@@ -63,6 +63,8 @@ pub fn record(
         cost,
         curve: Vec::new(),
         version: env!("CARGO_PKG_VERSION").into(),
+        // As if made by this binary: the synthetic values stand for its runs.
+        provenance: pdstudy::record::Provenance::current(),
         shard: None,
         copy_of: None,
     }

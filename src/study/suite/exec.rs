@@ -2,7 +2,8 @@
 //! and read back per case.
 
 use crate::record::{Store, StoreError};
-use crate::study::exec::{execute, to_do};
+use crate::study::exec::{RunError, execute, to_do};
+use crate::study::physics::{OtherPhysics, PhysicsCheck, drop_other_physics};
 use crate::study::progress::Progress;
 use crate::study::suite::{CaseResult, Suite};
 use crate::study::{Plan, PlannedRun, StudyFile, records};
@@ -10,7 +11,9 @@ use rayon::prelude::*;
 
 impl Suite {
     /// Runs everything not stored yet (one pool, one progress bar); returns (ran, not ok).
-    pub fn execute(&self) -> Result<(usize, usize), StoreError> {
+    /// Stored runs of other physics are refused (before anything runs), rerun or kept, as
+    /// `physics` says.
+    pub fn execute(&self, physics: OtherPhysics) -> Result<(usize, usize), RunError> {
         let mut todo: Vec<(&Store, &StudyFile, &Plan, &PlannedRun)> = Vec::new();
         let mut stores = Vec::new();
         for case in &self.cases {
@@ -22,7 +25,18 @@ impl Suite {
         for case in &self.cases {
             if let Ok((study, plan)) = &case.planned {
                 let store = next.next().expect("one store per planned case");
-                let (done, _) = store.all();
+                let (mut done, _) = store.all();
+                match physics {
+                    OtherPhysics::Refuse => {
+                        let folder = study.output.display().to_string();
+                        let check = PhysicsCheck::of(plan, &done, &folder);
+                        if check.other > 0 {
+                            return Err(RunError::OtherPhysics(check));
+                        }
+                    }
+                    OtherPhysics::Rerun => drop_other_physics(&mut done),
+                    OtherPhysics::Keep => {}
+                }
                 for run in to_do(&plan.runs, &done) {
                     todo.push((store, study, plan, run));
                 }
@@ -41,7 +55,7 @@ impl Suite {
         progress.finish();
         let mut failed = 0;
         for r in results {
-            failed += usize::from(r?);
+            failed += usize::from(r.map_err(RunError::Store)?);
         }
         Ok((todo.len(), failed))
     }
