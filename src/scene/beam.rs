@@ -21,11 +21,9 @@
 
 use crate::common::{Key, NON_NEGATIVE, POSITIVE, ParamSpec};
 use crate::model::{HeterogeneitySeed, Segment};
-use crate::scene::crack::{CrackFrame, CrackWatch, Mirror, NotchShape};
-use crate::scene::outcome::outcome;
+use crate::scene::crack::{CrackFrame, Mirror, NotchShape};
 use crate::scene::params::Params;
-use crate::scene::quasi_static::{self, Loading, QuasiStaticParams};
-use crate::scene::sampler::Sampler;
+use crate::scene::quasi_static::{self, Loading, QuasiStaticParams, Specimen};
 use crate::scene::setup::Common;
 use crate::scene::spec::{
     CRACK_THRESHOLD, HEIGHT, LENGTH, SPACING, common_defaults, with_common,
@@ -36,7 +34,6 @@ use crate::scene::{
 use crate::solver::PdSystem;
 use crate::solver::adr::Prescribed;
 use std::sync::OnceLock;
-use std::time::Instant;
 
 const SPAN: Key<f64> = Key::number("scene.span", "m", "distance between the supports", POSITIVE);
 const NOTCH_LENGTH: Key<f64> = Key::number(
@@ -238,14 +235,7 @@ pub fn build(req: &RunRequest) -> Result<Beam, SetupError> {
     })
 }
 
-/// The built beam as the quasi-static drivers take it.
-struct Assembled {
-    system: PdSystem,
-    frame: CrackFrame,
-    loading: Loading,
-}
-
-fn assemble(b: &BeamParams, req: &RunRequest) -> Result<Assembled, SetupError> {
+fn assemble(b: &BeamParams, req: &RunRequest) -> Result<Specimen, SetupError> {
     let c = &b.common;
     let dx = c.dx;
     let nx = c.cells(&LENGTH, b.length, 8)?;
@@ -353,7 +343,7 @@ fn assemble(b: &BeamParams, req: &RunRequest) -> Result<Assembled, SetupError> {
         view: (0.5 * l - 0.6 * h, 0.5 * l + 0.6 * h, 0.0, h),
         notch: NotchShape::Slot(0.5 * l - 0.5 * width, 0.5 * l + 0.5 * width, 0.0, notch),
     };
-    Ok(Assembled {
+    Ok(Specimen {
         system,
         frame,
         loading,
@@ -361,25 +351,9 @@ fn assemble(b: &BeamParams, req: &RunRequest) -> Result<Assembled, SetupError> {
 }
 
 fn load_to_fracture(req: RunRequest) -> Result<RunOutcome, SetupError> {
-    let t_setup = Instant::now();
     let beam = BeamParams::read(req.params)?;
-    quasi_static::check_snapshots(&beam.qs, &req.snapshots)?;
-    let Assembled {
-        system: mut sys,
-        frame,
-        loading,
-    } = assemble(&beam, &req)?;
-    let setup_s = t_setup.elapsed().as_secs_f64();
-    let start = Instant::now();
-    let initial_damage = sys.damage().mean_damage();
-    let mut watch = CrackWatch::new(frame, beam.crack_threshold, req.observer);
-    let mut sampler = Sampler::new(&req.snapshots, Some(&mut watch), req.deadline);
-    let d = quasi_static::drive(&mut sys, &loading, &beam.qs, &mut sampler)?;
-    let wall_s = start.elapsed().as_secs_f64();
-    let thickness = beam.common.thickness();
-    let mut out = outcome(&sys, Some(frame), thickness, initial_damage, wall_s);
-    d.into_outcome(&mut out, beam.qs.is_explicit(), sampler, setup_s);
-    out.crack = Some(watch.measure(&sys));
-    out.final_damage = Some(sys.damage());
-    Ok(out)
+    let (threshold, thickness) = (beam.crack_threshold, beam.common.thickness());
+    quasi_static::run(req, &beam.qs, threshold, thickness, |req| {
+        assemble(&beam, req)
+    })
 }

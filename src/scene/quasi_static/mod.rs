@@ -7,9 +7,10 @@
 
 mod drive;
 mod estimate;
+mod run;
 
-pub(crate) use drive::{check_snapshots, drive};
 pub(crate) use estimate::estimate;
+pub(crate) use run::{Specimen, run};
 
 use crate::common::{Key, NON_NEGATIVE, POSITIVE, ParamSpec, Range, Value};
 use crate::model::Lattice;
