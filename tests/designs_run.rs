@@ -1,8 +1,8 @@
 //! Designs end to end with the binary (issue 17): a Sobol design study and a
-//! `seeds = { pilot, max }` study run and resume (kill -9 then rerun = uninterrupted), give the
-//! same runs on 1 and 2 threads and across shards; adding Sobol points keeps the old runs;
-//! `pdstudy status` counts per shard with an ETA; `pdstudy scene --out` writes the final
-//! nephograms. Runs are small plates (Δx = 1 mm, 40 µs), well under a second each.
+//! `seeds = { pilot, max }` study run and resume (aborted after k records, then rerun =
+//! uninterrupted), give the same runs on 1 and 2 threads and across shards; adding Sobol
+//! points keeps the old runs; `pdstudy status` counts per shard with an ETA; `pdstudy scene
+//! --out` writes the final nephograms. Runs are small plates (Δx = 1 mm, 40 µs), well under a second each.
 
 mod designs_support;
 
@@ -81,24 +81,25 @@ names = ["crack_length", "initial_damage"]
 target_ci = { initial_damage = 1e-9 }
 "#;
 
-/// Runs `study` in a fresh folder `name` on one thread, killed (SIGKILL) once `after`
-/// records are stored, then rerun to the end.
+/// Runs `study` in a fresh folder `name` on one thread, aborted (SIGABRT, as abrupt as
+/// SIGKILL) by the runner's test hook `PDSTUDY_ABORT_AFTER_RECORDS` right after its `after`-th
+/// stored record, then rerun to the end.
 fn killed_then_rerun(name: &str, text: &str, after: usize) -> PathBuf {
     let d = tmp(name);
     let s = write(&d, text);
-    let mut child = Command::new(EXE)
+    let o = Command::new(EXE)
         .args(["--threads", "1", "run", s.to_str().unwrap()])
-        .stderr(std::process::Stdio::null())
-        .spawn()
+        .env("PDSTUDY_ABORT_AFTER_RECORDS", after.to_string())
+        .output()
         .unwrap();
-    let runs = d.join("out/runs");
-    let t0 = std::time::Instant::now();
-    while record_files(&runs) < after && t0.elapsed().as_secs() < 120 {
-        std::thread::sleep(std::time::Duration::from_millis(10));
-    }
-    child.kill().unwrap();
-    child.wait().unwrap();
-    assert!(record_files(&runs) >= after);
+    assert_eq!(
+        std::os::unix::process::ExitStatusExt::signal(&o.status),
+        Some(6),
+        "SIGABRT expected: {:?} {}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
+    assert_eq!(record_files(&d.join("out/runs")), after);
     run_ok(&["--threads", "1", "run", s.to_str().unwrap()]);
     d
 }

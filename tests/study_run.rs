@@ -1,6 +1,6 @@
 //! The study runner end to end (issue 5): a tiny study's table read back, 1 thread = 2 threads,
-//! three shards + collect = one run, kill -9 then rerun = uninterrupted, a changed study is not
-//! mixed with old results, an unwritable output folder is refused.
+//! three shards + collect = one run, aborted after k records then rerun = uninterrupted, a
+//! changed study is not mixed with old results, an unwritable output folder is refused.
 
 use pdstudy::table::{Column, Table, read_parquet};
 use std::path::{Path, PathBuf};
@@ -212,34 +212,32 @@ fn kill_then_rerun_equals_uninterrupted() {
     ]);
     let d = tmp("kill");
     let s = study(&d, 4, "0.5");
-    let mut child = Command::new(EXE)
+    // The runner's test hook aborts the process (as abruptly as kill -9) right after its
+    // third stored record: on one thread, exactly three records are on disk.
+    let o = Command::new(EXE)
         .args(["--threads", "1", "run", s.to_str().unwrap()])
-        .stderr(std::process::Stdio::null())
-        .spawn()
+        .env("PDSTUDY_ABORT_AFTER_RECORDS", "3")
+        .output()
         .unwrap();
-    let runs = d.join("out/runs");
+    assert_eq!(
+        std::os::unix::process::ExitStatusExt::signal(&o.status),
+        Some(6),
+        "SIGABRT expected: {:?} {}",
+        o.status,
+        String::from_utf8_lossy(&o.stderr)
+    );
     // Records live in runs/<first byte of the key>/<key>.json (record::Store).
-    let count = || {
-        std::fs::read_dir(&runs)
-            .map(|r| {
-                r.flatten()
-                    .filter_map(|sub| std::fs::read_dir(sub.path()).ok())
-                    .flat_map(|f| f.flatten())
-                    .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
-                    .count()
-            })
-            .unwrap_or(0)
-    };
-    let t0 = std::time::Instant::now();
-    while count() < 3 && t0.elapsed().as_secs() < 120 {
-        std::thread::sleep(std::time::Duration::from_millis(20));
-    }
-    child.kill().unwrap(); // SIGKILL
-    child.wait().unwrap();
-    let stored = count();
+    let stored: usize = std::fs::read_dir(d.join("out/runs"))
+        .unwrap()
+        .flatten()
+        .filter_map(|sub| std::fs::read_dir(sub.path()).ok())
+        .flat_map(|f| f.flatten())
+        .filter(|e| e.path().extension().is_some_and(|x| x == "json"))
+        .count();
+    assert_eq!(stored, 3, "aborted after 3 of 10 distinct runs");
     assert!(
-        (3..16).contains(&stored),
-        "killed after {stored} of 16 runs"
+        !d.join("out/runs.parquet").exists(),
+        "no table before the end"
     );
     run_ok(&["--threads", "1", "run", s.to_str().unwrap()]);
     assert_eq!(physics(&table(&d).0), physics(&table(&whole).0));

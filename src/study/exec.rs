@@ -217,12 +217,37 @@ fn execute_all(
         .map(|run| {
             let rec = execute(study, plan, run, shard, on_outcome);
             let res = store.put(&rec).map(|()| rec);
+            if res.is_ok() {
+                abort_after_records_hook();
+            }
             progress.done(res.as_ref().map_or(true, |r| !r.is_ok()));
             res
         })
         .collect();
     progress.finish();
     results.into_iter().collect()
+}
+
+/// Test hook for fault injection by an event, not a timer: with the environment variable
+/// `PDSTUDY_ABORT_AFTER_RECORDS=k` set, the process calls [`std::process::abort`] right after
+/// the k-th record it stores (as abrupt as `kill -9`: no destructors, no flush), so the
+/// kill-and-rerun tests (`tests/study_run.rs`, `tests/designs_run.rs`) interrupt a study at
+/// exactly k records. Not for users; unset or unparsable, it does nothing.
+fn abort_after_records_hook() {
+    use std::sync::OnceLock;
+    use std::sync::atomic::{AtomicU64, Ordering};
+    static LIMIT: OnceLock<Option<u64>> = OnceLock::new();
+    static STORED: AtomicU64 = AtomicU64::new(0);
+    let limit = LIMIT.get_or_init(|| {
+        std::env::var("PDSTUDY_ABORT_AFTER_RECORDS")
+            .ok()
+            .and_then(|v| v.parse().ok())
+    });
+    if let Some(k) = *limit
+        && STORED.fetch_add(1, Ordering::SeqCst) + 1 == k
+    {
+        std::process::abort();
+    }
 }
 
 /// Runs every run of the shard that has no stored record (or only a `timeout` one).
