@@ -4,8 +4,10 @@
 Usage: read_parquet.py FILE [METADATA_KEY]   (METADATA_KEY defaults to "pdstudy")
 
 Checks: pyarrow reads it; every string column is Arrow `string` or `large_string` (never
-`string_view`); float columns hold no NaN (nulls instead); the metadata key is present (its value is printed, parsed as JSON when it is
-JSON); pandas reads it; polars reads it when installed. Exits non-zero on the first failure.
+`string_view`); float columns hold no NaN (nulls instead); the metadata key is present in the
+Parquet footer and in the Arrow schema's metadata (its value is printed, parsed as JSON when
+it is JSON); pandas reads it; polars reads it and its metadata when installed. Exits non-zero
+on the first failure.
 """
 
 import json
@@ -57,6 +59,9 @@ def main():
     except ValueError:
         pass
     print(f"metadata {key.decode()!r}: {value}")
+    schema_meta = table.schema.metadata or {}
+    if schema_meta.get(key) != meta[key]:
+        fail(f"metadata key {key.decode()!r} is not in the Arrow schema's metadata")
 
     import pandas as pd
 
@@ -76,6 +81,8 @@ def main():
         except Exception as e:  # noqa: BLE001
             fail(f"polars {pl.__version__} cannot read {path}: {e}")
         print(f"polars {pl.__version__}: shape {pdf.shape}, schema {dict(pdf.schema)}")
+        if pl.read_parquet_metadata(path).get(key.decode()) != meta[key].decode():
+            fail(f"polars does not read the metadata key {key.decode()!r}")
     print("OK")
 
 

@@ -1,11 +1,15 @@
-//! Parquet tables: round trips, metadata, zero rows, bad input, unwritable paths, and the
-//! Arrow string type stored in the file (plain UTF-8, never `string_view`).
+//! Parquet tables: round trips, metadata, zero rows, bad input, unwritable paths, the Arrow
+//! string type stored in the file (plain UTF-8, never `string_view`), long tables written one
+//! row group at a time, and the files read by pyarrow, pandas and polars
+//! (`tests/read_parquet.py`, where a Python with them is found).
 
 use std::fs;
 use std::path::{Path, PathBuf};
 
 use base64::Engine;
-use pdstudy::table::{Column, Table, TableError, read_parquet, write_parquet};
+use pdstudy::table::{
+    Column, ROW_GROUP, Table, TableError, read_parquet, write_parquet, write_parquet_rows,
+};
 
 /// A fresh folder for one test under the system temp folder.
 fn scratch(name: &str) -> PathBuf {
@@ -299,4 +303,126 @@ fn sample_file_for_external_readers() {
     };
     write_parquet(&sample_table(), &sample_metadata(), &path).unwrap();
     assert!(read_parquet(&path).is_ok());
+}
+
+/// Rows `range` of a long table: every column type, nulls and non-finite floats included.
+fn long_rows(range: std::ops::Range<usize>) -> Table {
+    let mut t = Table::new();
+    let f = |i: usize| match i % 7 {
+        0 => None,
+        1 => Some(f64::NAN),
+        _ => Some(i as f64 * 0.5 - 3.0),
+    };
+    t.push(
+        "i",
+        Column::I64(range.clone().map(|i| Some(i as i64)).collect()),
+    )
+    .unwrap();
+    t.push("x", Column::F64(range.clone().map(f).collect()))
+        .unwrap();
+    t.push(
+        "b",
+        Column::Bool(
+            range
+                .clone()
+                .map(|i| (i % 5 != 0).then_some(i % 2 == 0))
+                .collect(),
+        ),
+    )
+    .unwrap();
+    t.push(
+        "s",
+        Column::Str(
+            range
+                .map(|i| (i % 3 != 0).then(|| format!("run-{i}")))
+                .collect(),
+        ),
+    )
+    .unwrap();
+    t
+}
+
+#[test]
+fn a_long_table_is_written_one_row_group_at_a_time() {
+    let dir = scratch("rows");
+    let path = dir.join("runs.parquet");
+    let rows = 2 * ROW_GROUP + 5;
+    let build = |r: std::ops::Range<usize>| Ok(long_rows(r));
+    write_parquet_rows(rows, &build, &sample_metadata(), &path).unwrap();
+    let mut file = fs::File::open(&path).unwrap();
+    let meta = polars_parquet::read::read_metadata(&mut file).unwrap();
+    let groups: Vec<usize> = meta.row_groups.iter().map(|g| g.num_rows()).collect();
+    assert_eq!(groups, [ROW_GROUP, ROW_GROUP, 5]);
+    let (back, kv) = read_parquet(&path).unwrap();
+    assert_eq!(kv, sample_metadata());
+    // The whole table as one, non-finite floats as null.
+    let mut whole = long_rows(0..rows);
+    if let Some((_, Column::F64(v))) = whole.columns.iter_mut().find(|(n, _)| n == "x") {
+        v.iter_mut().for_each(|x| *x = x.filter(|x| x.is_finite()));
+    }
+    assert_eq!(back, whole);
+    assert_eq!(
+        stored_arrow_types(&path)[3],
+        ("s".into(), "LargeUtf8".into())
+    );
+
+    // A table of at most one row group is the file write_parquet writes, byte for byte.
+    let small = dir.join("small.parquet");
+    write_parquet_rows(10, &build, &sample_metadata(), &small).unwrap();
+    let one = dir.join("one.parquet");
+    write_parquet(&long_rows(0..10), &sample_metadata(), &one).unwrap();
+    assert_eq!(fs::read(&small).unwrap(), fs::read(&one).unwrap());
+
+    // A row group with other columns than the first is refused, and nothing is left.
+    let bad = dir.join("bad.parquet");
+    let other = |r: std::ops::Range<usize>| {
+        let mut t = long_rows(r.clone());
+        if r.start > 0 {
+            t.columns.pop();
+        }
+        Ok(t)
+    };
+    let err = write_parquet_rows(ROW_GROUP + 1, &other, &[], &bad).unwrap_err();
+    assert!(matches!(err, TableError::InvalidTable { .. }), "{err}");
+    assert!(!bad.exists());
+}
+
+/// `tests/read_parquet.py` on a small and a long table: pyarrow reads every string column as
+/// `string` or `large_string`, no float as NaN, the metadata in the footer, the Arrow schema
+/// and polars' reader, and pandas and polars read the file. Skipped (with a note) where
+/// `$PDSTUDY_PYTHON` (else `python3`) has no pyarrow, pandas and polars.
+#[test]
+fn pyarrow_pandas_and_polars_read_the_files() {
+    let python = std::env::var("PDSTUDY_PYTHON").unwrap_or_else(|_| "python3".into());
+    let probe = std::process::Command::new(&python)
+        .args(["-c", "import pyarrow, pandas, polars"])
+        .output();
+    if !probe.is_ok_and(|o| o.status.success()) {
+        eprintln!(
+            "skipped: {python} has no pyarrow, pandas and polars (set PDSTUDY_PYTHON to a venv's python)"
+        );
+        return;
+    }
+    let dir = scratch("external");
+    let small = dir.join("small.parquet");
+    write_parquet(&sample_table(), &sample_metadata(), &small).unwrap();
+    let long = dir.join("long.parquet");
+    let build = |r: std::ops::Range<usize>| Ok(long_rows(r));
+    write_parquet_rows(ROW_GROUP + 3, &build, &sample_metadata(), &long).unwrap();
+    let script = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/read_parquet.py");
+    for (path, rows) in [(&small, 6), (&long, ROW_GROUP + 3)] {
+        let out = std::process::Command::new(&python)
+            .args([script, path.to_str().unwrap()])
+            .output()
+            .unwrap();
+        let text = String::from_utf8_lossy(&out.stdout);
+        assert!(
+            out.status.success(),
+            "{text}{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert!(text.contains(&format!("{rows} rows, 4 columns")), "{text}");
+        assert!(text.contains("string columns (plain UTF-8): ['"), "{text}");
+        assert!(text.ends_with("OK\n"), "{text}");
+    }
 }

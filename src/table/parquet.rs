@@ -1,11 +1,29 @@
 //! Parquet write and read of a [`Table`].
 //!
-//! Polars' own `ParquetWriter` (0.55) always converts to the newest Arrow compatibility level,
-//! which stores strings as `Utf8View` (`string_view`) in the file's `ARROW:schema`. So the
-//! writer here converts the frame with [`CompatLevel::oldest`] (strings become `LargeUtf8`)
-//! and drives the lower-level `polars_parquet` file writer itself. The key–value metadata goes
-//! into the Parquet footer and into the Arrow schema's metadata (`schema_key`), where pyarrow
-//! and polars look for it.
+//! Strings are written as plain UTF-8 (`LargeUtf8`, pyarrow's `large_string`), never
+//! `Utf8View` (`string_view`, SPEC §4), and the key–value metadata goes into the Parquet
+//! footer and into the Arrow schema's own metadata (`schema_key`), where pyarrow and polars
+//! look for it. Polars' public writing API (0.55.2) can do neither, so this module converts
+//! the frame with [`CompatLevel::oldest`] and drives the lower-level `polars_parquet` file
+//! writer itself, one row group at a time:
+//!
+//! - `ParquetWriter::batched` converts the schema at a fixed `CompatLevel::newest()`
+//!   (polars-io 0.55.2 `src/parquet/write/writer.rs:119`), and `BatchedWriter::write_batch`
+//!   and `encode_and_compress` encode the arrays at `CompatLevel::newest()`
+//!   (`src/parquet/write/batched_writer.rs:54`, `:165`); neither takes a compatibility level.
+//! - `ParquetWriteOptions::compat_level` (`src/parquet/write/options.rs:27`) is read only by
+//!   the streaming engine's sink (polars-stream 0.55.2
+//!   `src/nodes/io_sinks/writers/mod.rs:39`), i.e. `LazyFrame::sink_parquet` behind the
+//!   `lazy` and `new_streaming` features: a whole query engine to build, fed by a lazy
+//!   frame, not by row groups built on demand as [`write_parquet_rows`] needs.
+//! - Polars' writers make the `ARROW:schema` entry with `schema_to_metadata_key`, which
+//!   serialises the schema with no metadata (polars-parquet 0.55.2
+//!   `src/arrow/write/schema.rs:73`, `:75`; polars' `ArrowSchema` has no schema-level
+//!   metadata to pass); `KeyValueMetadata` only adds footer entries beside it
+//!   (`BatchedWriter::finish`, `batched_writer.rs:128`). So the metadata would reach the
+//!   footer but not the Arrow schema, where `tests/designs_parquet.rs` reads it.
+//!
+//! The direct dependencies `polars-arrow`, `polars-parquet` and `base64` stay for this.
 
 use std::borrow::Cow;
 use std::fs::File;
