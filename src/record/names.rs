@@ -1,100 +1,23 @@
-//! The metrics a study can ask for, by column name, and what they need from a run.
+//! The metrics a study can ask for, by column name ([`METRICS`]), and what they need from a
+//! run.
 
+use crate::record::{METRICS, MetricDef, MetricKind};
 use crate::scene::params::nearest;
 
-/// Every metric a study can ask for (SPEC §3), by its column name.
-pub const METRICS: [&str; 35] = [
-    "crack_length",
-    "crack_tip_x",
-    "crack_tip_y",
-    "deflection_angle",
-    "abs_deflection",
-    "deflection_resolution",
-    "lateral_offset",
-    "abs_lateral_offset",
-    "branch_count",
-    "branched",
-    "branching_time",
-    "branch_point_x",
-    "branch_point_y",
-    "branch_angle_high",
-    "branch_angle_low",
-    "branch_angle_resolution",
-    "asymmetry_index",
-    "max_crack_speed",
-    "mean_crack_speed",
-    "max_speed_resolution",
-    "mean_speed_resolution",
-    "max_speed_ratio",
-    "mean_speed_ratio",
-    "peak_load",
-    "displacement_at_peak",
-    "dissipated_energy",
-    "energy_error",
-    "damped_energy",
-    "initial_damage",
-    "final_damage",
-    "rayleigh_speed",
-    "max_displacement",
-    "non_finite",
-    "validation_value",
-    "validation_error",
-];
+/// The metric called `name`, if there is one.
+pub fn metric(name: &str) -> Option<&'static MetricDef> {
+    METRICS.iter().find(|m| m.name == name)
+}
 
-/// Metrics that need the crack's history (the samples during the run), not just its end.
-const HISTORY: [&str; 8] = [
-    "branched",
-    "branching_time",
-    "max_crack_speed",
-    "mean_crack_speed",
-    "max_speed_ratio",
-    "mean_speed_ratio",
-    "max_speed_resolution",
-    "mean_speed_resolution",
-];
-
-/// The metric that carries a metric's resolution run by run (SPEC §3 revision 2), where the
-/// resolution depends on the run (the fitted length of an angle, the sampling of a speed);
-/// requesting the metric requests its resolution too. Lengths and positions have the lattice
-/// spacing as their resolution and branching times the sample interval: those come from the
-/// parameters and need no column.
-pub const RESOLVED_BY: [(&str, &str); 8] = [
-    ("deflection_angle", "deflection_resolution"),
-    ("abs_deflection", "deflection_resolution"),
-    ("branch_angle_high", "branch_angle_resolution"),
-    ("branch_angle_low", "branch_angle_resolution"),
-    ("max_crack_speed", "max_speed_resolution"),
-    ("max_speed_ratio", "max_speed_resolution"),
-    ("mean_crack_speed", "mean_speed_resolution"),
-    ("mean_speed_ratio", "mean_speed_resolution"),
-];
-
-/// The metric holding `metric`'s run-by-run resolution, if it has one.
+/// The metric holding `metric`'s run-by-run resolution, if it has one (SPEC §3 revision 2):
+/// requesting the metric requests its resolution too.
 pub fn resolution_metric(metric: &str) -> Option<&'static str> {
-    RESOLVED_BY
-        .iter()
-        .find(|(m, _)| *m == metric)
-        .map(|(_, r)| *r)
+    self::metric(metric)?.resolution.carrier()
 }
 
-/// How a metric is typed in the tables.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum MetricKind {
-    /// A number (f64).
-    Float,
-    /// A count (i64).
-    Int,
-    /// A yes/no, summarised as a proportion.
-    Bool,
-}
-
-/// The table type of a metric.
+/// The table type of a metric (a number for a name that is none).
 pub fn metric_kind(name: &str) -> MetricKind {
-    match name {
-        "branch_count" => MetricKind::Int,
-        "branched" | "non_finite" => MetricKind::Bool,
-        _ => MetricKind::Float,
-    }
+    metric(name).map_or(MetricKind::Float, |m| m.kind)
 }
 
 /// A metric name that is not one of [`METRICS`].
@@ -117,25 +40,25 @@ impl MetricSet {
     /// Every metric.
     pub fn all() -> MetricSet {
         MetricSet {
-            names: METRICS.to_vec(),
+            names: METRICS.iter().map(|m| m.name).collect(),
         }
     }
 
     /// Parses metric names (duplicates dropped; each metric's resolution metric added after
-    /// the names given, see [`RESOLVED_BY`]); an unknown one is an error naming the nearest
-    /// valid name.
+    /// the names given, see [`resolution_metric`]); an unknown one is an error naming the
+    /// nearest valid name.
     pub fn parse<'a>(names: impl IntoIterator<Item = &'a str>) -> Result<MetricSet, UnknownMetric> {
         let mut out = Vec::new();
         for n in names {
             let n = n.trim();
-            match METRICS.iter().find(|m| **m == n) {
+            match metric(n) {
                 Some(m) => {
-                    if !out.contains(m) {
-                        out.push(*m)
+                    if !out.contains(&m.name) {
+                        out.push(m.name)
                     }
                 }
                 None => {
-                    let hint = nearest(n, METRICS.iter().copied())
+                    let hint = nearest(n, METRICS.iter().map(|m| m.name))
                         .map(|h| format!("; did you mean `{h}`?"))
                         .unwrap_or_default();
                     return Err(UnknownMetric {
@@ -168,6 +91,8 @@ impl MetricSet {
     /// Whether the run must keep the crack's history (a [`crate::record::CrackHistory`]); the
     /// other crack metrics come from the final crack alone.
     pub fn needs_history(&self) -> bool {
-        self.names.iter().any(|n| HISTORY.contains(n))
+        self.names
+            .iter()
+            .any(|n| metric(n).is_some_and(|m| m.needs_history))
     }
 }

@@ -1,11 +1,68 @@
 //! One value per metric of a finished run (SPEC §3), from its outcome and, where needed, its
-//! crack history.
+//! crack history: every entry of [`METRICS`] evaluated once ([`MetricValues`]), and the same
+//! values as typed fields for the readers that name them (the scene command's line, its
+//! `summary.json`, the paper figures' verdicts).
 
-use crate::metrics;
-use crate::record::{CrackHistory, MetricValue};
+use crate::record::{CrackHistory, Finished, METRICS, MetricValue, metric};
 use crate::scene::RunOutcome;
 
-/// One value per metric (SPEC §3); None where undefined.
+/// The value of every metric of [`METRICS`] for one run, in table order; None where
+/// undefined or not finite.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MetricValues {
+    values: Vec<Option<MetricValue>>,
+}
+
+impl MetricValues {
+    /// Every metric of a finished run. `crack` is the history the run's observer kept, if one
+    /// was needed; the final crack is the one the scene measured.
+    pub fn of(out: &RunOutcome, crack: Option<&CrackHistory>) -> MetricValues {
+        let run = Finished::new(out, crack);
+        let finite = |v: MetricValue| match v {
+            MetricValue::Float(x) if !x.is_finite() => None,
+            v => Some(v),
+        };
+        MetricValues {
+            values: METRICS
+                .iter()
+                .map(|m| (m.value)(&run).and_then(finite))
+                .collect(),
+        }
+    }
+
+    /// The value of the metric called `name`; None where undefined, not finite, or no metric.
+    pub fn get(&self, name: &str) -> Option<&MetricValue> {
+        let i = METRICS.iter().position(|m| m.name == name);
+        debug_assert!(i.is_some(), "`{name}` is no metric of the table");
+        self.values.get(i?)?.as_ref()
+    }
+
+    /// A numeric metric's value (a count as a number); None for yes/no values.
+    pub fn float(&self, name: &str) -> Option<f64> {
+        match *self.get(name)? {
+            MetricValue::Float(x) => Some(x),
+            MetricValue::Int(i) => Some(i as f64),
+            MetricValue::Bool(_) => None,
+        }
+    }
+
+    fn int(&self, name: &str) -> Option<i64> {
+        match *self.get(name)? {
+            MetricValue::Int(i) => Some(i),
+            _ => None,
+        }
+    }
+
+    fn flag(&self, name: &str) -> Option<bool> {
+        match *self.get(name)? {
+            MetricValue::Bool(b) => Some(b),
+            _ => None,
+        }
+    }
+}
+
+/// The metrics of a run as typed fields (SPEC §3), read off its [`MetricValues`]; None
+/// where undefined, NaN for an always-defined number that was not finite.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RunMetrics {
     /// Length of the main crack path, m.
@@ -71,135 +128,58 @@ pub struct RunMetrics {
     pub validation_value: Option<f64>,
     /// Validation scenes: measured/expected − 1.
     pub validation_error: Option<f64>,
+    /// Every metric's value, the fields' source.
+    pub values: MetricValues,
 }
 
 impl RunMetrics {
     /// Metrics of a finished run. `crack` is the history the run's observer kept, if one was
     /// needed; the final crack is the one the scene measured.
     pub fn of(out: &RunOutcome, crack: Option<&CrackHistory>) -> RunMetrics {
-        let fin = out.crack.as_ref();
-        let dynamic = out.increments == 0;
-        let mat = &out.material;
-        let rayleigh = metrics::rayleigh_speed(
-            mat.youngs_modulus,
-            mat.density,
-            mat.plane.poisson_ratio(),
-            mat.plane == crate::model::PlaneMode::Stress,
-        );
-        // Speeds are fitted over windows of at least 2δ of crack advance (SPEC §3 revision 2);
-        // a quasi-static history is ordered by increment, not time, and has no speed.
-        let fit = metrics::SpeedFit::for_horizon(out.frame.map_or(0.0, |f| f.horizon), out.dx);
-        let (branching_time, speeds) = match crack {
-            Some(c) => {
-                let bt = metrics::branching_time(&c.branch_history);
-                let sp = dynamic.then(|| metrics::fit_crack_speeds(&c.length_history, &fit));
-                (bt, sp)
-            }
-            None => (None, None),
-        };
-        let speeds = speeds.as_ref();
-        // The two branches that bound the crack's spread: the largest and smallest angle.
-        let angles: Vec<(f64, Option<f64>)> = fin
-            .map(|m| {
-                m.branches
-                    .iter()
-                    .filter_map(|b| b.angle.map(|a| (a, b.angle_resolution)))
-                    .collect()
-            })
-            .unwrap_or_default();
-        let high = angles.iter().copied().max_by(|a, b| a.0.total_cmp(&b.0));
-        let low = angles.iter().copied().min_by(|a, b| a.0.total_cmp(&b.0));
-        let (branch_angles, branch_angle_resolution) = match (high, low) {
-            (Some(h), Some(l)) if angles.len() >= 2 => (
-                Some((h.0, l.0)),
-                h.1.zip(l.1).map(|(a, b)| a.max(b)).or(h.1).or(l.1),
-            ),
-            _ => (None, None),
-        };
-        let has_history = crack.is_some_and(|c| !c.branch_history.is_empty());
-        let crack_length = fin.map(|m| m.crack_length);
+        let v = MetricValues::of(out, crack);
+        let f = |n: &str| v.float(n);
+        let pair = |x: &str, y: &str| f(x).zip(f(y));
+        let always = |n: &str| f(n).unwrap_or(f64::NAN);
         RunMetrics {
-            crack_length,
-            crack_tip: fin.and_then(|m| m.crack_tip),
-            deflection_angle: fin.and_then(|m| m.deflection_angle),
-            abs_deflection: fin.and_then(|m| m.abs_deflection),
-            deflection_resolution: fin.and_then(|m| m.deflection_resolution),
-            lateral_offset: fin.and_then(|m| m.lateral_offset),
-            branch_count: fin.map(|m| m.branch_count as i64),
-            // Branching is a property of the history: without samples it is undefined.
-            branched: has_history.then_some(branching_time.is_some()),
-            branching_time: if dynamic { branching_time } else { None },
-            branch_point: fin.and_then(|m| m.branch_point),
-            branch_angles,
-            branch_angle_resolution,
-            asymmetry_index: fin.and_then(|m| m.asymmetry_index),
-            max_crack_speed: speeds.and_then(|s| s.max_crack_speed),
-            mean_crack_speed: speeds.and_then(|s| s.mean_crack_speed),
-            max_speed_resolution: speeds.and_then(|s| s.max_speed_resolution),
-            mean_speed_resolution: speeds.and_then(|s| s.mean_speed_resolution),
-            max_speed_ratio: metrics::speed_ratio(speeds.and_then(|s| s.max_crack_speed), rayleigh),
-            mean_speed_ratio: metrics::speed_ratio(
-                speeds.and_then(|s| s.mean_crack_speed),
-                rayleigh,
-            ),
-            rayleigh_speed: rayleigh,
-            peak_load: out.peak_load,
-            displacement_at_peak: out.displacement_at_peak,
-            dissipated_energy: out.energies.dissipated,
-            energy_error: out.energy_error.is_finite().then_some(out.energy_error),
-            damped_energy: out.damped_energy,
-            initial_damage: out.initial_damage,
-            final_damage: out.final_damage.as_ref().map(|d| d.mean_damage()),
-            max_displacement: out.max_displacement,
-            non_finite: out.non_finite,
-            validation_value: out.validation.as_ref().map(|v| v.measured),
-            validation_error: out.validation.as_ref().map(|v| v.error),
+            crack_length: f("crack_length"),
+            crack_tip: pair("crack_tip_x", "crack_tip_y"),
+            deflection_angle: f("deflection_angle"),
+            abs_deflection: f("abs_deflection"),
+            deflection_resolution: f("deflection_resolution"),
+            lateral_offset: f("lateral_offset"),
+            branch_count: v.int("branch_count"),
+            branched: v.flag("branched"),
+            branching_time: f("branching_time"),
+            branch_point: pair("branch_point_x", "branch_point_y"),
+            branch_angles: pair("branch_angle_high", "branch_angle_low"),
+            branch_angle_resolution: f("branch_angle_resolution"),
+            asymmetry_index: f("asymmetry_index"),
+            max_crack_speed: f("max_crack_speed"),
+            mean_crack_speed: f("mean_crack_speed"),
+            max_speed_resolution: f("max_speed_resolution"),
+            mean_speed_resolution: f("mean_speed_resolution"),
+            max_speed_ratio: f("max_speed_ratio"),
+            mean_speed_ratio: f("mean_speed_ratio"),
+            rayleigh_speed: f("rayleigh_speed"),
+            peak_load: f("peak_load"),
+            displacement_at_peak: f("displacement_at_peak"),
+            dissipated_energy: always("dissipated_energy"),
+            energy_error: f("energy_error"),
+            damped_energy: f("damped_energy"),
+            initial_damage: always("initial_damage"),
+            final_damage: f("final_damage"),
+            max_displacement: always("max_displacement"),
+            non_finite: v.flag("non_finite").unwrap_or(true),
+            validation_value: f("validation_value"),
+            validation_error: f("validation_error"),
+            values: v,
         }
     }
 }
 
-fn f(v: Option<f64>) -> Option<MetricValue> {
-    v.filter(|x| x.is_finite()).map(MetricValue::Float)
-}
-
-/// The value of a named metric ([`crate::record::METRICS`]); None where undefined or not finite.
+/// The value of a named metric ([`METRICS`]); None where undefined, not finite, or not a
+/// metric.
 pub fn metric_value(m: &RunMetrics, name: &str) -> Option<MetricValue> {
-    match name {
-        "crack_length" => f(m.crack_length),
-        "crack_tip_x" => f(m.crack_tip.map(|p| p.0)),
-        "crack_tip_y" => f(m.crack_tip.map(|p| p.1)),
-        "deflection_angle" => f(m.deflection_angle),
-        "abs_deflection" => f(m.abs_deflection),
-        "deflection_resolution" => f(m.deflection_resolution),
-        "lateral_offset" => f(m.lateral_offset),
-        "abs_lateral_offset" => f(m.lateral_offset.map(f64::abs)),
-        "branch_count" => m.branch_count.map(MetricValue::Int),
-        "branched" => m.branched.map(MetricValue::Bool),
-        "branching_time" => f(m.branching_time),
-        "branch_point_x" => f(m.branch_point.map(|p| p.0)),
-        "branch_point_y" => f(m.branch_point.map(|p| p.1)),
-        "branch_angle_high" => f(m.branch_angles.map(|a| a.0)),
-        "branch_angle_low" => f(m.branch_angles.map(|a| a.1)),
-        "branch_angle_resolution" => f(m.branch_angle_resolution),
-        "asymmetry_index" => f(m.asymmetry_index),
-        "max_crack_speed" => f(m.max_crack_speed),
-        "mean_crack_speed" => f(m.mean_crack_speed),
-        "max_speed_resolution" => f(m.max_speed_resolution),
-        "mean_speed_resolution" => f(m.mean_speed_resolution),
-        "max_speed_ratio" => f(m.max_speed_ratio),
-        "mean_speed_ratio" => f(m.mean_speed_ratio),
-        "peak_load" => f(m.peak_load),
-        "displacement_at_peak" => f(m.displacement_at_peak),
-        "dissipated_energy" => f(Some(m.dissipated_energy)),
-        "energy_error" => f(m.energy_error),
-        "damped_energy" => f(m.damped_energy),
-        "initial_damage" => f(Some(m.initial_damage)),
-        "final_damage" => f(m.final_damage),
-        "rayleigh_speed" => f(m.rayleigh_speed),
-        "max_displacement" => f(Some(m.max_displacement)),
-        "non_finite" => Some(MetricValue::Bool(m.non_finite)),
-        "validation_value" => f(m.validation_value),
-        "validation_error" => f(m.validation_error),
-        _ => None,
-    }
+    metric(name)?;
+    m.values.get(name).cloned()
 }

@@ -13,6 +13,7 @@ use crate::figures::FigureError;
 use crate::figures::chart::{
     Axis, Chart, Color, CurveGroup, Interval, Layer, Point, RefLine, Series, StripChart, StripGroup,
 };
+use crate::record::{self, ChartRule, Statistic};
 use crate::report::ReportError;
 use crate::report::groups::{Group, summarised};
 use crate::report::present::{self, grid_label};
@@ -73,19 +74,21 @@ fn context(g: &Group, skip: usize) -> String {
     }
 }
 
-/// Stored value → shown value for `metric` at grid point `g` (peak loads per mm of thickness).
+/// Stored value → shown value for `metric` at grid point `g`: its unit's scale and its
+/// chart rule (a force per mm of the grid point's thickness).
 fn scale(metric: &str, g: &Group) -> f64 {
-    let s = present::metric(metric).scale;
-    if metric == "peak_load" {
-        s * 1e-3 / g.thickness
-    } else {
-        s
+    let Some(m) = record::metric(metric) else {
+        return 1.0;
+    };
+    match m.chart {
+        ChartRule::Scaled => m.unit.scale,
+        ChartRule::PerMmOfThickness => m.unit.scale * 1e-3 / g.thickness,
     }
 }
 
 /// The summary row of a metric at a group as a chart point at abscissa `x`.
 fn point(g: &Group, r: &Row, x: f64) -> Option<Point> {
-    let k = scale(&r.metric, g);
+    let k = scale(r.metric, g);
     let y = r.mean? * k;
     Some(if r.deterministic {
         Point::exact(x, y)
@@ -94,7 +97,9 @@ fn point(g: &Group, r: &Row, x: f64) -> Option<Point> {
             // A t interval from two runs (t = 12.7 at 1 df) would set the axis and hide every
             // other point: below MIN_N_FOR_BAR a mean is drawn without a bar (the interval stays
             // in summary.parquet). Wilson intervals of proportions are bounded and always drawn.
-            (Some(lo), Some(hi)) if r.kind == "proportion" || r.n_valid >= MIN_N_FOR_BAR => {
+            (Some(lo), Some(hi))
+                if r.kind == Statistic::Proportion || r.n_valid >= MIN_N_FOR_BAR =>
+            {
                 Point::mean(x, y, lo * k, hi * k, r.n_valid)
             }
             _ => Point {
@@ -270,7 +275,8 @@ pub fn write(
         });
         Ok(())
     };
-    for (metric, is_flag) in summarised(study) {
+    for def in summarised(study) {
+        let (metric, is_flag) = (def.name, def.statistic == Statistic::Proportion);
         let shown = present::metric(metric);
         // A metric the scene never defines (e.g. the beam's peak load in a plate study), or
         // one that never changes, gets no figure.
@@ -286,7 +292,7 @@ pub fn write(
             };
             let title = format!("{} against {against} ({pct:.0} % CI)", shown.label);
             let mut chart = s.into_iter().fold(
-                Chart::new(title.clone(), Axis::linear(xl), Axis::linear(shown.label))
+                Chart::new(title.clone(), Axis::linear(xl), Axis::linear(&shown.label))
                     .subtitled(subtitle.clone()),
                 |c, s| c.with(Layer::Series(s)),
             );
@@ -317,7 +323,7 @@ pub fn write(
                     Chart::new(
                         title.clone(),
                         Axis::linear(xl),
-                        Axis::linear(shown.label).including(&[0.0, 1.0]),
+                        Axis::linear(&shown.label).including(&[0.0, 1.0]),
                     )
                     .subtitled(subtitle.clone()),
                     |c, s| c.with(Layer::Series(s)),
@@ -350,7 +356,7 @@ pub fn write(
             })
             .collect();
         let title = format!("{}: the runs of each grid point", shown.label);
-        let strip = StripChart::new(title.clone(), Axis::linear(shown.label), strips);
+        let strip = StripChart::new(title.clone(), Axis::linear(&shown.label), strips);
         put(
             title,
             format!("{metric}_strip.{ext}"),

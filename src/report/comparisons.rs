@@ -19,6 +19,9 @@
 //! M) count each distinct run once.
 
 use crate::common::Value;
+pub use crate::report::comparison_rows::{
+    OneSamplePair, Pair, PairTest, Row, RowKind, Side, Trend, WelchPair,
+};
 use crate::report::groups::{Group, label, summarised};
 use crate::report::resolution::{coarser, resolution};
 use crate::stats::{
@@ -29,117 +32,6 @@ use crate::study::StudyFile;
 use crate::table::{Column, Table, TableError};
 use rayon::prelude::*;
 use std::collections::HashMap;
-
-/// One comparison row.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Row {
-    /// Metric.
-    pub metric: String,
-    /// `pair` or `trend`.
-    pub comparison: &'static str,
-    /// The primary test: `welch`, `one-sample t`, `exact` (pairs) or `spearman` (trend).
-    pub test: &'static str,
-    /// The other grid axes' values, e.g. "load=2000000".
-    pub context: String,
-    /// The same as (key, value).
-    pub context_values: Vec<(String, Value)>,
-    /// M of the first level (the smallest, for a trend).
-    pub m_a: Option<f64>,
-    /// M of the second level (the largest, for a trend).
-    pub m_b: Option<f64>,
-    /// Distinct runs with a value at level a (for a trend: all levels).
-    pub n_a: usize,
-    /// Distinct runs with a value at level b.
-    pub n_b: usize,
-    /// Whether level a is one deterministic run.
-    pub deterministic_a: bool,
-    /// Whether level b is one deterministic run.
-    pub deterministic_b: bool,
-    /// b − a.
-    pub diff: Option<f64>,
-    /// CI of b − a.
-    pub diff_ci_low: Option<f64>,
-    /// CI of b − a.
-    pub diff_ci_high: Option<f64>,
-    /// The primary test's two-sided p.
-    pub p: Option<f64>,
-    /// Holm-adjusted `p` over the metric's pairs.
-    pub p_holm: Option<f64>,
-    /// Welch t (two random levels).
-    pub welch_t: Option<f64>,
-    /// Welch df.
-    pub welch_df: Option<f64>,
-    /// Welch p.
-    pub welch_p: Option<f64>,
-    /// One-sample t (a random level against an exact value).
-    pub one_sample_t: Option<f64>,
-    /// Seed-paired runs (two random levels).
-    pub paired_n: usize,
-    /// Mean paired difference.
-    pub paired_diff: Option<f64>,
-    /// Paired t.
-    pub paired_t: Option<f64>,
-    /// Paired p.
-    pub paired_p: Option<f64>,
-    /// Holm-adjusted paired p.
-    pub paired_p_holm: Option<f64>,
-    /// Mann–Whitney U of level a (two random levels).
-    pub mwu_u: Option<f64>,
-    /// Mann–Whitney p.
-    pub mwu_p: Option<f64>,
-    /// Wilcoxon signed-rank p against the exact value (one-sample rows).
-    pub wilcoxon_p: Option<f64>,
-    /// Hedges' g (b − a), one-sample for one-sample rows.
-    pub hedges_g: Option<f64>,
-    /// The metric's resolution for this pair.
-    pub resolution: Option<f64>,
-    /// |diff| below the resolution.
-    pub below_resolution: Option<bool>,
-    /// Spearman ρ (trend rows).
-    pub spearman_rho: Option<f64>,
-    /// Spearman p (trend rows).
-    pub spearman_p: Option<f64>,
-}
-
-impl Row {
-    fn empty(metric: &str, comparison: &'static str, test: &'static str) -> Row {
-        Row {
-            metric: metric.to_string(),
-            comparison,
-            test,
-            context: String::new(),
-            context_values: Vec::new(),
-            m_a: None,
-            m_b: None,
-            n_a: 0,
-            n_b: 0,
-            deterministic_a: false,
-            deterministic_b: false,
-            diff: None,
-            diff_ci_low: None,
-            diff_ci_high: None,
-            p: None,
-            p_holm: None,
-            welch_t: None,
-            welch_df: None,
-            welch_p: None,
-            one_sample_t: None,
-            paired_n: 0,
-            paired_diff: None,
-            paired_t: None,
-            paired_p: None,
-            paired_p_holm: None,
-            mwu_u: None,
-            mwu_p: None,
-            wilcoxon_p: None,
-            hedges_g: None,
-            resolution: None,
-            below_resolution: None,
-            spearman_rho: None,
-            spearman_p: None,
-        }
-    }
-}
 
 const M: &str = "heterogeneity";
 
@@ -156,22 +48,28 @@ fn context_of(g: &Group, skip: usize) -> Vec<(String, Value)> {
         .collect()
 }
 
-/// One-sample comparison of a random level's values with a deterministic level's exact value;
-/// `sign` = +1 when the random level is b (b − a = mean − exact), −1 when it is a.
-fn one_sample(row: &mut Row, random: &[f64], exact: f64, sign: f64, level: f64) {
-    let t = one_sample_t(random, exact, level);
-    let sr = wilcoxon_signed_rank(random, exact, SignedRankOptions::default());
-    row.diff = t.diff.map(|d| sign * d);
+/// One-sample comparison of a random level's values with a deterministic level's exact value,
+/// as b − a: the random level is b when `exact` is a, and the signs turn when it is a.
+fn one_sample(random: &[f64], value: f64, exact: Side, level: f64) -> (Option<f64>, OneSamplePair) {
+    let sign = if exact == Side::A { 1.0 } else { -1.0 };
+    let t = one_sample_t(random, value, level);
+    let sr = wilcoxon_signed_rank(random, value, SignedRankOptions::default());
     let (lo, hi) = (t.ci_low.map(|x| sign * x), t.ci_high.map(|x| sign * x));
-    (row.diff_ci_low, row.diff_ci_high) = if sign > 0.0 { (lo, hi) } else { (hi, lo) };
-    row.one_sample_t = t.t.map(|x| sign * x);
-    row.p = t.p;
-    row.wilcoxon_p = sr.p;
-    // One-sample Hedges' g: (mean − exact)/s with the small-sample correction J(n − 1).
-    row.hedges_g = match (t.diff, t.std, t.df) {
-        (Some(d), Some(s), Some(df)) if s > 0.0 => hedges_j(df).map(|j| sign * j * d / s),
-        _ => None,
+    let (ci_low, ci_high) = if sign > 0.0 { (lo, hi) } else { (hi, lo) };
+    let test = OneSamplePair {
+        exact,
+        ci_low,
+        ci_high,
+        t: t.t.map(|x| sign * x),
+        p: t.p,
+        wilcoxon_p: sr.p,
+        // One-sample Hedges' g: (mean − exact)/s with the small-sample correction J(n − 1).
+        hedges_g: match (t.diff, t.std, t.df) {
+            (Some(d), Some(s), Some(df)) if s > 0.0 => hedges_j(df).map(|j| sign * j * d / s),
+            _ => None,
+        },
     };
+    (t.diff.map(|d| sign * d), test)
 }
 
 /// Every comparison row of the study (empty without a heterogeneity axis).
@@ -201,7 +99,7 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     // One metric's family of rows per task (Holm is per metric), in metric order.
     summarised(study)
         .par_iter()
-        .map(|(metric, _)| metric_rows(metric, &contexts, level))
+        .map(|m| metric_rows(m.name, &contexts, level))
         .collect::<Vec<Vec<Row>>>()
         .concat()
 }
@@ -237,7 +135,7 @@ fn level_of<'g, 'a>(metric: &str, m: f64, g: &'g Group<'a>) -> Level<'g, 'a> {
 
 /// The pair and trend rows of one metric over every context, with Holm's adjustment over
 /// the metric's pairs.
-fn metric_rows(metric: &str, contexts: &[Context], level: f64) -> Vec<Row> {
+fn metric_rows(metric: &'static str, contexts: &[Context], level: f64) -> Vec<Row> {
     let mut out = Vec::new();
     for (ctx, groups) in contexts {
         let levels: Vec<Level> = groups
@@ -255,100 +153,128 @@ fn metric_rows(metric: &str, contexts: &[Context], level: f64) -> Vec<Row> {
             .flat_map(|l| l.values.iter().map(move |&v| (l.m, v)))
             .collect();
         let s = spearman(&xy);
-        let mut row = Row::empty(metric, "trend", "spearman");
-        row.context = label(ctx);
-        row.context_values = ctx.clone();
-        row.m_a = levels.first().map(|l| l.m);
-        row.m_b = levels.last().map(|l| l.m);
-        row.n_a = xy.len();
-        row.spearman_rho = s.rho;
-        row.spearman_p = s.p;
-        row.p = s.p;
-        out.push(row);
+        out.push(Row {
+            metric,
+            context: label(ctx),
+            context_values: ctx.clone(),
+            kind: RowKind::Trend(Trend {
+                m_low: levels.first().map(|l| l.m),
+                m_high: levels.last().map(|l| l.m),
+                n: xy.len(),
+                rho: s.rho,
+                p: s.p,
+            }),
+        });
     }
     // Holm over the family of this metric's pair comparisons.
-    let idx: Vec<usize> = (0..out.len())
-        .filter(|&k| out[k].comparison == "pair")
+    let mut pairs: Vec<&mut Pair> = out
+        .iter_mut()
+        .filter_map(|r| match &mut r.kind {
+            RowKind::Pair(p) => Some(p),
+            RowKind::Trend(_) => None,
+        })
         .collect();
-    let pp = holm(&idx.iter().map(|&k| out[k].p).collect::<Vec<_>>());
-    let pd = holm(&idx.iter().map(|&k| out[k].paired_p).collect::<Vec<_>>());
-    for (n, &k) in idx.iter().enumerate() {
-        out[k].p_holm = pp[n];
-        out[k].paired_p_holm = pd[n];
+    let pp = holm(&pairs.iter().map(|p| p.p()).collect::<Vec<_>>());
+    let paired_p = |p: &Pair| match &p.test {
+        PairTest::Welch(w) => w.paired_p,
+        _ => None,
+    };
+    let pd = holm(&pairs.iter().map(|p| paired_p(p)).collect::<Vec<_>>());
+    for (n, p) in pairs.iter_mut().enumerate() {
+        p.p_holm = pp[n];
+        if let PairTest::Welch(w) = &mut p.test {
+            w.paired_p_holm = pd[n];
+        }
     }
     out
 }
 
-fn pair_row(metric: &str, ctx: &[(String, Value)], la: &Level, lb: &Level, level: f64) -> Row {
-    let (ga, gb) = (la.group, lb.group);
-    let (ma, mb) = (la.m, lb.m);
+/// Welch's comparison of two random levels, with the seed-paired t (common random numbers
+/// pair the runs of one seed), Mann–Whitney and Hedges' g.
+fn welch_pair(la: &Level, lb: &Level, level: f64) -> (Option<f64>, WelchPair) {
     let (a, b) = (&la.values, &lb.values);
-    let test = match (ga.deterministic, gb.deterministic) {
-        (false, false) => "welch",
-        (true, true) => "exact",
-        _ => "one-sample t",
-    };
-    let mut row = Row::empty(metric, "pair", test);
-    row.context = label(ctx);
-    row.context_values = ctx.to_vec();
-    row.m_a = Some(ma);
-    row.m_b = Some(mb);
-    row.n_a = a.len();
-    row.n_b = b.len();
-    row.deterministic_a = ga.deterministic;
-    row.deterministic_b = gb.deterministic;
-    match (ga.deterministic, gb.deterministic) {
-        (false, false) => {
-            let w = welch(a, b, level);
-            row.diff = w.diff;
-            row.diff_ci_low = w.ci_low;
-            row.diff_ci_high = w.ci_high;
-            row.welch_t = w.t;
-            row.welch_df = w.df;
-            row.welch_p = w.p;
-            row.p = w.p;
-            // b's run of each seed (the first, as a seed has one distinct run per point).
-            let mut of_seed: HashMap<u64, Option<f64>> = HashMap::new();
-            for &(seed, v) in &lb.by_seed {
-                of_seed.entry(seed).or_insert(v);
-            }
-            let pairs: Vec<(f64, f64)> = la
-                .by_seed
-                .iter()
-                .filter_map(|&(seed, va)| Some((va?, (*of_seed.get(&seed)?)?)))
-                .collect();
-            let p = paired(&pairs, level);
-            row.paired_n = p.n_pairs;
-            row.paired_diff = p.mean_diff;
-            row.paired_t = p.t;
-            row.paired_p = p.p;
-            let u = mann_whitney(a, b);
-            row.mwu_u = u.u_a;
-            row.mwu_p = u.p;
-            row.hedges_g = hedges_g(a, b).g;
-        }
-        (true, false) => {
-            if let Some(&exact) = a.first() {
-                one_sample(&mut row, b, exact, 1.0, level);
-            }
-        }
-        (false, true) => {
-            if let Some(&exact) = b.first() {
-                one_sample(&mut row, a, exact, -1.0, level);
-            }
-        }
-        (true, true) => {
-            if let (Some(x), Some(y)) = (a.first(), b.first()) {
-                row.diff = Some(y - x);
-            }
-        }
+    let w = welch(a, b, level);
+    // b's run of each seed (the first, as a seed has one distinct run per point).
+    let mut of_seed: HashMap<u64, Option<f64>> = HashMap::new();
+    for &(seed, v) in &lb.by_seed {
+        of_seed.entry(seed).or_insert(v);
     }
-    row.resolution = coarser(la.resolution, lb.resolution);
-    row.below_resolution = row.diff.zip(row.resolution).map(|(d, r)| d.abs() < r);
-    row
+    let pairs: Vec<(f64, f64)> = la
+        .by_seed
+        .iter()
+        .filter_map(|&(seed, va)| Some((va?, (*of_seed.get(&seed)?)?)))
+        .collect();
+    let p = paired(&pairs, level);
+    let u = mann_whitney(a, b);
+    let test = WelchPair {
+        ci_low: w.ci_low,
+        ci_high: w.ci_high,
+        t: w.t,
+        df: w.df,
+        p: w.p,
+        paired_n: p.n_pairs,
+        paired_diff: p.mean_diff,
+        paired_t: p.t,
+        paired_p: p.p,
+        paired_p_holm: None,
+        mwu_u: u.u_a,
+        mwu_p: u.p,
+        hedges_g: hedges_g(a, b).g,
+    };
+    (w.diff, test)
 }
 
-/// The comparisons table.
+fn pair_row(
+    metric: &'static str,
+    ctx: &[(String, Value)],
+    la: &Level,
+    lb: &Level,
+    level: f64,
+) -> Row {
+    let (a, b) = (&la.values, &lb.values);
+    let (diff, test) = match (la.group.deterministic, lb.group.deterministic) {
+        (false, false) => {
+            let (d, w) = welch_pair(la, lb, level);
+            (d, PairTest::Welch(Box::new(w)))
+        }
+        (true, false) => match a.first() {
+            Some(&exact) => {
+                let (d, o) = one_sample(b, exact, Side::A, level);
+                (d, PairTest::OneSample(o))
+            }
+            None => (None, PairTest::OneSample(OneSamplePair::none(Side::A))),
+        },
+        (false, true) => match b.first() {
+            Some(&exact) => {
+                let (d, o) = one_sample(a, exact, Side::B, level);
+                (d, PairTest::OneSample(o))
+            }
+            None => (None, PairTest::OneSample(OneSamplePair::none(Side::B))),
+        },
+        (true, true) => (
+            a.first().zip(b.first()).map(|(x, y)| y - x),
+            PairTest::Exact,
+        ),
+    };
+    Row {
+        metric,
+        context: label(ctx),
+        context_values: ctx.to_vec(),
+        kind: RowKind::Pair(Pair {
+            m_a: la.m,
+            m_b: lb.m,
+            n_a: a.len(),
+            n_b: b.len(),
+            diff,
+            resolution: coarser(la.resolution, lb.resolution),
+            p_holm: None,
+            test,
+        }),
+    }
+}
+
+/// The comparisons table: one row per [`Row`], a column for every field any kind has (null
+/// where a kind has none; counts 0, flags false).
 pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
     let mut t = Table::new();
     let s = |g: &dyn Fn(&Row) -> String| Column::Str(rows.iter().map(|r| Some(g(r))).collect());
@@ -356,9 +282,25 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
     let i =
         |g: &dyn Fn(&Row) -> usize| Column::I64(rows.iter().map(|r| Some(g(r) as i64)).collect());
     let b = |g: &dyn Fn(&Row) -> Option<bool>| Column::Bool(rows.iter().map(g).collect());
-    t.push("metric", s(&|r| r.metric.clone()))?;
-    t.push("comparison", s(&|r| r.comparison.to_string()))?;
-    t.push("test", s(&|r| r.test.to_string()))?;
+    // A pair's field, none for a trend.
+    let pf = |g: &dyn Fn(&Pair) -> Option<f64>| f(&|r| r.pair().and_then(g));
+    let welch = |g: &dyn Fn(&WelchPair) -> Option<f64>| {
+        pf(&|p| match &p.test {
+            PairTest::Welch(w) => g(w),
+            _ => None,
+        })
+    };
+    let one = |g: &dyn Fn(&OneSamplePair) -> Option<f64>| {
+        pf(&|p| match &p.test {
+            PairTest::OneSample(o) => g(o),
+            _ => None,
+        })
+    };
+    let tf = |g: &dyn Fn(&Trend) -> Option<f64>| f(&|r| r.trend().and_then(g));
+    let det = |r: &Row| r.pair().map_or((false, false), Pair::deterministic);
+    t.push("metric", s(&|r| r.metric.to_string()))?;
+    t.push("comparison", s(&|r| r.comparison().name().to_string()))?;
+    t.push("test", s(&|r| r.test().name().to_string()))?;
     t.push("context", s(&|r| r.context.clone()))?;
     for (key, _) in study.grid.iter().filter(|(k, _)| k != M) {
         t.push(
@@ -375,34 +317,61 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
             ),
         )?;
     }
-    t.push("m_a", f(&|r| r.m_a))?;
-    t.push("m_b", f(&|r| r.m_b))?;
-    t.push("n_a", i(&|r| r.n_a))?;
-    t.push("n_b", i(&|r| r.n_b))?;
-    t.push("deterministic_a", b(&|r| Some(r.deterministic_a)))?;
-    t.push("deterministic_b", b(&|r| Some(r.deterministic_b)))?;
-    t.push("diff_b_minus_a", f(&|r| r.diff))?;
-    t.push("diff_ci_low", f(&|r| r.diff_ci_low))?;
-    t.push("diff_ci_high", f(&|r| r.diff_ci_high))?;
-    t.push("p", f(&|r| r.p))?;
-    t.push("p_holm", f(&|r| r.p_holm))?;
-    t.push("welch_t", f(&|r| r.welch_t))?;
-    t.push("welch_df", f(&|r| r.welch_df))?;
-    t.push("welch_p", f(&|r| r.welch_p))?;
-    t.push("one_sample_t", f(&|r| r.one_sample_t))?;
-    t.push("paired_n", i(&|r| r.paired_n))?;
-    t.push("paired_diff", f(&|r| r.paired_diff))?;
-    t.push("paired_t", f(&|r| r.paired_t))?;
-    t.push("paired_p", f(&|r| r.paired_p))?;
-    t.push("paired_p_holm", f(&|r| r.paired_p_holm))?;
-    t.push("mann_whitney_u", f(&|r| r.mwu_u))?;
-    t.push("mann_whitney_p", f(&|r| r.mwu_p))?;
-    t.push("wilcoxon_p", f(&|r| r.wilcoxon_p))?;
-    t.push("hedges_g", f(&|r| r.hedges_g))?;
-    t.push("resolution", f(&|r| r.resolution))?;
-    t.push("below_resolution", b(&|r| r.below_resolution))?;
-    t.push("spearman_rho", f(&|r| r.spearman_rho))?;
-    t.push("spearman_p", f(&|r| r.spearman_p))?;
+    t.push(
+        "m_a",
+        f(&|r| match &r.kind {
+            RowKind::Pair(p) => Some(p.m_a),
+            RowKind::Trend(t) => t.m_low,
+        }),
+    )?;
+    t.push(
+        "m_b",
+        f(&|r| match &r.kind {
+            RowKind::Pair(p) => Some(p.m_b),
+            RowKind::Trend(t) => t.m_high,
+        }),
+    )?;
+    t.push(
+        "n_a",
+        i(&|r| match &r.kind {
+            RowKind::Pair(p) => p.n_a,
+            RowKind::Trend(t) => t.n,
+        }),
+    )?;
+    t.push("n_b", i(&|r| r.pair().map_or(0, |p| p.n_b)))?;
+    t.push("deterministic_a", b(&|r| Some(det(r).0)))?;
+    t.push("deterministic_b", b(&|r| Some(det(r).1)))?;
+    t.push("diff_b_minus_a", pf(&|p| p.diff))?;
+    t.push("diff_ci_low", pf(&|p| p.ci().0))?;
+    t.push("diff_ci_high", pf(&|p| p.ci().1))?;
+    t.push("p", f(&|r| r.p()))?;
+    t.push("p_holm", pf(&|p| p.p_holm))?;
+    t.push("welch_t", welch(&|w| w.t))?;
+    t.push("welch_df", welch(&|w| w.df))?;
+    t.push("welch_p", welch(&|w| w.p))?;
+    t.push("one_sample_t", one(&|o| o.t))?;
+    t.push(
+        "paired_n",
+        i(&|r| match r.pair().map(|p| &p.test) {
+            Some(PairTest::Welch(w)) => w.paired_n,
+            _ => 0,
+        }),
+    )?;
+    t.push("paired_diff", welch(&|w| w.paired_diff))?;
+    t.push("paired_t", welch(&|w| w.paired_t))?;
+    t.push("paired_p", welch(&|w| w.paired_p))?;
+    t.push("paired_p_holm", welch(&|w| w.paired_p_holm))?;
+    t.push("mann_whitney_u", welch(&|w| w.mwu_u))?;
+    t.push("mann_whitney_p", welch(&|w| w.mwu_p))?;
+    t.push("wilcoxon_p", one(&|o| o.wilcoxon_p))?;
+    t.push("hedges_g", pf(&|p| p.hedges_g()))?;
+    t.push("resolution", pf(&|p| p.resolution))?;
+    t.push(
+        "below_resolution",
+        b(&|r| r.pair().and_then(Pair::below_resolution)),
+    )?;
+    t.push("spearman_rho", tf(&|t| t.rho))?;
+    t.push("spearman_p", tf(&|t| t.p))?;
     Ok(t)
 }
 
@@ -411,6 +380,7 @@ mod tests {
     use super::*;
     use crate::model::HeterogeneitySeed;
     use crate::record::{CompactRecord, Cost, MetricValue, RunRecord, Texts};
+    use crate::report::comparison_rows::{Comparison, Test};
     use crate::scene::Status;
     use crate::study::{PlacedRecord, PlannedRun};
 
@@ -501,28 +471,42 @@ mod tests {
             let m = "crack_length";
             pair_row(m, &[], &level_of(m, ma, a), &level_of(m, mb, b), 0.95)
         };
-        let r = pair((0.0, &ga), (0.05, &gb));
-        assert_eq!(r.test, "one-sample t");
+        let row = pair((0.0, &ga), (0.05, &gb));
+        assert_eq!(
+            (row.comparison(), row.test()),
+            (Comparison::Pair, Test::OneSampleT)
+        );
+        let r = row.pair().unwrap();
+        let PairTest::OneSample(o) = &r.test else {
+            panic!("{r:?}")
+        };
         assert_eq!((r.n_a, r.n_b), (1, 5));
+        assert_eq!(r.deterministic(), (true, false));
         assert!((r.diff.unwrap() - 0.26).abs() < 1e-12);
-        assert!((r.one_sample_t.unwrap() - 2.525343242128887).abs() < 1e-9);
-        assert!((r.p.unwrap() - 0.0649859103421206).abs() < 1e-9);
-        assert!((r.diff_ci_low.unwrap() + 0.02585251909870223).abs() < 1e-9);
-        assert!((r.diff_ci_high.unwrap() - 0.5458525190987022).abs() < 1e-9);
-        assert!((r.wilcoxon_p.unwrap() - 0.125).abs() < 1e-12);
-        assert!(r.welch_p.is_none() && r.mwu_p.is_none() && r.paired_p.is_none());
+        assert!((o.t.unwrap() - 2.525343242128887).abs() < 1e-9);
+        assert!((r.p().unwrap() - 0.0649859103421206).abs() < 1e-9);
+        assert!((r.ci().0.unwrap() + 0.02585251909870223).abs() < 1e-9);
+        assert!((r.ci().1.unwrap() - 0.5458525190987022).abs() < 1e-9);
+        assert!((o.wilcoxon_p.unwrap() - 0.125).abs() < 1e-12);
         // The same pair the other way round: b − a changes sign, the p does not.
-        let s = pair((0.0, &gb), (0.05, &ga));
+        let row = pair((0.0, &gb), (0.05, &ga));
+        let s = row.pair().unwrap();
+        assert_eq!(s.deterministic(), (false, true));
         assert!((s.diff.unwrap() + 0.26).abs() < 1e-12);
-        assert!((s.diff_ci_low.unwrap() + 0.5458525190987022).abs() < 1e-9);
-        assert!((s.p.unwrap() - r.p.unwrap()).abs() < 1e-15);
+        assert!((s.ci().0.unwrap() + 0.5458525190987022).abs() < 1e-9);
+        assert!((s.p().unwrap() - r.p().unwrap()).abs() < 1e-15);
         // Resolution Δx = 1 mm against a difference of 0.26 (m): resolved.
-        assert_eq!(r.below_resolution, Some(false));
+        assert_eq!(r.below_resolution(), Some(false));
         // Two deterministic levels: the exact difference, no test.
         let other = compact(&[rec(0, 1.5, None)]);
         let gc = group(0.1, placed(&other), true);
-        let e = pair((0.0, &ga), (0.1, &gc));
-        assert_eq!((e.test, e.diff, e.p), ("exact", Some(0.5), None));
+        let row = pair((0.0, &ga), (0.1, &gc));
+        let e = row.pair().unwrap();
+        assert_eq!(row.test(), Test::Exact);
+        assert_eq!(
+            (e.diff, e.p(), e.deterministic()),
+            (Some(0.5), None, (true, true))
+        );
     }
 
     // A speed ratio v/c_R is resolved to its speed's resolution over c_R: runs whose largest
@@ -602,14 +586,15 @@ mod tests {
             group(0.2, placed(&far), false),
         );
         let row = |g: &Group, mb: f64| {
-            pair_row(m, &[], &level_of(m, 0.0, &ga), &level_of(m, mb, g), 0.95)
+            let r = pair_row(m, &[], &level_of(m, 0.0, &ga), &level_of(m, mb, g), 0.95);
+            r.pair().cloned().unwrap()
         };
         let r = row(&gn, 0.025);
         assert!((r.diff.unwrap() - 0.4e-6).abs() < 1e-15);
         assert!((r.resolution.unwrap() - du).abs() < 1e-18);
-        assert_eq!(r.below_resolution, Some(true));
+        assert_eq!(r.below_resolution(), Some(true));
         let r = row(&gf, 0.2);
         assert!((r.diff.unwrap() - 4e-6).abs() < 1e-15);
-        assert_eq!(r.below_resolution, Some(false));
+        assert_eq!(r.below_resolution(), Some(false));
     }
 }

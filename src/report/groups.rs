@@ -1,7 +1,7 @@
 //! Runs grouped by grid point, in seed order: what every table and figure of a study reads.
 
 use crate::common::Value;
-use crate::record::{MetricKind, metric_kind};
+use crate::record::{self, MetricDef, Statistic};
 use crate::study::{PlacedRecord, Plan, StudyFile};
 
 /// The runs of one grid point.
@@ -97,13 +97,14 @@ pub fn groups<'a>(plan: &Plan, recs: &[Option<PlacedRecord<'a>>]) -> Vec<Group<'
     out
 }
 
-/// Metrics of the study that are summarised as numbers (booleans as proportions).
-pub fn summarised(study: &StudyFile) -> Vec<(&'static str, bool)> {
+/// The study's metrics that are summarised (numbers by their mean, yes/no as proportions),
+/// in the study's order.
+pub fn summarised(study: &StudyFile) -> Vec<&'static MetricDef> {
     study
         .metrics
         .names()
         .iter()
-        .filter(|m| **m != "rayleigh_speed")
-        .map(|m| (*m, metric_kind(m) == MetricKind::Bool))
+        .filter_map(|m| record::metric(m))
+        .filter(|m| m.statistic != Statistic::None)
         .collect()
 }

@@ -1,10 +1,11 @@
 //! `report.md`: what was run, the tables a reader needs, plain-language findings with their
 //! p-values, the Monte-Carlo error against run time, and links to the figures.
 
-use crate::record;
+use crate::record::{self, MetricClass};
 use crate::report::Collected;
-use crate::report::comparisons;
+use crate::report::comparisons::{self, Pair, Trend};
 use crate::report::groups::{Group, label};
+use crate::report::present::number;
 use crate::report::summary;
 use crate::study::StudyFile;
 use std::collections::HashMap;
@@ -134,8 +135,7 @@ pub fn render(r: &ReportInput) -> String {
         100.0 * s.output_options.confidence_level
     );
 
-    let physical =
-        |m: &str| !HEALTH.contains(&m) && !record::RESOLVED_BY.iter().any(|(_, r)| *r == m);
+    let physical = |m: &str| record::metric(m).is_some_and(|d| d.class == MetricClass::Finding);
     let _ = writeln!(o, "## Findings\n");
     let _ = writeln!(
         o,
@@ -184,8 +184,8 @@ pub fn render(r: &ReportInput) -> String {
     );
     let mut metrics: Vec<&str> = Vec::new();
     for row in r.summary {
-        if !metrics.contains(&row.metric.as_str()) {
-            metrics.push(&row.metric);
+        if !metrics.contains(&row.metric) {
+            metrics.push(row.metric);
         }
     }
     // One label per grid point, looked up by index (10⁴ grid points × 16 metrics of rows).
@@ -257,25 +257,23 @@ pub fn render(r: &ReportInput) -> String {
     o
 }
 
-/// Numerical health and controls: reported, never findings.
-const HEALTH: [&str; 9] = [
-    "energy_error",
-    "damped_energy",
-    "max_displacement",
-    "non_finite",
-    "validation_value",
-    "validation_error",
-    "initial_damage",
-    "final_damage",
-    "rayleigh_speed",
-];
+/// The significance level α = 1 − `level` of a confidence level, to 12 decimals: a level
+/// written 0.95 means α = 0.05, not the 0.050000000000000044 of the subtraction (a p-value
+/// or a count of α·n falling between the two would otherwise be judged by the round-off).
+pub fn significance(level: f64) -> f64 {
+    ((1.0 - level) * 1e12).round() / 1e12
+}
 
-/// The trend and pair findings of the metrics `keep` selects.
+/// The trend and pair findings of the metrics `keep` selects, at the study's significance
+/// level α = 1 − `output_options.confidence_level`.
 fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
-    let trends: Vec<&comparisons::Row> = r
+    let alpha = significance(r.study.output_options.confidence_level);
+    let a = number(alpha);
+    let trends: Vec<(&comparisons::Row, &Trend)> = r
         .comparisons
         .iter()
-        .filter(|x| x.comparison == "trend" && x.spearman_rho.is_some() && keep(&x.metric))
+        .filter_map(|x| Some((x, x.trend()?)))
+        .filter(|(x, t)| t.rho.is_some() && keep(x.metric))
         .collect();
     if trends.is_empty() {
         let _ = writeln!(
@@ -283,13 +281,15 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
             "No trend against M could be tested (the study has no `heterogeneity` axis, or too few valid runs).\n"
         );
     }
-    // The pair rows of each (metric, context), indexed once (a design has 10⁴ contexts).
-    let mut pairs_of: HashMap<(&str, &str), Vec<&comparisons::Row>> = HashMap::new();
-    for x in r.comparisons.iter().filter(|x| x.comparison == "pair") {
-        pairs_of
-            .entry((x.metric.as_str(), x.context.as_str()))
-            .or_default()
-            .push(x);
+    // The pairs of each (metric, context), indexed once (a design has 10⁴ contexts).
+    let mut pairs_of: HashMap<(&str, &str), Vec<&Pair>> = HashMap::new();
+    for x in r.comparisons {
+        if let Some(p) = x.pair() {
+            pairs_of
+                .entry((x.metric, x.context.as_str()))
+                .or_default()
+                .push(p);
+        }
     }
     const VERBS: [&str; 4] = [
         "changes with M by less than its resolution",
@@ -298,22 +298,22 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
         "shows no significant monotone trend with M",
     ];
     // Rows are metric-major: one block of trend lines per metric, the excess tallied.
-    for block in trends.chunk_by(|a, b| a.metric == b.metric) {
+    for block in trends.chunk_by(|a, b| a.0.metric == b.0.metric) {
         let mut more = [0usize; 4];
-        for (shown, t) in block.iter().enumerate() {
-            let rho = t.spearman_rho.unwrap_or(0.0);
-            let sig = t.spearman_p.is_some_and(|q| q < 0.05);
+        for (shown, (x, t)) in block.iter().enumerate() {
+            let rho = t.rho.unwrap_or(0.0);
+            let sig = t.p.is_some_and(|q| q < alpha);
             // The largest difference between the level means against the resolution.
             let pairs = pairs_of
-                .get(&(t.metric.as_str(), t.context.as_str()))
+                .get(&(x.metric, x.context.as_str()))
                 .map_or(&[][..], Vec::as_slice);
             let spread = pairs
                 .iter()
-                .filter_map(|x| x.diff.map(f64::abs))
+                .filter_map(|p| p.diff.map(f64::abs))
                 .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
             let res = pairs
                 .iter()
-                .filter_map(|x| x.resolution)
+                .filter_map(|p| p.resolution)
                 .fold(None, |m: Option<f64>, d| Some(m.map_or(d, |m| m.max(d))));
             let below = matches!((spread, res), (Some(d), Some(q)) if d < q);
             let verb = match (sig, rho > 0.0, below) {
@@ -337,12 +337,12 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
             let _ = writeln!(
                 o,
                 "- `{}` {} ({}): Spearman ρ = {:.3}, p = {}, n = {} distinct runs{tail}",
-                t.metric,
+                x.metric,
                 VERBS[verb],
-                t.context,
+                x.context,
                 rho,
-                p(t.spearman_p),
-                t.n_a
+                p(t.p),
+                t.n
             );
         }
         let n_more: usize = more.iter().sum();
@@ -353,35 +353,36 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
                 .filter(|(_, n)| *n > 0)
                 .map(|(v, n)| format!("{v} in {n}"))
                 .collect();
-            // Each line is its own test at p < 0.05, not adjusted over the contexts: among
-            // many contexts about one in twenty shows a "trend" by chance alone.
+            // Each line is its own test at p < α, not adjusted over the contexts: among many
+            // contexts a fraction α shows a "trend" by chance alone.
             let _ = writeln!(
                 o,
                 "- `{}`, {n_more} more contexts (all in `comparisons.parquet`): {}; each at \
-                 p < 0.05 unadjusted, so about {:.0} of these {n_more} would show a trend by \
+                 p < {a} unadjusted, so about {:.0} of these {n_more} would show a trend by \
                  chance alone",
-                block[0].metric,
+                block[0].0.metric,
                 parts.join("; "),
-                0.05 * n_more as f64
+                alpha * n_more as f64
             );
         }
     }
-    let sig: Vec<&comparisons::Row> = r
+    let sig: Vec<(&comparisons::Row, &Pair)> = r
         .comparisons
         .iter()
-        .filter(|x| x.comparison == "pair" && keep(&x.metric) && x.p_holm.is_some_and(|q| q < 0.05))
+        .filter_map(|x| Some((x, x.pair()?)))
+        .filter(|(x, p)| keep(x.metric) && p.p_holm.is_some_and(|q| q < alpha))
         .collect();
     let _ = writeln!(o);
     if sig.is_empty() {
         let _ = writeln!(
             o,
-            "No pair of heterogeneity levels differs at Holm-adjusted p < 0.05.\n"
+            "No pair of heterogeneity levels differs at Holm-adjusted p < {a}.\n"
         );
         return;
     }
     let _ = writeln!(
         o,
-        "Pairs of heterogeneity levels that differ at Holm-adjusted p < 0.05 (the test each row \
+        "Pairs of heterogeneity levels that differ at Holm-adjusted p < {a} (the test each row \
          names; difference b − a with its CI; Hedges' g; one-sample rows also give the Wilcoxon \
          signed-rank p):\n"
     );
@@ -393,44 +394,49 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
         o,
         "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"
     );
-    for x in sig.iter().take(SHOWN_PAIRS) {
-        let na = if x.deterministic_a {
-            "1 (exact)".to_string()
-        } else {
-            x.n_a.to_string()
+    for (x, pr) in sig.iter().take(SHOWN_PAIRS) {
+        let (da, db) = pr.deterministic();
+        let n = |det: bool, n: usize| {
+            if det {
+                "1 (exact)".to_string()
+            } else {
+                n.to_string()
+            }
         };
-        let nb = if x.deterministic_b {
-            "1 (exact)".to_string()
-        } else {
-            x.n_b.to_string()
-        };
-        let verdict = if x.below_resolution == Some(true) {
+        let verdict = if pr.below_resolution() == Some(true) {
             "below resolution"
         } else {
             "finding"
         };
+        let wilcoxon = match &pr.test {
+            comparisons::PairTest::OneSample(t) => t.wilcoxon_p,
+            _ => None,
+        };
+        let (lo, hi) = pr.ci();
         let _ = writeln!(
             o,
-            "| {} | {} | {} → {} | {} | {na}, {nb} | {} [{}, {}] | {} ({}) | {} | {} | {} | {verdict} |",
+            "| {} | {} | {} → {} | {} | {}, {} | {} [{}, {}] | {} ({}) | {} | {} | {} | {verdict} |",
             x.metric,
             x.context,
-            num(x.m_a),
-            num(x.m_b),
-            x.test,
-            num(x.diff),
-            num(x.diff_ci_low),
-            num(x.diff_ci_high),
-            p(x.p),
-            p(x.p_holm),
-            p(x.wilcoxon_p),
-            num(x.hedges_g),
-            num(x.resolution),
+            num(Some(pr.m_a)),
+            num(Some(pr.m_b)),
+            x.test().name(),
+            n(da, pr.n_a),
+            n(db, pr.n_b),
+            num(pr.diff),
+            num(lo),
+            num(hi),
+            p(pr.p()),
+            p(pr.p_holm),
+            p(wilcoxon),
+            num(pr.hedges_g()),
+            num(pr.resolution),
         );
     }
     if sig.len() > SHOWN_PAIRS {
         let _ = writeln!(
             o,
-            "\n({} more pairs at Holm-adjusted p < 0.05 in `comparisons.parquet`)",
+            "\n({} more pairs at Holm-adjusted p < {a} in `comparisons.parquet`)",
             sig.len() - SHOWN_PAIRS
         );
     }

@@ -6,6 +6,7 @@
 //! decides what is drawn.
 
 mod charts;
+mod comparison_rows;
 pub mod comparisons;
 mod designs;
 pub mod groups;

@@ -3,12 +3,13 @@
 //! ("M = 2.5 %", "σ = 2 MPa"). Tables keep SI units; figures and report text use these.
 
 use crate::common::Value;
+use crate::record::{self, MetricClass};
 
 /// A metric as a figure shows it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Shown {
     /// Axis label: quantity and unit.
-    pub label: &'static str,
+    pub label: String,
     /// Stored value × `scale` = shown value.
     pub scale: f64,
     /// A physical result (main figures), rather than numerical health, a resolution or a
@@ -16,53 +17,20 @@ pub struct Shown {
     pub physical: bool,
 }
 
-const fn shown(label: &'static str, scale: f64, physical: bool) -> Shown {
-    Shown {
-        label,
-        scale,
-        physical,
-    }
-}
-
-/// The presentation of a metric (every name of [`crate::record::METRICS`]).
+/// The presentation of a metric, from its table entry ([`crate::record::METRICS`]); a name
+/// that is no metric is a plain "value".
 pub fn metric(name: &str) -> Shown {
-    match name {
-        "crack_length" => shown("crack length (mm)", 1e3, true),
-        "crack_tip_x" => shown("crack tip x (mm)", 1e3, true),
-        "crack_tip_y" => shown("crack tip y (mm)", 1e3, true),
-        "deflection_angle" => shown("deflection of the trunk (°)", 1.0, true),
-        "abs_deflection" => shown("|deflection| of the trunk (°)", 1.0, true),
-        "deflection_resolution" => shown("resolution of the deflection (°)", 1.0, false),
-        "lateral_offset" => shown("lateral offset of the trunk's end (mm)", 1e3, true),
-        "abs_lateral_offset" => shown("|lateral offset| of the trunk's end (mm)", 1e3, true),
-        "branch_count" => shown("branches at the end", 1.0, true),
-        "branched" => shown("P(branched)", 1.0, true),
-        "branching_time" => shown("branching time (µs)", 1e6, true),
-        "branch_point_x" => shown("branch point x (mm)", 1e3, true),
-        "branch_point_y" => shown("branch point y (mm)", 1e3, true),
-        "branch_angle_high" => shown("largest branch angle (°)", 1.0, true),
-        "branch_angle_low" => shown("smallest branch angle (°)", 1.0, true),
-        "branch_angle_resolution" => shown("resolution of the branch angles (°)", 1.0, false),
-        "asymmetry_index" => shown("asymmetry index (0 symmetric, 1 one-sided)", 1.0, true),
-        "max_crack_speed" => shown("largest crack speed (m/s)", 1.0, true),
-        "mean_crack_speed" => shown("mean crack speed (m/s)", 1.0, true),
-        "max_speed_resolution" => shown("resolution of the largest speed (m/s)", 1.0, false),
-        "mean_speed_resolution" => shown("resolution of the mean speed (m/s)", 1.0, false),
-        "max_speed_ratio" => shown("largest crack speed / Rayleigh speed", 1.0, true),
-        "mean_speed_ratio" => shown("mean crack speed / Rayleigh speed", 1.0, true),
-        "peak_load" => shown("peak load (N per mm of thickness)", 1.0, true),
-        "displacement_at_peak" => shown("load-point displacement at the peak (mm)", 1e3, true),
-        "dissipated_energy" => shown("dissipated energy (mJ)", 1e3, true),
-        "energy_error" => shown("energy balance error (relative)", 1.0, false),
-        "damped_energy" => shown("energy released between equilibria (mJ)", 1e3, false),
-        "initial_damage" => shown("initial damage (mean)", 1.0, false),
-        "final_damage" => shown("final damage (mean)", 1.0, false),
-        "rayleigh_speed" => shown("Rayleigh speed (m/s)", 1.0, false),
-        "max_displacement" => shown("largest |u| at the end (mm)", 1e3, false),
-        "non_finite" => shown("P(non-finite values)", 1.0, false),
-        "validation_value" => shown("validation quantity", 1.0, false),
-        "validation_error" => shown("validation error (relative)", 1.0, false),
-        _ => shown("value", 1.0, false),
+    match record::metric(name) {
+        Some(m) => Shown {
+            label: m.axis_label(),
+            scale: m.unit.scale,
+            physical: m.class == MetricClass::Finding,
+        },
+        None => Shown {
+            label: "value".into(),
+            scale: 1.0,
+            physical: false,
+        },
     }
 }
 

@@ -10,6 +10,7 @@
 //! does not name). Where a fit is impossible (too few runs, a constant predictor, separated
 //! outcomes) the metric has one row with the reason.
 
+use crate::record::Statistic;
 use crate::report::groups::{Group, summarised};
 use crate::stats::{Coefficient, Logistic, logistic, ols};
 use crate::study::StudyFile;
@@ -68,7 +69,8 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     let level = study.output_options.confidence_level;
     let preds = predictors(study, groups);
     let mut out = Vec::new();
-    for (metric, is_flag) in summarised(study) {
+    for m in summarised(study) {
+        let (metric, is_flag) = (m.name, m.statistic == Statistic::Proportion);
         let mut cols: Vec<Vec<f64>> = vec![Vec::new(); preds.len()];
         let mut y = Vec::new();
         let mut flags = Vec::new();

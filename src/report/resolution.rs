@@ -1,10 +1,11 @@
 //! The resolution of each metric at a grid point (SPEC §3 revision 2): the smallest effect the
 //! lattice and the sampling can tell apart. A difference below it is "below resolution", never
-//! a finding.
+//! a finding. Which rule a metric follows is its table entry's
+//! ([`crate::record::Resolution`]):
 //!
 //! - angles and speeds: their resolution depends on the run (the fitted length, the sampling),
-//!   so it is a metric of its own ([`crate::record::resolution_metric`]); a grid point's
-//!   resolution is the mean over its runs; a speed ratio's is its speed's over c_R;
+//!   so it is a metric of its own; a grid point's resolution is the mean over its runs; a
+//!   speed ratio's is its speed's over c_R;
 //! - lengths, positions and lateral offsets: the lattice spacing Δx;
 //! - branching times: the crack sampling interval;
 //! - the load-point displacement at the peak load: the curve's sample interval at its peak
@@ -22,44 +23,28 @@
 //! widen the group's resolution by as much; the median would call a difference resolved that
 //! such a run alone can make.
 
-use crate::record::resolution_metric;
+use crate::record::{self, Resolution};
 use crate::report::groups::Group;
-
-/// Metrics measured in lattice positions: resolution Δx.
-const LENGTHS: [&str; 7] = [
-    "crack_length",
-    "crack_tip_x",
-    "crack_tip_y",
-    "branch_point_x",
-    "branch_point_y",
-    "lateral_offset",
-    "abs_lateral_offset",
-];
 
 /// The resolution of `metric` at grid point `g`, in the metric's unit, if it has one.
 pub fn resolution(metric: &str, g: &Group) -> Option<f64> {
-    if let Some(r) = resolution_metric(metric) {
-        let mean = mean(&g.values(r));
+    match record::metric(metric)?.resolution {
+        Resolution::None => None,
+        Resolution::Carried(r) => mean(&g.values(r)),
         // A speed ratio v/c_R carries its speed's resolution (m/s) over c_R.
-        if matches!(metric, "max_speed_ratio" | "mean_speed_ratio") {
-            return mean.zip(g.rayleigh_speed).map(|(q, c)| q / c);
+        Resolution::CarriedOverRayleigh(r) => {
+            mean(&g.values(r)).zip(g.rayleigh_speed).map(|(q, c)| q / c)
         }
-        return mean;
+        Resolution::Spacing => Some(g.spacing),
+        Resolution::SampleInterval => g.sample_interval,
+        Resolution::PeakInterval => {
+            let v: Vec<f64> = g
+                .distinct()
+                .filter_map(|r| peak_interval(r.curve(), r.value(metric)?))
+                .collect();
+            mean(&v)
+        }
     }
-    if LENGTHS.contains(&metric) {
-        return Some(g.spacing);
-    }
-    if metric == "branching_time" {
-        return g.sample_interval;
-    }
-    if metric == "displacement_at_peak" {
-        let v: Vec<f64> = g
-            .distinct()
-            .filter_map(|r| peak_interval(r.curve(), r.value(metric)?))
-            .collect();
-        return mean(&v);
-    }
-    None
 }
 
 /// The mean of a grid point's per-run resolutions; None without runs.

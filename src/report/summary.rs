@@ -8,6 +8,7 @@
 //! proportion is 0 or 1 exactly (SPEC §5). Copies never count as replicates.
 
 use crate::common::Value;
+use crate::record::Statistic;
 use crate::report::groups::{Group, summarised};
 use crate::report::resolution::resolution;
 use crate::stats::{describe_at, mc_error, wilson};
@@ -20,9 +21,9 @@ pub struct Row {
     /// Grid point.
     pub point: usize,
     /// Metric.
-    pub metric: String,
-    /// `mean` or `proportion`.
-    pub kind: &'static str,
+    pub metric: &'static str,
+    /// How it is summarised: a mean or a proportion.
+    pub kind: Statistic,
     /// Distinct stored runs.
     pub n: usize,
     /// Of those, with a usable value.
@@ -52,14 +53,15 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
     for g in groups {
         let wall: f64 = g.distinct().map(|r| r.cost().wall_s).sum();
         let n = g.distinct().count();
-        for (metric, is_flag) in summarised(study) {
+        for m in summarised(study) {
+            let metric = m.name;
             let target = study
                 .output_options
                 .target_ci
                 .iter()
                 .find(|(m, _)| m == metric)
                 .map(|(_, h)| *h);
-            if is_flag {
+            if m.statistic == Statistic::Proportion {
                 let flags = g.flags(metric);
                 let k = flags.iter().filter(|b| **b).count() as u64;
                 let mut p = wilson(k, flags.len() as u64, level);
@@ -74,8 +76,8 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 };
                 out.push(Row {
                     point: g.point,
-                    metric: metric.to_string(),
-                    kind: "proportion",
+                    metric,
+                    kind: Statistic::Proportion,
                     n,
                     n_valid: flags.len(),
                     deterministic: g.deterministic,
@@ -106,8 +108,8 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
             let mc = (!g.deterministic).then(|| mc_error(&runs, target, level));
             out.push(Row {
                 point: g.point,
-                metric: metric.to_string(),
-                kind: "mean",
+                metric,
+                kind: Statistic::Mean,
                 n,
                 n_valid: vals.len(),
                 deterministic: g.deterministic,
@@ -186,11 +188,15 @@ pub fn table(study: &StudyFile, groups: &[Group], rows: &[Row]) -> Result<Table,
     };
     t.push(
         "metric",
-        Column::Str(rows.iter().map(|r| Some(r.metric.clone())).collect()),
+        Column::Str(rows.iter().map(|r| Some(r.metric.to_string())).collect()),
     )?;
     t.push(
         "kind",
-        Column::Str(rows.iter().map(|r| Some(r.kind.to_string())).collect()),
+        Column::Str(
+            rows.iter()
+                .map(|r| Some(r.kind.name().to_string()))
+                .collect(),
+        ),
     )?;
     t.push("n", i(&|r| Some(r.n as u64)))?;
     t.push("n_valid", i(&|r| Some(r.n_valid as u64)))?;

@@ -16,6 +16,7 @@
 //! `kind` says which a row is: "logistic" or "bracket".
 
 use crate::common::Value;
+use crate::record::Statistic;
 use crate::report::groups::{Group, summarised};
 use crate::stats::{FitError, Logistic, LogitFit, logistic};
 use crate::study::{Bracket, StudyFile, bracket};
@@ -128,12 +129,12 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> (Vec<Row>, Vec<Fitted>) {
         level,
         predictors: predictors.join(" + "),
     };
-    for (metric, is_flag) in summarised(study) {
-        if !is_flag {
-            continue;
-        }
+    let flags = summarised(study)
+        .into_iter()
+        .filter(|m| m.statistic == Statistic::Proportion);
+    for metric in flags {
         for (ctx, members) in &sets {
-            let f = group_rows(&spec, metric, ctx, members, &mut out.0);
+            let f = group_rows(&spec, metric.name, ctx, members, &mut out.0);
             out.1.push(f);
         }
     }

@@ -1,0 +1,339 @@
+//! Every metric a study can ask for (SPEC §3), one entry each: records, reports and figures
+//! read what a metric is from here. Adding a metric is one entry: its name, label, unit,
+//! kind, class, resolution and the function of the finished run that gives its value. The
+//! order is the order of `runs.parquet`'s columns when a study asks for every metric.
+
+use crate::record::MetricKind::{Bool, Float, Int};
+use crate::record::MetricValue;
+use crate::record::metric_def::MetricClass::{Control, Finding, Health, Resolution};
+use crate::record::metric_def::Resolution::{
+    Carried, CarriedOverRayleigh, PeakInterval, SampleInterval, Spacing,
+};
+use crate::record::metric_def::{ChartRule, MetricDef, Statistic, Unit};
+
+const MM: Unit = Unit::MM;
+const DEG: Unit = Unit::DEGREE;
+const ONE: Unit = Unit::ONE;
+const M_S: Unit = Unit::M_PER_S;
+const MJ: Unit = Unit::MILLIJOULE;
+/// A force of the whole thickness, N; figures draw it per mm of thickness.
+const NEWTON: Unit = Unit::new("N", "N per mm of thickness", 1.0);
+/// The validation scenes' quantity: an axial strain (1) or a wave speed (m/s).
+const VALIDATED: Unit = Unit::new(
+    "the validated quantity's (strain: 1, wave speed: m/s)",
+    "",
+    1.0,
+);
+
+/// A number, if defined (non-finite numbers are dropped where values are stored).
+fn num(x: Option<f64>) -> Option<MetricValue> {
+    x.map(MetricValue::Float)
+}
+
+/// Every metric, in column order.
+pub static METRICS: &[MetricDef] = &[
+    MetricDef::new("crack_length", "crack length", MM, Float, Finding, |r| {
+        num(r.crack().map(|c| c.crack_length))
+    })
+    .resolved(Spacing),
+    MetricDef::new("crack_tip_x", "crack tip x", MM, Float, Finding, |r| {
+        num(r.crack().and_then(|c| c.crack_tip).map(|p| p.0))
+    })
+    .resolved(Spacing),
+    MetricDef::new("crack_tip_y", "crack tip y", MM, Float, Finding, |r| {
+        num(r.crack().and_then(|c| c.crack_tip).map(|p| p.1))
+    })
+    .resolved(Spacing),
+    MetricDef::new(
+        "deflection_angle",
+        "deflection of the trunk",
+        DEG,
+        Float,
+        Finding,
+        |r| num(r.crack().and_then(|c| c.deflection_angle)),
+    )
+    .resolved(Carried("deflection_resolution")),
+    MetricDef::new(
+        "abs_deflection",
+        "|deflection| of the trunk",
+        DEG,
+        Float,
+        Finding,
+        |r| num(r.crack().and_then(|c| c.abs_deflection)),
+    )
+    .resolved(Carried("deflection_resolution")),
+    // The angle one Δx makes over the fitted trunk: deflections below it are not resolved.
+    MetricDef::new(
+        "deflection_resolution",
+        "resolution of the deflection",
+        DEG,
+        Float,
+        Resolution,
+        |r| num(r.crack().and_then(|c| c.deflection_resolution)),
+    ),
+    // Signed distance of the trunk's end (tip, or branch point) from the notch axis.
+    MetricDef::new(
+        "lateral_offset",
+        "lateral offset of the trunk's end",
+        MM,
+        Float,
+        Finding,
+        |r| num(r.crack().and_then(|c| c.lateral_offset)),
+    )
+    .resolved(Spacing),
+    MetricDef::new(
+        "abs_lateral_offset",
+        "|lateral offset| of the trunk's end",
+        MM,
+        Float,
+        Finding,
+        |r| num(r.crack().and_then(|c| c.lateral_offset).map(f64::abs)),
+    )
+    .resolved(Spacing),
+    // Branches at the end (0 without a crack): a count, summarised by its mean.
+    MetricDef::new(
+        "branch_count",
+        "branches at the end",
+        ONE,
+        Int,
+        Finding,
+        |r| r.crack().map(|c| MetricValue::Int(c.branch_count as i64)),
+    ),
+    // Branching is a property of the history: without samples it is undefined.
+    MetricDef::new("branched", "P(branched)", ONE, Bool, Finding, |r| {
+        r.has_history()
+            .then(|| MetricValue::Bool(r.branch_onset().is_some()))
+    })
+    .from_history(),
+    // The first time from which the branch count stays ≥ 2 (dynamic runs only).
+    MetricDef::new(
+        "branching_time",
+        "branching time",
+        Unit::MICROSECOND,
+        Float,
+        Finding,
+        |r| num(r.branch_onset().filter(|_| r.dynamic())),
+    )
+    .resolved(SampleInterval)
+    .from_history(),
+    // Where the first counted branch leaves the main path.
+    MetricDef::new(
+        "branch_point_x",
+        "branch point x",
+        MM,
+        Float,
+        Finding,
+        |r| num(r.crack().and_then(|c| c.branch_point).map(|p| p.0)),
+    )
+    .resolved(Spacing),
+    MetricDef::new(
+        "branch_point_y",
+        "branch point y",
+        MM,
+        Float,
+        Finding,
+        |r| num(r.crack().and_then(|c| c.branch_point).map(|p| p.1)),
+    )
+    .resolved(Spacing),
+    MetricDef::new(
+        "branch_angle_high",
+        "largest branch angle",
+        DEG,
+        Float,
+        Finding,
+        |r| num(r.branch_angles().map(|a| a.high)),
+    )
+    .resolved(Carried("branch_angle_resolution")),
+    MetricDef::new(
+        "branch_angle_low",
+        "smallest branch angle",
+        DEG,
+        Float,
+        Finding,
+        |r| num(r.branch_angles().map(|a| a.low)),
+    )
+    .resolved(Carried("branch_angle_resolution")),
+    MetricDef::new(
+        "branch_angle_resolution",
+        "resolution of the branch angles",
+        DEG,
+        Float,
+        Resolution,
+        |r| num(r.branch_angles().and_then(|a| a.resolution)),
+    ),
+    MetricDef::new(
+        "asymmetry_index",
+        "asymmetry index (0 symmetric, 1 one-sided)",
+        ONE,
+        Float,
+        Finding,
+        |r| num(r.crack().and_then(|c| c.asymmetry_index)),
+    ),
+    MetricDef::new(
+        "max_crack_speed",
+        "largest crack speed",
+        M_S,
+        Float,
+        Finding,
+        |r| num(r.speeds().and_then(|s| s.max_crack_speed)),
+    )
+    .resolved(Carried("max_speed_resolution"))
+    .from_history(),
+    MetricDef::new(
+        "mean_crack_speed",
+        "mean crack speed",
+        M_S,
+        Float,
+        Finding,
+        |r| num(r.speeds().and_then(|s| s.mean_crack_speed)),
+    )
+    .resolved(Carried("mean_speed_resolution"))
+    .from_history(),
+    MetricDef::new(
+        "max_speed_resolution",
+        "resolution of the largest speed",
+        M_S,
+        Float,
+        Resolution,
+        |r| num(r.speeds().and_then(|s| s.max_speed_resolution)),
+    )
+    .from_history(),
+    MetricDef::new(
+        "mean_speed_resolution",
+        "resolution of the mean speed",
+        M_S,
+        Float,
+        Resolution,
+        |r| num(r.speeds().and_then(|s| s.mean_speed_resolution)),
+    )
+    .from_history(),
+    MetricDef::new(
+        "max_speed_ratio",
+        "largest crack speed / Rayleigh speed",
+        ONE,
+        Float,
+        Finding,
+        |r| {
+            let v = r.speeds().and_then(|s| s.max_crack_speed);
+            num(crate::metrics::speed_ratio(v, r.rayleigh_speed()))
+        },
+    )
+    .resolved(CarriedOverRayleigh("max_speed_resolution"))
+    .from_history(),
+    MetricDef::new(
+        "mean_speed_ratio",
+        "mean crack speed / Rayleigh speed",
+        ONE,
+        Float,
+        Finding,
+        |r| {
+            let v = r.speeds().and_then(|s| s.mean_crack_speed);
+            num(crate::metrics::speed_ratio(v, r.rayleigh_speed()))
+        },
+    )
+    .resolved(CarriedOverRayleigh("mean_speed_resolution"))
+    .from_history(),
+    // Quasi-static: the largest force of the curve.
+    MetricDef::new("peak_load", "peak load", NEWTON, Float, Finding, |r| {
+        num(r.outcome.peak_load)
+    })
+    .charted(ChartRule::PerMmOfThickness),
+    MetricDef::new(
+        "displacement_at_peak",
+        "load-point displacement at the peak",
+        MM,
+        Float,
+        Finding,
+        |r| num(r.outcome.displacement_at_peak),
+    )
+    .resolved(PeakInterval),
+    // Energy of the bonds at the moment they broke.
+    MetricDef::new(
+        "dissipated_energy",
+        "dissipated energy",
+        MJ,
+        Float,
+        Finding,
+        |r| num(Some(r.outcome.energies.dissipated)),
+    ),
+    // The energy balance error (SPEC §1.8).
+    MetricDef::new(
+        "energy_error",
+        "energy balance error (relative)",
+        ONE,
+        Float,
+        Health,
+        |r| num(Some(r.outcome.energy_error)),
+    ),
+    // Quasi-static: the energy that left between equilibria (crack jumps, ADR damping).
+    MetricDef::new(
+        "damped_energy",
+        "energy released between equilibria",
+        MJ,
+        Float,
+        Health,
+        |r| num(r.outcome.damped_energy),
+    ),
+    // Mean `damage` at t = 0: ≈ M by construction.
+    MetricDef::new(
+        "initial_damage",
+        "initial damage (mean)",
+        ONE,
+        Float,
+        Control,
+        |r| num(Some(r.outcome.initial_damage)),
+    ),
+    MetricDef::new(
+        "final_damage",
+        "final damage (mean)",
+        ONE,
+        Float,
+        Health,
+        |r| num(r.outcome.final_damage.as_ref().map(|d| d.mean_damage())),
+    ),
+    // The material's c_R: the same for every run of a grid point, so not summarised.
+    MetricDef::new(
+        "rayleigh_speed",
+        "Rayleigh speed",
+        M_S,
+        Float,
+        Control,
+        |r| num(r.rayleigh_speed()),
+    )
+    .summarised(Statistic::None),
+    MetricDef::new(
+        "max_displacement",
+        "largest |u| at the end",
+        MM,
+        Float,
+        Health,
+        |r| num(Some(r.outcome.max_displacement)),
+    ),
+    // Any NaN or infinity in the final state or energies.
+    MetricDef::new(
+        "non_finite",
+        "P(non-finite values)",
+        ONE,
+        Bool,
+        Health,
+        |r| Some(MetricValue::Bool(r.outcome.non_finite)),
+    ),
+    // Validation scenes: the measured quantity (strain, wave speed).
+    MetricDef::new(
+        "validation_value",
+        "validation quantity",
+        VALIDATED,
+        Float,
+        Health,
+        |r| num(r.outcome.validation.as_ref().map(|v| v.measured)),
+    ),
+    // Validation scenes: measured/expected − 1.
+    MetricDef::new(
+        "validation_error",
+        "validation error (relative)",
+        ONE,
+        Float,
+        Health,
+        |r| num(r.outcome.validation.as_ref().map(|v| v.error)),
+    ),
+];
