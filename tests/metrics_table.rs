@@ -267,7 +267,11 @@ fn the_committed_studies_tables_are_remade_unchanged() {
         std::fs::write(dir.join("study.toml"), text).unwrap();
         copy_dir(&src.join("runs"), &dir.join("runs"));
         let c = pdstudy::pipeline::collect(&dir, "metrics_table test").unwrap();
-        assert_eq!((c.missing, c.stale), (0, 0), "{study}: every planned run is stored");
+        assert_eq!(
+            (c.missing, c.stale),
+            (0, 0),
+            "{study}: every planned run is stored"
+        );
         for table in ["runs", "summary", "comparisons"] {
             let file = format!("{table}.parquet");
             let (want, _) = read_parquet(&src.join(&file)).unwrap();

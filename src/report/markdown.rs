@@ -442,3 +442,115 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
     }
     let _ = writeln!(o);
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::report::comparisons::{OneSamplePair, Pair, PairTest, Row, RowKind, Side, Trend};
+
+    /// A study at `level` with a heterogeneity axis.
+    fn study(level: &str) -> StudyFile {
+        let text = format!(
+            "[study]\nname = \"t\"\nscene = \"notched-plate\"\noutput = \"out\"\n\
+             [grid]\nheterogeneity = [0.0, 0.05]\n[output]\nconfidence_level = {level}\n"
+        );
+        StudyFile::parse(&text, "t.toml").unwrap()
+    }
+
+    /// The report of `rows` (no runs, no tables) of a study at `level`.
+    fn report(level: &str, rows: &[Row]) -> String {
+        let s = study(level);
+        let c = Collected {
+            planned: 0,
+            stored: 0,
+            missing: 0,
+            stale: 0,
+            failed: 0,
+            path: "runs.parquet".into(),
+        };
+        render(&ReportInput {
+            study: &s,
+            collected: &c,
+            groups: &[],
+            summary: &[],
+            comparisons: rows,
+            statuses: Vec::new(),
+            wall_total: 0.0,
+            figures: Vec::new(),
+            snapshots: Vec::new(),
+            command: "test",
+        })
+    }
+
+    // A pair at Holm-adjusted p = 0.07 and a rising trend at p = 0.07 (a crack 2 mm longer at
+    // M = 5 % than at M = 0, Δx = 0.25 mm): findings at the confidence level 0.90 (α = 0.10),
+    // not at 0.95 (α = 0.05). The α printed is the study's.
+    #[test]
+    fn findings_are_judged_at_the_studys_confidence_level() {
+        let row = |kind| Row {
+            metric: "crack_length",
+            context: "all runs".into(),
+            context_values: Vec::new(),
+            kind,
+        };
+        let rows = [
+            row(RowKind::Pair(Pair {
+                m_a: 0.0,
+                m_b: 0.05,
+                n_a: 1,
+                n_b: 10,
+                diff: Some(2e-3),
+                resolution: Some(0.25e-3),
+                p_holm: Some(0.07),
+                test: PairTest::OneSample(OneSamplePair {
+                    p: Some(0.07),
+                    ..OneSamplePair::none(Side::A)
+                }),
+            })),
+            row(RowKind::Trend(Trend {
+                m_low: Some(0.0),
+                m_high: Some(0.05),
+                n: 11,
+                rho: Some(0.55),
+                p: Some(0.07),
+            })),
+        ];
+        let at90 = report("0.90", &rows);
+        assert!(at90.contains("- confidence level 90 %"), "{at90}");
+        assert!(
+            at90.contains(
+                "- `crack_length` rises with M (all runs): Spearman ρ = 0.550, p = 0.0700"
+            ),
+            "{at90}"
+        );
+        assert!(
+            at90.contains("Pairs of heterogeneity levels that differ at Holm-adjusted p < 0.1 "),
+            "{at90}"
+        );
+        assert!(
+            at90.contains(
+                "| crack_length | all runs | 0 → 0.0500 | one-sample t | 1 (exact), 10 |"
+            ),
+            "{at90}"
+        );
+        assert!(!at90.contains("0.05 "), "no α of 0.05 left: {at90}");
+        let at95 = report("0.95", &rows);
+        assert!(
+            at95.contains("`crack_length` shows no significant monotone trend with M"),
+            "{at95}"
+        );
+        assert!(
+            at95.contains("No pair of heterogeneity levels differs at Holm-adjusted p < 0.05."),
+            "{at95}"
+        );
+        assert!(!at95.contains("| crack_length |"), "{at95}");
+    }
+
+    #[test]
+    fn alpha_is_the_decimal_complement_of_the_level() {
+        assert_eq!(significance(0.95), 0.05);
+        assert_eq!(significance(0.9), 0.1);
+        assert_eq!(significance(0.99), 0.01);
+        assert_eq!(number(significance(0.9)), "0.1");
+    }
+}

@@ -15,6 +15,11 @@ use std::path::{Path, PathBuf};
 /// relative error (lengths in m, times in s, angles in degrees, energies in J).
 const ROUNDOFF: f64 = 1e-12;
 
+/// The confidence level of a convergence suite's intervals: a suite file has no
+/// `confidence_level` key (its cases are studies at the default `[output]
+/// confidence_level`, 0.95), so its intervals are at that default.
+const SUITE_LEVEL: f64 = 0.95;
+
 /// One level of one series for one quantity.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ConvergenceRow {
@@ -42,7 +47,7 @@ pub struct ConvergenceRow {
     pub is_reference: bool,
     /// Runs behind `value` (seeds of a random material; 1 otherwise).
     pub n: usize,
-    /// CI of `signed_error` at the suite's 95 %: Welch on the level's and the reference's
+    /// CI of `signed_error` at [`SUITE_LEVEL`]: Welch on the level's and the reference's
     /// seeds (a one-sample t when one of them is a single run); None with one run each.
     pub signed_error_ci: Option<(f64, f64)>,
 }
@@ -166,10 +171,14 @@ pub fn convergence_rows<'a>(suite: &Suite, results: &'a [CaseResult]) -> Vec<Con
                     let ci = if is_ref {
                         None
                     } else if refs.len() >= 2 && vals.len() >= 2 {
-                        let w = crate::stats::welch(&refs, &vals, 0.95);
+                        let w = crate::stats::welch(&refs, &vals, SUITE_LEVEL);
                         w.ci_low.zip(w.ci_high)
                     } else if vals.len() >= 2 {
-                        let t = crate::stats::one_sample_t(&vals, reference.unwrap_or(0.0), 0.95);
+                        let t = crate::stats::one_sample_t(
+                            &vals,
+                            reference.unwrap_or(0.0),
+                            SUITE_LEVEL,
+                        );
                         t.ci_low.zip(t.ci_high)
                     } else {
                         None
@@ -577,9 +586,10 @@ pub(super) fn report(
          `order vs wall` the slope against log wall time (how fast the error falls per unit of compute). \
          An order is fitted only where the error falls monotonically, with one sign, as the level \
          is refined; elsewhere the table says that no order is defined. A level of a random \
-         material (M > 0) is the mean over its seeds (n), and its error carries a 95 % interval. \
-         The recommendation is the cheapest level (by bonds × steps) whose error meets the \
-         target and from which every costlier level meets it too.\n"
+         material (M > 0) is the mean over its seeds (n), and its error carries a {:.0} % \
+         interval. The recommendation is the cheapest level (by bonds × steps) whose error meets \
+         the target and from which every costlier level meets it too.\n",
+        100.0 * SUITE_LEVEL
     );
     let _ = writeln!(s, "## Orders and recommendations\n");
     let _ = writeln!(
@@ -614,7 +624,8 @@ pub(super) fn report(
     let _ = writeln!(s, "\n## Levels\n");
     let _ = writeln!(
         s,
-        "| series | quantity | level | Δx m | m | points | bonds | steps | wall s per run | status | n | value | reference | error (signed) [95 % CI] |"
+        "| series | quantity | level | Δx m | m | points | bonds | steps | wall s per run | status | n | value | reference | error (signed) [{:.0} % CI] |",
+        100.0 * SUITE_LEVEL
     );
     let _ = writeln!(
         s,
