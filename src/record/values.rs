@@ -32,14 +32,19 @@ impl MetricValues {
 
     /// The value of the metric called `name`; None where undefined, not finite, or no metric.
     pub fn get(&self, name: &str) -> Option<&MetricValue> {
-        let i = METRICS.iter().position(|m| m.name == name);
-        debug_assert!(i.is_some(), "`{name}` is no metric of the table");
-        self.values.get(i?)?.as_ref()
+        let i = METRICS.iter().position(|m| m.name == name)?;
+        self.values.get(i)?.as_ref()
     }
 
-    /// A numeric metric's value (a count as a number); None for yes/no values.
-    pub fn float(&self, name: &str) -> Option<f64> {
-        match *self.get(name)? {
+    /// The value of a metric the code names ([`RunMetrics`]'s fields): a name that is no
+    /// metric of the table is a mistake of the code, caught by any test that builds them.
+    fn named(&self, name: &str) -> Option<&MetricValue> {
+        debug_assert!(metric(name).is_some(), "`{name}` is no metric of the table");
+        self.get(name)
+    }
+
+    fn float(&self, name: &str) -> Option<f64> {
+        match *self.named(name)? {
             MetricValue::Float(x) => Some(x),
             MetricValue::Int(i) => Some(i as f64),
             MetricValue::Bool(_) => None,
@@ -47,14 +52,14 @@ impl MetricValues {
     }
 
     fn int(&self, name: &str) -> Option<i64> {
-        match *self.get(name)? {
+        match *self.named(name)? {
             MetricValue::Int(i) => Some(i),
             _ => None,
         }
     }
 
     fn flag(&self, name: &str) -> Option<bool> {
-        match *self.get(name)? {
+        match *self.named(name)? {
             MetricValue::Bool(b) => Some(b),
             _ => None,
         }
@@ -180,6 +185,5 @@ impl RunMetrics {
 /// The value of a named metric ([`METRICS`]); None where undefined, not finite, or not a
 /// metric.
 pub fn metric_value(m: &RunMetrics, name: &str) -> Option<MetricValue> {
-    metric(name)?;
     m.values.get(name).cloned()
 }
