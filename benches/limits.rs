@@ -33,7 +33,7 @@ mod x86 {
             #[target_feature(enable = "avx512f,avx512bw,avx512vl,avx512dq")]
             #[inline(never)]
             pub unsafe fn $name(n: u64, p: *mut f64) {
-                // SAFETY: the caller checked AVX-512; stores go to the first 520 bytes of `p`.
+                // SAFETY: the caller checked `Isa::avx512`; stores go to the first 520 bytes of p.
                 unsafe {
                     asm!(
                         "/* {p} */", "vbroadcastsd zmm16, xmm9", "vbroadcastsd zmm17, xmm9", "2:",
@@ -289,8 +289,10 @@ mod x86 {
 #[cfg(target_arch = "x86_64")]
 fn main() {
     use std::time::Instant;
-    if !(std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512bw")) {
-        println!("limits: this CPU has no AVX-512; nothing measured");
+    // The probes enable AVX-512 F, BW, VL and DQ, all of which `Isa::avx512` checks
+    // (`solver::isa`'s tests compare the lists).
+    if pdstudy::solver::Isa::avx512().is_none() {
+        println!("limits: this CPU lacks the features of the AVX-512 kernels; nothing measured");
         return;
     }
     let n = 20_000_000u64;
@@ -308,7 +310,7 @@ fn main() {
     let mut buf = vec![1.0f64; 80];
     let p = buf.as_mut_ptr();
     for (name, f) in x86::PROBES {
-        // SAFETY: AVX-512 checked above; `buf` holds the 520 bytes the stores write.
+        // SAFETY: `Isa::avx512` checked above; `buf` holds the 520 bytes the stores write.
         let t = best(&|| unsafe { f(n, p) });
         println!(
             "{name:20} {:6.2} cycles per instruction",

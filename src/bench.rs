@@ -4,7 +4,7 @@
 //! of a real run, not of a bare loop.
 
 use crate::model::{BondRules, HeterogeneitySeed, Kernel, Lattice, Material, ModelError, Segment};
-use crate::solver::{BodyLoad, ForceLoop, PdSystem, SystemSpec};
+use crate::solver::{BodyLoad, ForceLoop, Isa, PdSystem, SystemSpec};
 use serde::Serialize;
 use std::time::Instant;
 
@@ -19,8 +19,11 @@ pub struct BenchReport {
     pub steps: u64,
     /// Threads of the all-thread rounds.
     pub threads: usize,
-    /// The force loop's instruction set.
+    /// The force loop's instruction set (`Isa::selected`: the best of this CPU, capped by
+    /// `PDSTUDY_ISA`).
     pub isa: String,
+    /// The best instruction set of this CPU (differs from `isa` when `PDSTUDY_ISA` capped it).
+    pub isa_best: String,
     /// The force loop (exact or fast).
     pub force_loop: String,
     /// Rounds of alternating 1-thread and all-thread timings.
@@ -238,6 +241,7 @@ pub fn measure(cfg: &BenchConfig) -> Result<BenchReport, ModelError> {
         steps: cfg.steps,
         threads,
         isa: sys.isa().name().to_string(),
+        isa_best: Isa::best().name().to_string(),
         force_loop: sys.force_loop().name().to_string(),
         rounds,
         bups_single: work / b1,

@@ -496,7 +496,7 @@ fn run_bits(rules: &BondRules, threads: usize, steps: u64, portable: bool) -> Ru
     pool.install(|| {
         let mut sys = common::plate(40, 3.0, rules.clone(), Vec::new());
         if portable {
-            sys.force_isa(Isa::Portable);
+            sys.force_isa(Isa::portable());
         }
         let initial: Vec<BondState> = (0..sys.horizon.half.len())
             .flat_map(|k| (0..40).flat_map(move |j| (0..40).map(move |i| (k, i, j))))

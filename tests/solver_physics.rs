@@ -443,7 +443,7 @@ fn bit_identical_across_threads_reruns_and_isa() {
         let one = loaded_run(floop, 1, None, 400);
         let two = loaded_run(floop, 2, None, 400);
         let again = loaded_run(floop, 2, None, 400);
-        let portable = loaded_run(floop, 1, Some(Isa::Portable), 400);
+        let portable = loaded_run(floop, 1, Some(Isa::portable()), 400);
         assert_eq!(bits(&one), bits(&two), "{floop:?}: 1 vs 2 threads");
         assert_eq!(bits(&two), bits(&again), "{floop:?}: rerun");
         assert_eq!(

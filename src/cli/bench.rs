@@ -43,9 +43,14 @@ pub fn bench(a: &BenchArgs) -> Result<(), Failure> {
         println!("{v}");
         return Ok(());
     }
+    // The instruction set, and the CPU's best when PDSTUDY_ISA capped it below that.
+    let isa = match r.isa == r.isa_best {
+        true => r.isa.clone(),
+        false => format!("{} (PDSTUDY_ISA; this CPU's best is {})", r.isa, r.isa_best),
+    };
     println!(
         "plate lattice {}x{} m={} ({} points, {} directed bonds/step), {} steps, isa {}, {} loop",
-        a.nx, a.ny, a.m, r.points, r.bonds, r.steps, r.isa, r.force_loop
+        a.nx, a.ny, a.m, r.points, r.bonds, r.steps, isa, r.force_loop
     );
     // "2 threads", and on one thread "1 thread" (both timings then run on one).
     let all = match r.threads {

@@ -1,7 +1,7 @@
 //! The `pdstudy` command line: argument structs ([`args`]) and what each subcommand prints.
 //! Everything else is the library's; this module parses, calls [`pdstudy::pipeline`] and
-//! prints. Exit codes: 0 done, 2 the user's input was refused (bad file, key, value or flag),
-//! 1 an I/O or internal failure.
+//! prints. Exit codes: 0 done, 2 the user's input was refused (bad file, key, value, flag or
+//! `PDSTUDY_ISA`), 1 an I/O or internal failure.
 
 mod args;
 mod bench;
@@ -57,6 +57,12 @@ fn install_panic_hook() {
 pub fn main() -> ExitCode {
     install_panic_hook();
     let cli = Cli::parse();
+    // PDSTUDY_ISA caps the instruction set of every run; a value this CPU cannot honour is
+    // refused here, so the library's fallback (`Isa::selected`) never picks one silently.
+    if let Err(e) = pdstudy::solver::Isa::from_env() {
+        eprintln!("error: {e}");
+        return ExitCode::from(2);
+    }
     if let Some(n) = cli.threads {
         if n == 0 {
             eprintln!("error: --threads: must be at least 1");

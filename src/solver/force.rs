@@ -22,8 +22,8 @@
 //! writes the forces of its own rows directly and the reactions that fall into the next `r`
 //! rows (r = horizon radius) into a private halo, which is added afterwards in band order. Every
 //! sum is therefore taken in the same order on 1 or many threads: results are bit-identical.
-//! Rust never fuses a·b + c into an FMA on its own and vector sqrt/div are correctly rounded, so
-//! the AVX-512, AVX2 and portable versions give bit-identical results too.
+//! The AVX-512, AVX2 and portable versions are this one scalar loop compiled three times
+//! (`isa.rs` says why they give bit-identical results too, and how one is chosen soundly).
 //!
 //! # Per-pair critical stretch (Weibull strength, SPEC §1.5 revision 2)
 //! Every model but `weibull` has one critical length |ξ|(1 + s0) per offset ([`PairCoef`]).
@@ -32,6 +32,7 @@
 //! monomorphised per band, so the per-offset path compiles to the code it was and stays
 //! bit-identical, with no per-step cost.
 
+use super::isa::{Isa, Level};
 use super::pair_arith::{Arith, Exact, Fast};
 
 /// Constants of one half-stencil offset (a, b).
@@ -223,43 +224,6 @@ impl ForceLoop {
     }
 }
 
-/// Instruction set chosen once at start-up.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Isa {
-    /// AVX-512 (F, BW, DQ, VL).
-    Avx512,
-    /// AVX2 with FMA.
-    Avx2,
-    /// Whatever the target compiles to.
-    Portable,
-}
-
-impl Isa {
-    /// The best instruction set of this CPU.
-    pub fn detect() -> Isa {
-        #[cfg(target_arch = "x86_64")]
-        {
-            if std::is_x86_feature_detected!("avx512f") && std::is_x86_feature_detected!("avx512bw")
-            {
-                return Isa::Avx512;
-            }
-            if std::is_x86_feature_detected!("avx2") {
-                return Isa::Avx2;
-            }
-        }
-        Isa::Portable
-    }
-
-    /// Its name in reports.
-    pub fn name(self) -> &'static str {
-        match self {
-            Isa::Avx512 => "avx512",
-            Isa::Avx2 => "avx2",
-            Isa::Portable => "portable",
-        }
-    }
-}
-
 /// Pair force of one row of pairs; returns whether any breakable bond reached s0.
 #[inline(always)]
 #[allow(clippy::too_many_arguments)]
@@ -444,6 +408,7 @@ fn band_forces_impl<C: CritRows, A: Arith>(
     }
 }
 
+// The features of `isa::AVX512_FEATURES`, which `Isa::avx512` checks (`isa::tests` compares).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi2")]
 fn band_forces_avx512<C: CritRows, A: Arith>(
@@ -458,6 +423,7 @@ fn band_forces_avx512<C: CritRows, A: Arith>(
     band_forces_impl::<C, A>(grid, pairs, ux, uy, band, fx, fy)
 }
 
+// The features of `isa::AVX2_FEATURES`, which `Isa::avx2` checks.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi2")]
 fn band_forces_avx2<C: CritRows, A: Arith>(
@@ -514,12 +480,14 @@ fn dispatch<C: CritRows, A: Arith>(
     fx: &mut [f64],
     fy: &mut [f64],
 ) {
-    match isa {
-        // SAFETY: `Isa::detect` saw these features on this CPU.
+    match isa.level() {
+        // SAFETY: an `Isa` of this level exists only where `Isa::avx512` saw every feature of
+        // `isa::AVX512_FEATURES` on this CPU, the kernel's `target_feature` list.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { band_forces_avx512::<C, A>(grid, pairs, ux, uy, band, fx, fy) },
+        Level::Avx512 => unsafe { band_forces_avx512::<C, A>(grid, pairs, ux, uy, band, fx, fy) },
+        // SAFETY: likewise `Isa::avx2` and `isa::AVX2_FEATURES`.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { band_forces_avx2::<C, A>(grid, pairs, ux, uy, band, fx, fy) },
+        Level::Avx2 => unsafe { band_forces_avx2::<C, A>(grid, pairs, ux, uy, band, fx, fy) },
         _ => band_forces_impl::<C, A>(grid, pairs, ux, uy, band, fx, fy),
     }
 }

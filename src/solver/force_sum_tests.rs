@@ -107,7 +107,7 @@ fn each_point_gets_every_bond_and_its_load_on_one_and_two_threads() {
     let (reference, scale) = direct_forces(&sys, &loads);
     // Pair forces of ~10⁸ N/m³ here: the test is not vacuous.
     assert!(scale.iter().all(|&s| s > 1e7), "a point without force");
-    for (threads, isa) in [(1, None), (2, None), (1, Some(Isa::Portable))] {
+    for (threads, isa) in [(1, None), (2, None), (1, Some(Isa::portable()))] {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()

@@ -2,7 +2,8 @@
 //! The Verlet passes over its arrays are `verlet.rs`, the force loop `force.rs`.
 
 use crate::model::{BondLaw, BondRules, BondState, Horizon, Lattice, Material, ModelError};
-use crate::solver::force::{self, Band, ForceLoop, Grid, Isa, PairCoef};
+use crate::solver::force::{self, Band, ForceLoop, Grid, PairCoef};
+use crate::solver::isa::Isa;
 use rayon::prelude::*;
 
 /// A body force density (N/m³ per unit thickness) on interior cell (i, j), constant in time
@@ -234,7 +235,7 @@ impl PdSystem {
         });
         let cells = lattice.cells();
         let mut sys = PdSystem {
-            isa: Isa::detect(),
+            isa: Isa::selected(),
             force_loop: ForceLoop::Exact,
             grid,
             pairs,
@@ -272,7 +273,9 @@ impl PdSystem {
         Ok(sys)
     }
 
-    /// Uses only the portable loop (for tests that compare instruction sets).
+    /// Runs the force loop and the quasi-static sweeps built after this on `isa` (by default
+    /// [`Isa::selected`]: this CPU's best, capped by `PDSTUDY_ISA`). An `Isa` is proof that
+    /// this CPU has it, so any value is sound; tests compare instruction sets with it.
     pub fn force_isa(&mut self, isa: Isa) {
         self.isa = isa;
         self.forces_current = false;

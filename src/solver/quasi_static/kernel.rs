@@ -28,7 +28,8 @@
 //! any number of threads (as in the force loop).
 
 use crate::solver::PdSystem;
-use crate::solver::force::{Band, ForceLoop, Grid, Isa, PairCoef};
+use crate::solver::force::{Band, ForceLoop, Grid, PairCoef};
+use crate::solver::isa::{Isa, Level};
 use crate::solver::pair_arith::{Arith, Exact, Fast};
 use rayon::prelude::*;
 use std::marker::PhantomData;
@@ -337,16 +338,19 @@ fn band_sweep<const N: usize, O: RowOp<N>>(
     s: &mut BandScratch,
     out: &mut [&mut [f64]; N],
 ) -> f64 {
-    match isa {
-        // SAFETY: `Isa::detect` saw these features on this CPU.
+    match isa.level() {
+        // SAFETY: an `Isa` of this level exists only where `Isa::avx512` saw every feature of
+        // `isa::AVX512_FEATURES` on this CPU, the kernel's `target_feature` list.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx512 => unsafe { band_sweep_avx512(g, pairs, op, x, u, band, s, out) },
+        Level::Avx512 => unsafe { band_sweep_avx512(g, pairs, op, x, u, band, s, out) },
+        // SAFETY: likewise `Isa::avx2` and `isa::AVX2_FEATURES`.
         #[cfg(target_arch = "x86_64")]
-        Isa::Avx2 => unsafe { band_sweep_avx2(g, pairs, op, x, u, band, s, out) },
+        Level::Avx2 => unsafe { band_sweep_avx2(g, pairs, op, x, u, band, s, out) },
         _ => band_sweep_impl(g, pairs, op, x, u, band, s, out),
     }
 }
 
+// The features of `isa::AVX512_FEATURES`, which `Isa::avx512` checks (`isa::tests` compares).
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx512f,avx512bw,avx512dq,avx512vl,avx2,fma,bmi2")]
 #[allow(clippy::too_many_arguments)]
@@ -363,6 +367,7 @@ fn band_sweep_avx512<const N: usize, O: RowOp<N>>(
     band_sweep_impl(g, pairs, op, x, u, band, s, out)
 }
 
+// The features of `isa::AVX2_FEATURES`, which `Isa::avx2` checks.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma,bmi2")]
 #[allow(clippy::too_many_arguments)]

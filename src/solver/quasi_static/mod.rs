@@ -29,6 +29,8 @@ pub(crate) mod constraints;
 pub mod driver;
 pub(crate) mod fragments;
 pub(crate) mod kernel;
+#[cfg(test)]
+mod kernel_isa_tests;
 pub(crate) mod mechanisms;
 pub(crate) mod newton;
 pub(crate) mod pcg;
