@@ -8,6 +8,7 @@
 use pdstudy::model::HeterogeneitySeed;
 use pdstudy::scene::beam::{Beam, ThreePointBending, build};
 use pdstudy::scene::{Params, RunOutcome, RunRequest, Scene};
+use pdstudy::solver::Isa;
 use pdstudy::solver::adr::Relaxation;
 use pdstudy::solver::explicit::{Ramp, RampStop};
 use pdstudy::solver::quasi_static::{
@@ -817,4 +818,58 @@ fn a_piece_cut_off_the_body_is_held_and_carries_no_load() {
         rel <= 2e-8,
         "force with the block cut off {force:?}: {rel:.2e} apart"
     );
+}
+
+// Every instruction set of this CPU gives the beam of the best one, bit for bit, through the
+// peak and the bonds it breaks: the sweeps are one scalar loop compiled per instruction set,
+// with no reassociated sums and single-rounding operations only (`solver/isa.rs`), so the runs
+// are the same whichever kernels the driver calls. Both arithmetics. Skipped only for the
+// instruction sets this CPU lacks (printed).
+#[test]
+fn every_instruction_set_gives_the_same_beam() {
+    let mut isas = Vec::new();
+    for name in Isa::NAMES {
+        match Isa::check(name) {
+            Ok(isa) => isas.push(isa),
+            Err(e) => println!("{name} skipped: {}", e.reason),
+        }
+    }
+    assert!(
+        isas.len() >= 2,
+        "only the portable loop here: nothing to compare"
+    );
+    for floop in [ForceLoop::Exact, ForceLoop::Fast] {
+        let on = |isa: Isa| {
+            let mut beam = small_beam(0.05);
+            beam.system.set_force_loop(floop);
+            beam.system.force_isa(isa);
+            let run = run_past_peak(&mut beam, Settings::new(DX), 2, 1e-3);
+            // Debug prints each f64 as the shortest decimal that reads back to its bits (and
+            // −0.0 as such): equal text is equal bits.
+            let u: Vec<u64> = (0..beam.system.lattice.ny)
+                .flat_map(|j| (0..beam.system.lattice.nx).map(move |i| (i, j)))
+                .flat_map(|(i, j)| {
+                    let (a, b) = beam.system.displacement(i, j);
+                    [a.to_bits(), b.to_bits()]
+                })
+                .collect();
+            (format!("{run:?}"), bond_states(&beam.system), u, run)
+        };
+        let reference = on(isas[0]);
+        let broken: u64 = reference.3.increments.iter().map(|i| i.bonds_broken).sum();
+        assert!(broken > 0, "{floop:?}: no bond broke");
+        for &isa in &isas[1..] {
+            assert!(
+                on(isa) == reference,
+                "{floop:?}: {} and {} differ",
+                isa.name(),
+                isas[0].name()
+            );
+        }
+        println!(
+            "{floop:?}: {} increments, {broken} bonds broken, the same on {}",
+            reference.3.increments.len(),
+            isas.iter().map(|i| i.name()).collect::<Vec<_>>().join(", ")
+        );
+    }
 }
