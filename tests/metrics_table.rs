@@ -276,16 +276,22 @@ fn the_committed_studies_tables_are_remade_unchanged() {
             let file = format!("{table}.parquet");
             let (want, _) = read_parquet(&src.join(&file)).unwrap();
             let (got, _) = read_parquet(&dir.join(&file)).unwrap();
-            let names = |t: &pdstudy::table::Table| -> Vec<String> {
-                t.columns.iter().map(|c| c.0.clone()).collect()
+            // Which code and instruction set made each run: columns of runs.parquet that
+            // tables collected before they were recorded lack (null for those runs).
+            let later = ["commit", "tree", "physics", "isa"];
+            let kept = |t: &pdstudy::table::Table| -> Vec<(String, String)> {
+                t.columns
+                    .iter()
+                    .filter(|c| !(want.column(&c.0).is_none() && later.contains(&c.0.as_str())))
+                    .map(|c| (c.0.clone(), format!("{:?}", c.1)))
+                    .collect()
             };
-            assert_eq!(names(&got), names(&want), "{study}/{file}: columns");
-            for (g, w) in got.columns.iter().zip(&want.columns) {
-                assert!(
-                    format!("{:?}", g.1) == format!("{:?}", w.1),
-                    "{study}/{file}: column {} differs",
-                    g.0
-                );
+            let (g_cols, w_cols) = (kept(&got), kept(&want));
+            let names =
+                |c: &[(String, String)]| -> Vec<String> { c.iter().map(|c| c.0.clone()).collect() };
+            assert_eq!(names(&g_cols), names(&w_cols), "{study}/{file}: columns");
+            for (g, w) in g_cols.iter().zip(&w_cols) {
+                assert!(g.1 == w.1, "{study}/{file}: column {} differs", g.0);
             }
             assert_eq!(got.rows(), want.rows(), "{study}/{file}");
         }

@@ -85,6 +85,9 @@ pub struct Cost {
     pub bond_updates_per_s: f64,
     /// Threads of the pool.
     pub threads: u64,
+    /// Instruction set of the force loop (empty in records written before it was kept).
+    #[serde(default)]
+    pub isa: String,
 }
 
 impl Cost {
@@ -105,6 +108,7 @@ impl Cost {
             dt_wave: 0.0,
             bond_updates_per_s: 0.0,
             threads,
+            isa: String::new(),
         }
     }
 

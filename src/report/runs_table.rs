@@ -111,6 +111,15 @@ pub fn table(study: &StudyFile, plan: &Plan, recs: &[PlacedRecord]) -> Result<Ta
     t.push("dt_wave", fl(&|c| c.dt_wave))?;
     t.push("bond_updates_per_s", fl(&|c| c.bond_updates_per_s))?;
     t.push("threads", int(&|c| c.threads))?;
+    t.push(
+        "isa",
+        Column::Str(
+            costs
+                .iter()
+                .map(|c| (!c.isa.is_empty()).then(|| c.isa.clone()))
+                .collect(),
+        ),
+    )?;
     t.push("version", text(&|r| r.version()))?;
     // Which code made the run (null in records written before provenance was recorded).
     let known = |r: &PlacedRecord| !r.provenance().is_unrecorded();

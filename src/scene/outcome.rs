@@ -98,6 +98,9 @@ pub struct RunOutcome {
     pub bonds: u64,
     /// Threads of the pool the run used.
     pub threads: usize,
+    /// The instruction set of its force loop (`avx512`, `avx2`, `portable`; the kernels give
+    /// the same bits on each, `solver::isa`).
+    pub isa: &'static str,
     /// Directed bonds × steps / wall time.
     pub bond_updates_per_s: f64,
     /// Energies in J (per-thickness values × thickness).
@@ -230,6 +233,7 @@ pub(crate) fn outcome(
         points: sys.point_count(),
         bonds,
         threads: rayon::current_num_threads(),
+        isa: sys.isa().name(),
         bond_updates_per_s: if wall_s > 0.0 {
             bonds as f64 * steps as f64 / wall_s
         } else {

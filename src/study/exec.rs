@@ -159,6 +159,7 @@ fn execute_inner(
         dt_wave: out.dt_wave,
         bond_updates_per_s: out.bond_updates_per_s,
         threads: out.threads as u64,
+        isa: out.isa.to_string(),
     };
     r.curve = out.curve;
     r
