@@ -10,6 +10,7 @@
 
 mod common;
 
+use pdstudy::model::StrengthModel;
 use pdstudy::model::random_field::{self, Covariance};
 use pdstudy::model::{
     BondRules, BondSampling, BondState, CorrelatedField, HeterogeneityModel, HeterogeneitySeed,
@@ -347,7 +348,7 @@ fn weibull(m: f64, shape: f64, support: StrengthSupport, s: u64) -> BondRules {
 fn strengths(w: &WeibullStrength, lattice: &Lattice, horizon: &Horizon) -> (Vec<f64>, Vec<f64>) {
     let mut x = Vec::new();
     let mut degree = vec![0.0; lattice.nx * lattice.ny];
-    w.assign(lattice, horizon, seed(0), |k, i, j, v| {
+    w.assign(lattice, horizon, seed(0), &mut |k, i, j, v| {
         let o = horizon.half[k];
         x.push(v);
         degree[j * lattice.nx + i] += 1.0;
@@ -455,7 +456,7 @@ fn each_bond_breaks_at_its_own_critical_stretch() {
     sys.step().unwrap();
     let w = rules.strength().unwrap();
     let (mut checked, mut broken, mut skipped) = (0, 0, 0);
-    w.assign(&sys.lattice, &sys.horizon, seed(0), |k, i, j, x| {
+    w.assign(&sys.lattice, &sys.horizon, seed(0), &mut |k, i, j, x| {
         let sc = sys.law.s0 * x;
         if (sc - eps).abs() < 1e-3 * eps {
             skipped += 1;

@@ -8,6 +8,7 @@ use crate::model::correlated::{CorrelatedField, EmpiricalCut, Quantile};
 use crate::model::heterogeneity::HeterogeneitySeed;
 use crate::model::lattice::Lattice;
 use crate::model::notch::{LatticeSegment, Segment};
+use crate::model::strength::StrengthModel;
 use crate::model::weibull::WeibullStrength;
 use crate::model::{Horizon, ModelError};
 
@@ -139,7 +140,7 @@ impl BondRules {
     }
 
     /// The per-bond strength, when the model has one.
-    pub fn strength(&self) -> Option<&WeibullStrength> {
+    pub fn strength(&self) -> Option<&dyn StrengthModel> {
         match &self.model {
             HeterogeneityModel::Weibull(w) => Some(w),
             HeterogeneityModel::Bonds | HeterogeneityModel::Correlated(_) => None,

@@ -28,6 +28,7 @@
 //! of a family share the centre's value and keep a correlation ½ (the same count's variance is
 //! 125.8, 24× the binomial, at λ = 0). Tests: `tests/heterogeneity.rs`.
 
+use crate::common::{Key, NON_NEGATIVE, ParamError, ParamSpec, Params, Value};
 use crate::model::heterogeneity::HeterogeneitySeed;
 use crate::model::lattice::Lattice;
 use crate::model::random_field::{self, Covariance, GaussianField};
@@ -81,7 +82,57 @@ pub struct CorrelatedField {
 /// lattice and the torus would need to grow far beyond it to stay non-negative definite.
 pub const MAX_LAMBDA_OVER_SIZE: f64 = 4.0;
 
+/// `heterogeneity.correlation_length`.
+pub const CORRELATION_LENGTH: Key<f64> = Key::number(
+    "heterogeneity.correlation_length",
+    "m",
+    "correlated: the field's correlation length λ (default δ)",
+    NON_NEGATIVE,
+);
+/// `heterogeneity.covariance`.
+pub const COVARIANCE: Key<Covariance> = Key::choice(
+    "heterogeneity.covariance",
+    "correlated: exp(−r/λ) or exp(−r²/λ²)",
+);
+/// `heterogeneity.sampling`.
+pub const SAMPLING: Key<BondSampling> = Key::choice(
+    "heterogeneity.sampling",
+    "correlated: a bond's value is the field at its midpoint, or the mean of its end points (rescaled to unit variance)",
+);
+/// `heterogeneity.quantile`.
+pub const QUANTILE: Key<Quantile> = Key::choice(
+    "heterogeneity.quantile",
+    "correlated: empirical (exactly a fraction M broken) or normal (Φ⁻¹(M): M on average)",
+);
+/// The model's keys.
+pub const KEYS: &[ParamSpec] = &[
+    CORRELATION_LENGTH.spec,
+    COVARIANCE.spec,
+    SAMPLING.spec,
+    QUANTILE.spec,
+];
+
+/// The model's defaults: exponential covariance, midpoint sampling, the empirical quantile (λ
+/// defaults to the run's δ, [`CorrelatedField::read`]).
+pub fn defaults() -> Vec<(&'static str, Value)> {
+    vec![
+        COVARIANCE.with(Covariance::Exponential),
+        SAMPLING.with(BondSampling::Midpoint),
+        QUANTILE.with(Quantile::Empirical),
+    ]
+}
+
 impl CorrelatedField {
+    /// The model of a run's `heterogeneity.*` keys; λ defaults to `delta`, the run's horizon.
+    pub fn read(p: &Params, delta: f64) -> Result<CorrelatedField, ParamError> {
+        Ok(CorrelatedField {
+            correlation_length: p.opt(&CORRELATION_LENGTH)?.unwrap_or(delta),
+            covariance: p.get(&COVARIANCE)?,
+            sampling: p.get(&SAMPLING)?,
+            quantile: p.get(&QUANTILE)?,
+        })
+    }
+
     /// Exponential covariance, midpoint sampling, empirical quantile.
     pub fn exponential(correlation_length: f64) -> CorrelatedField {
         CorrelatedField {

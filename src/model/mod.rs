@@ -14,6 +14,7 @@ pub mod lattice;
 pub mod material;
 pub mod notch;
 pub mod random_field;
+pub mod strength;
 pub mod weibull;
 
 pub use bonds::{BondRules, BondState, HeterogeneityModel, ModelKind};
@@ -24,6 +25,7 @@ pub use lattice::Lattice;
 pub use material::{BondLaw, CriticalStretch, Kernel, Material, PlaneMode};
 pub use notch::Segment;
 pub use random_field::Covariance;
+pub use strength::StrengthModel;
 pub use weibull::{StrengthSupport, WeibullStrength};
 
 /// A parameter the model cannot accept. `key` is the dotted study-file name of the parameter.

@@ -22,8 +22,10 @@
 //! layout of the pre-broken draws with the key tag `pdstudy-W-v1`, independent of them); per
 //! point, the tag `pdstudy-P-v1`, stream (j << 32) | i, the first u64 of the stream.
 
+use crate::common::{Key, ParamError, ParamSpec, Params, Range, Value};
 use crate::model::heterogeneity::HeterogeneitySeed;
 use crate::model::lattice::Lattice;
+use crate::model::strength::StrengthModel;
 use crate::model::{Horizon, ModelError};
 use statrs::function::gamma::gamma;
 
@@ -55,7 +57,35 @@ pub struct WeibullStrength {
 /// (bonds that break at rest); above 200 X is constant to 0.3 % (use the `bonds` model).
 pub const SHAPE_RANGE: (f64, f64) = (0.5, 200.0);
 
+/// `heterogeneity.weibull_shape`.
+pub const SHAPE: Key<f64> = Key::number(
+    "heterogeneity.weibull_shape",
+    "",
+    "weibull: the shape k of the critical-stretch factor (scale chosen so that the mean fracture energy stays G0)",
+    Range::closed(SHAPE_RANGE.0, SHAPE_RANGE.1),
+);
+/// `heterogeneity.weibull_support`.
+pub const SUPPORT: Key<StrengthSupport> = Key::choice(
+    "heterogeneity.weibull_support",
+    "weibull: one factor per bond, or per point averaged onto its bonds",
+);
+/// The model's keys.
+pub const KEYS: &[ParamSpec] = &[SHAPE.spec, SUPPORT.spec];
+
+/// The model's defaults: k = 3, one factor per bond.
+pub fn defaults() -> Vec<(&'static str, Value)> {
+    vec![SHAPE.with(3.0), SUPPORT.with(StrengthSupport::Bond)]
+}
+
 impl WeibullStrength {
+    /// The model of a run's `heterogeneity.weibull_*` keys.
+    pub fn read(p: &Params) -> Result<WeibullStrength, ParamError> {
+        Ok(WeibullStrength {
+            shape: p.get(&SHAPE)?,
+            support: p.get(&SUPPORT)?,
+        })
+    }
+
     /// Checks the shape.
     pub fn validate(&self) -> Result<(), ModelError> {
         let k = self.shape;
@@ -98,14 +128,26 @@ impl WeibullStrength {
         }
     }
 
-    /// Calls `set(k, i, j, X)` for every half-stencil offset k of every interior cell (i, j)
-    /// whose pair has both ends present, in order of j, i, k.
-    pub fn assign(
+    /// X_p of every interior cell (`j·nx + i`), present or not.
+    fn point_factors(&self, lattice: &Lattice, seed: HeterogeneitySeed, eta: f64) -> Vec<f64> {
+        let mut g = seed.point_draws();
+        let mut x = Vec::with_capacity(lattice.nx * lattice.ny);
+        for j in 0..lattice.ny {
+            for i in 0..lattice.nx {
+                x.push(self.factor(g.draw(i, j), eta));
+            }
+        }
+        x
+    }
+}
+
+impl StrengthModel for WeibullStrength {
+    fn assign(
         &self,
         lattice: &Lattice,
         horizon: &Horizon,
         seed: HeterogeneitySeed,
-        mut set: impl FnMut(usize, usize, usize, f64),
+        set: &mut dyn FnMut(usize, usize, usize, f64),
     ) {
         let eta = self.scale();
         let w = lattice.width() as isize;
@@ -151,18 +193,6 @@ impl WeibullStrength {
                 }
             }
         }
-    }
-
-    /// X_p of every interior cell (`j·nx + i`), present or not.
-    fn point_factors(&self, lattice: &Lattice, seed: HeterogeneitySeed, eta: f64) -> Vec<f64> {
-        let mut g = seed.point_draws();
-        let mut x = Vec::with_capacity(lattice.nx * lattice.ny);
-        for j in 0..lattice.ny {
-            for i in 0..lattice.nx {
-                x.push(self.factor(g.draw(i, j), eta));
-            }
-        }
-        x
     }
 }
 

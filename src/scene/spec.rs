@@ -151,8 +151,8 @@ pub(crate) fn common_defaults(rho: f64, e: f64, g: f64) -> Vec<(&'static str, Va
 pub(crate) fn with_common(own: &[ParamSpec]) -> Vec<ParamSpec> {
     COMMON
         .iter()
-        .chain(heterogeneity::KEYS)
-        .chain(own)
+        .chain(heterogeneity::keys())
         .copied()
+        .chain(own.iter().copied())
         .collect()
 }

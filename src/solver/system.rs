@@ -193,12 +193,12 @@ impl PdSystem {
             let l = j - band.j0;
             band.state[(k * band.rows + l) * grid.nx + i] = s as u8;
         })?;
-        // Weibull strength: a critical length per pair, allocated only for this model.
+        // Random strength: a critical length per pair, allocated only for such a model.
         if let Some(w) = bonds.strength() {
             for band in &mut bands {
                 band.rcrit = vec![f32::INFINITY; band.state.len()];
             }
-            w.assign(&lattice, &horizon, bonds.seed, |k, i, j, x| {
+            w.assign(&lattice, &horizon, bonds.seed, &mut |k, i, j, x| {
                 let band = &mut bands[j / grid.band_rows];
                 let rc = pairs[k].len * (1.0 + law.s0 * x);
                 let mut r = rc as f32;
