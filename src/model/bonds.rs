@@ -351,9 +351,10 @@ mod tests {
         v
     }
 
-    // The default model is today's rule, bond for bond: the same calls in the same order with
-    // the same states, on a lattice with a hole, a cut notch and a no-fail zone, at several M
-    // and seeds (and, with a Weibull strength, the same pre-broken bonds).
+    // The default model is the paper's rule written out plainly (`old_rule` below), bond for
+    // bond: the same calls in the same order with the same states, on a lattice with a hole, a
+    // cut notch and a no-fail zone, at several M and seeds (and, with a Weibull strength, the
+    // same pre-broken bonds).
     #[test]
     fn bonds_model_is_the_old_rule_bit_for_bit() {
         let mut lattice = Lattice::new(40, 30, 1e-3, 4).unwrap();

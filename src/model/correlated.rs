@@ -23,7 +23,8 @@
 //! Both keep the nesting across M (the order of the values does not depend on M) and the field
 //! does not depend on M, the load or the threads. λ → 0: the field becomes white noise on its
 //! grid, so with `Midpoint` every bond of a family becomes independent (the family's broken count
-//! tends to today's binomial: variance 5.32 measured 5.32 at λ = Δx/10, M = 5 %, m = 6), while
+//! tends to the independent model's binomial: variance 5.32 measured 5.32 at λ = Δx/10,
+//! M = 5 %, m = 6), while
 //! bonds of different points that share a midpoint stay identical; with `EndPoints` the bonds
 //! of a family share the centre's value and keep a correlation ½ (the same count's variance is
 //! 125.8, 24× the binomial, at λ = 0). Tests: `tests/heterogeneity.rs`.

@@ -1,6 +1,6 @@
-//! Adaptive dynamic relaxation (Kilic & Madenci 2010) for quasi-static runs, SPEC §1.7: today's
-//! method, kept as the reference the quasi-static driver (`solver::quasi_static`, its
-//! `Method::Adr`) is compared against. What it does, as it is:
+//! Adaptive dynamic relaxation (Kilic & Madenci 2010) for quasi-static runs, SPEC §1.7: the
+//! reference the quasi-static driver (`solver::quasi_static`, its `Method::Adr`) is compared
+//! against. What it does:
 //!
 //! The static equilibrium F(u) = 0 is reached as the steady state of a damped fictitious
 //! dynamics with Δt = 1:

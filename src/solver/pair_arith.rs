@@ -54,7 +54,8 @@ pub(crate) trait Arith: Copy {
 }
 
 /// Correctly rounded √ and division (the loop of every committed result). Its methods are the
-/// expressions the loops had before this trait, so the results stay bit-identical.
+/// plain expressions (|ξ+η| by `sqrt`, c·s by division), so the results are those of the
+/// straightforward loop, bit for bit.
 #[derive(Clone, Copy)]
 pub(crate) struct Exact;
 

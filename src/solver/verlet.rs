@@ -2,11 +2,11 @@
 //! check of every step (SPEC §1.7).
 //!
 //! One kernel per half of eq 19, v ← a·v + h·F, serves the damped and the undamped run (a = 1
-//! exactly when undamped). Fusing the second half kick of a step with the first half kick and
-//! drift of the next (they read the same F; 10 array streams a step instead of 16) was tried in
-//! round 13 and not kept: bit for bit the same for runs that end well, its gain was not
-//! measurable on a shared machine, and a run stopped as unstable would have been left half a
-//! step further on, changing the diagnostics recorded for it (README, *Two force loops*).
+//! exactly when undamped). The second half kick of a step is not fused with the first half
+//! kick and drift of the next (they read the same F; 10 array streams a step instead of 16):
+//! the numbers are the same for runs that end well, the gain is not measurable on a shared
+//! machine, and a run stopped as unstable would be left half a step further on, changing the
+//! diagnostics recorded for it (CHANGELOG).
 
 use crate::solver::system::{Instability, PdSystem, finish_band_forces};
 use rayon::prelude::*;
@@ -20,8 +20,7 @@ use rayon::prelude::*;
 const BLOW_UP: f64 = 1.5;
 
 /// One half kick of eq 19, v ← a·v + h·F. Undamped, a = 1 exactly, and 1·v is v to the bit,
-/// so one kernel serves both (the undamped loops computed v + h·F before round 13; the same
-/// numbers).
+/// so one kernel serves both with the numbers of a plain v + h·F.
 #[derive(Clone, Copy)]
 struct Kick {
     a: f64,

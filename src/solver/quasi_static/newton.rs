@@ -208,7 +208,8 @@ impl Newton {
                 .project(&mut self.pcg.r, &mut self.du, &self.load);
             if !self.recycle.is_empty() {
                 // The recycled products are of earlier stiffnesses (K follows the bonds'
-                // directions): the projected start's residual with today's, one product.
+                // directions): the projected start's residual with the current one, one
+                // product.
                 self.sw.product(sys, self.du.r(), self.kdu.w());
                 out.iterations += 1;
                 df0 = load_force(c, &self.kdu);

@@ -85,7 +85,7 @@ impl Pcg {
     /// λ = 24 mm beams of `studies/correlation-beam.toml` ran Newton steps of 600–2 700 PCG
     /// iterations; refreshed, all ten finish.) Elsewhere the material term dominates and the
     /// blocks of the last bond-set change are kept: a sweep saved per Newton step, and the
-    /// same iterates as before this rule.
+    /// iterates of a preconditioner that does not depend on the load.
     pub fn follows_load(&self) -> bool {
         self.collinear
     }
@@ -265,7 +265,8 @@ mod tests {
     /// the bonds are pre-broken (m = 1.5: 8 bonds a point, so about one point in ten is held
     /// by a single bond), with the coarse correction on. Both sides are sums of ~10³ products
     /// of O(1) numbers, so round-off puts them 10⁻¹³ apart at most; masking the coarse
-    /// correction on one side only (the previous round's preconditioner) puts them O(1) apart.
+    /// correction on one side only (restriction or prolongation, not both) puts them O(1)
+    /// apart.
     #[test]
     fn the_preconditioner_is_symmetric_with_loose_points() {
         let lattice = Lattice::new(30, 20, 1e-3, 2).unwrap();

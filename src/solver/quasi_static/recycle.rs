@@ -2,14 +2,14 @@
 //! locally as bonds break (the broken bonds' terms removed). Each solve starts from the
 //! Galerkin projection of the residual onto them, du₀ = W (WᵀKW)⁻¹ Wᵀ r; the products are of
 //! the stiffness when they were made (K follows the bonds' current directions, `kernel`), so
-//! the solver recomputes the start's residual with today's K (`newton`).
+//! the solver recomputes the start's residual with the current K (`newton`).
 //!
 //! Why: successive break rounds of a growing crack ask for similar corrections (the crack
 //! opening a little further and the beam's compliance rising), and the crack-opening mode is
 //! exactly what the coarse hats, which straddle the crack, cannot represent; PCG would
 //! otherwise rediscover it in every round. Why it is off by default (`solver.recycled = 0`):
 //! on a lattice with loose points or fragments (pre-broken bonds, the crack faces) an old
-//! correction carries their swing, a direction of zero stiffness today, and the projection
+//! correction carries their swing, a direction of zero stiffness now, and the projection
 //! adds it back at any size; the 2 mm heterogeneous beams diverged that way. Off, the M = 0
 //! beam costs about 12 % more force evaluations.
 
