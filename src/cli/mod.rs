@@ -5,6 +5,7 @@
 
 mod args;
 mod bench;
+mod progress;
 mod run;
 mod scene;
 mod status;

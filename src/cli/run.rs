@@ -2,6 +2,7 @@
 
 use crate::cli::Failure;
 use crate::cli::args::RunArgs;
+use crate::cli::progress::Shown;
 use pdstudy::pipeline::{self, Notice};
 use pdstudy::study::suite::{Suite, SuiteKind};
 use pdstudy::study::{Plan, Shard, StudyFile};
@@ -41,6 +42,7 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         shard,
         command_line,
         args.other_physics(),
+        &Shown::default(),
         &print_notice,
     )?;
     let e = &done.executed;
@@ -203,6 +205,7 @@ fn run_suite(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
         &suite,
         command_line,
         args.other_physics(),
+        &Shown::default(),
         &print_notice,
     )?;
     eprintln!(

@@ -8,8 +8,8 @@ use crate::record::{Store, StoredRuns};
 use crate::report::Collected;
 use crate::scene::{Estimate, Params};
 use crate::study::{
-    Executed, GridPoint, OtherPhysics, Plan, SeedRule, Shard, StudyError, StudyFile, Wait, records,
-    records_of,
+    Executed, GridPoint, OtherPhysics, Plan, Progress, RunOptions, SeedRule, Shard, StudyError,
+    StudyFile, Wait, records, records_of,
 };
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
@@ -361,13 +361,14 @@ pub struct StudyDone {
 /// bisection points they decide, and, unsharded, builds its tables.
 ///
 /// Stored runs of other physics than this binary's stop the command before anything runs
-/// unless `physics` says to rerun or keep them ([`OtherPhysics`]).
+/// unless `physics` says to rerun or keep them ([`OtherPhysics`]); `progress` hears the runs.
 pub fn run_study(
     path: &Path,
     study: &StudyFile,
     shard: Option<Shard>,
     command: &str,
     physics: OtherPhysics,
+    progress: &dyn Progress,
     notify: &(dyn Fn(Notice) + Sync),
 ) -> Result<StudyDone, Error> {
     // A folder that cannot be made is a bad `output` value, refused before anything runs.
@@ -379,7 +380,13 @@ pub fn run_study(
     if let Some(n) = keep_file(path, &kept_study(&study.output), "study")? {
         notify(Notice::Note(n));
     }
-    let done = crate::study::run_study(study, &store, shard, None, physics)?;
+    let opt = RunOptions {
+        shard,
+        physics,
+        progress,
+        on_outcome: None,
+    };
+    let done = crate::study::run_study(study, &store, &opt)?;
     let other_shards_missing = match shard {
         Some(s) => {
             let mut seen = HashSet::new();

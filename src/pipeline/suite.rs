@@ -4,8 +4,8 @@
 use crate::pipeline::keep::{keep_file, kept_suite};
 use crate::pipeline::{Error, Notice};
 use crate::report::suite_tables::Written;
-use crate::study::OtherPhysics;
 use crate::study::suite::{Suite, SuiteKind};
+use crate::study::{OtherPhysics, Progress};
 use std::path::Path;
 
 /// What a suite run (or collect) did.
@@ -79,13 +79,14 @@ pub fn run_suite(
     suite: &Suite,
     command: &str,
     physics: OtherPhysics,
+    progress: &dyn Progress,
     notify: &dyn Fn(Notice),
 ) -> Result<SuiteDone, Error> {
     crate::report::create_dir(&suite.output)?;
     if let Some(n) = keep_file(path, &kept_suite(&suite.output), "suite")? {
         notify(Notice::Note(n));
     }
-    let (ran, failed) = suite.execute(physics)?;
+    let (ran, failed) = suite.execute(physics, progress)?;
     let results = suite.results()?;
     let written = crate::report::suite_tables::write(suite, &results, command)?;
     Ok(SuiteDone {

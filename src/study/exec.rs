@@ -14,7 +14,7 @@ use crate::record::{
 use crate::scene::{Observer, RunOutcome, RunRequest, Status};
 use crate::study::physics::{OtherPhysics, PhysicsCheck, drop_other_physics};
 use crate::study::plan::{GridPoint, Plan, PlannedRun};
-use crate::study::progress::Progress;
+use crate::study::progress::{Progress, Silent};
 use crate::study::{Shard, StudyError, StudyFile};
 use rayon::prelude::*;
 use std::collections::HashSet;
@@ -203,33 +203,64 @@ fn in_shard(plan: &Plan, shard: Option<Shard>) -> Vec<&PlannedRun> {
         .collect()
 }
 
+/// How a study's runs are run.
+#[derive(Clone, Copy)]
+pub struct RunOptions<'a> {
+    /// Run only this shard's runs (all without one).
+    pub shard: Option<Shard>,
+    /// What to do with stored runs of other physics than this binary's.
+    pub physics: OtherPhysics,
+    /// Who hears how far the runs are.
+    pub progress: &'a dyn Progress,
+    /// Who sees each run's outcome (e.g. to draw its snapshots).
+    pub on_outcome: Option<&'a OnOutcome<'a>>,
+}
+
+impl RunOptions<'_> {
+    /// The whole study, refusing runs of other physics, silently.
+    pub fn new() -> RunOptions<'static> {
+        RunOptions {
+            shard: None,
+            physics: OtherPhysics::Refuse,
+            progress: &Silent,
+            on_outcome: None,
+        }
+    }
+}
+
+impl Default for RunOptions<'static> {
+    fn default() -> Self {
+        RunOptions::new()
+    }
+}
+
 /// Runs `todo` in parallel, storing each record at once; returns the records written.
 fn execute_all(
     study: &StudyFile,
     plan: &Plan,
     todo: &[&PlannedRun],
     store: &Store,
-    shard: Option<Shard>,
-    on_outcome: Option<&OnOutcome>,
+    opt: &RunOptions,
 ) -> Result<Vec<RunRecord>, StoreError> {
-    let label = match shard {
+    let label = match opt.shard {
         Some(s) => format!("{} shard {}", study.name, s.label()),
         None => study.name.clone(),
     };
-    let progress = Progress::new(todo.len() as u64, &label);
+    opt.progress.started(&label, todo.len() as u64);
     let results: Vec<Result<RunRecord, StoreError>> = todo
         .par_iter()
         .map(|run| {
-            let rec = execute(study, plan, run, shard, on_outcome);
+            let rec = execute(study, plan, run, opt.shard, opt.on_outcome);
             let res = store.put(&rec).map(|()| rec);
             if res.is_ok() {
                 abort_after_records_hook();
             }
-            progress.done(res.as_ref().map_or(true, |r| !r.is_ok()));
+            opt.progress
+                .finished(res.as_ref().map_or(true, |r| !r.is_ok()));
             res
         })
         .collect();
-    progress.finish();
+    opt.progress.done();
     results.into_iter().collect()
 }
 
@@ -274,15 +305,14 @@ pub struct StudyRuns {
 /// the other shards' (re-read from the folder before every round), so all shards plan the
 /// same runs; what waits for another shard's pilot is left in [`Plan::waiting`].
 ///
-/// Stored runs of other physics than this binary's are refused, rerun or kept as `physics`
-/// says ([`OtherPhysics`]); a refusal comes before anything runs.
+/// Stored runs of other physics than this binary's are refused, rerun or kept as
+/// `opt.physics` says ([`OtherPhysics`]); a refusal comes before anything runs.
 pub fn run_study(
     study: &StudyFile,
     store: &Store,
-    shard: Option<Shard>,
-    on_outcome: Option<&OnOutcome>,
-    physics: OtherPhysics,
+    opt: &RunOptions,
 ) -> Result<StudyRuns, RunError> {
+    let (shard, physics) = (opt.shard, opt.physics);
     let read = || {
         let (mut stored, _) = store.all();
         if physics == OtherPhysics::Rerun {
@@ -326,7 +356,7 @@ pub fn run_study(
                 stored,
             });
         }
-        let recs = execute_all(study, &plan, &todo, store, shard, on_outcome)?;
+        let recs = execute_all(study, &plan, &todo, store, opt)?;
         ran += recs.len();
         failed += recs.iter().filter(|r| !r.is_ok()).count();
         tried.extend(recs.iter().map(|r| r.key.clone()));

@@ -1,78 +1,18 @@
-//! Progress: an indicatif bar on a terminal; plain periodic log lines otherwise (Slurm logs,
-//! where indicatif would draw nothing).
+//! What the runner tells while it runs: how many runs it is about to do and each one finished.
+//! The study layer only reports ([`Progress`]); the command line draws a bar or log lines
+//! (`src/cli/progress.rs`), a library caller may count or ignore them ([`Silent`]).
 
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
-use std::sync::Mutex;
-use std::time::{Duration, Instant};
-
-pub struct Progress {
-    bar: Option<ProgressBar>,
-    total: u64,
-    start: Instant,
-    state: Mutex<(u64, u64, Instant)>,
-    every: Duration,
+/// Receives the runner's progress. Called from the runs' threads: it must be `Sync`.
+pub trait Progress: Sync {
+    /// `total` runs of `label` (a study, its shard, or a suite) are about to run.
+    fn started(&self, _label: &str, _total: u64) {}
+    /// One run finished and its record was stored; `failed` when it did not end `ok`.
+    fn finished(&self, _failed: bool) {}
+    /// The runs of the last [`Progress::started`] are all done.
+    fn done(&self) {}
 }
 
-impl Progress {
-    pub fn new(total: u64, label: &str) -> Progress {
-        let bar = std::io::stderr().is_terminal().then(|| {
-            let b = ProgressBar::new(total);
-            b.set_style(
-                ProgressStyle::with_template(
-                    "{prefix} [{bar:30}] {pos}/{len} runs, {msg} failed, {elapsed_precise} elapsed, ETA {eta_precise}",
-                )
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
-            );
-            b.set_prefix(label.to_string());
-            b.set_message("0");
-            b
-        });
-        if bar.is_none() {
-            eprintln!("{label}: {total} runs to do");
-        }
-        Progress {
-            bar,
-            total,
-            start: Instant::now(),
-            state: Mutex::new((0, 0, Instant::now())),
-            every: Duration::from_secs(30),
-        }
-    }
+/// Progress nobody watches.
+pub struct Silent;
 
-    pub fn done(&self, failed: bool) {
-        let mut s = self.state.lock().unwrap_or_else(|e| e.into_inner());
-        s.0 += 1;
-        if failed {
-            s.1 += 1;
-        }
-        match &self.bar {
-            Some(b) => {
-                b.set_message(s.1.to_string());
-                b.inc(1);
-            }
-            None => {
-                if s.2.elapsed() >= self.every || s.0 == self.total {
-                    s.2 = Instant::now();
-                    let el = self.start.elapsed().as_secs_f64();
-                    let eta = if s.0 > 0 {
-                        el / s.0 as f64 * (self.total - s.0) as f64
-                    } else {
-                        0.0
-                    };
-                    eprintln!(
-                        "progress: {}/{} runs, {} failed, {:.0} s elapsed, ETA {:.0} s",
-                        s.0, self.total, s.1, el, eta
-                    );
-                }
-            }
-        }
-    }
-
-    pub fn finish(&self) {
-        if let Some(b) = &self.bar {
-            b.finish();
-        }
-    }
-}
+impl Progress for Silent {}

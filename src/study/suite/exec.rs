@@ -1,4 +1,4 @@
-//! Running a suite: every case's runs through one pool and one progress bar, stored per case,
+//! Running a suite: every case's runs through one pool and one progress report, stored per case,
 //! and read back per case.
 
 use crate::record::{Store, StoreError};
@@ -10,10 +10,14 @@ use crate::study::{Plan, PlannedRun, StudyFile, records};
 use rayon::prelude::*;
 
 impl Suite {
-    /// Runs everything not stored yet (one pool, one progress bar); returns (ran, not ok).
+    /// Runs everything not stored yet (one pool, one progress report); returns (ran, not ok).
     /// Stored runs of other physics are refused (before anything runs), rerun or kept, as
     /// `physics` says.
-    pub fn execute(&self, physics: OtherPhysics) -> Result<(usize, usize), RunError> {
+    pub fn execute(
+        &self,
+        physics: OtherPhysics,
+        progress: &dyn Progress,
+    ) -> Result<(usize, usize), RunError> {
         let mut todo: Vec<(&Store, &StudyFile, &Plan, &PlannedRun)> = Vec::new();
         let mut stores = Vec::new();
         for case in &self.cases {
@@ -42,17 +46,17 @@ impl Suite {
                 }
             }
         }
-        let progress = Progress::new(todo.len() as u64, &self.name);
+        progress.started(&self.name, todo.len() as u64);
         let results: Vec<Result<bool, StoreError>> = todo
             .par_iter()
             .map(|(store, study, plan, run)| {
                 let rec = execute(study, plan, run, None, None);
                 let bad = !rec.is_ok();
-                progress.done(bad);
+                progress.finished(bad);
                 store.put(&rec).map(|()| bad)
             })
             .collect();
-        progress.finish();
+        progress.done();
         let mut failed = 0;
         for r in results {
             failed += usize::from(r.map_err(RunError::Store)?);
