@@ -86,6 +86,7 @@ pub fn run_file(args: &RunArgs, command_line: &str) -> Result<(), Failure> {
                 c.planned,
                 c.failed
             );
+            where_to_read(c);
             other_physics_note(c);
         }
         None => println!(
@@ -247,8 +248,24 @@ pub fn collect(folder: &Path, command_line: &str) -> Result<(), Failure> {
         c.failed,
         c.stale
     );
+    where_to_read(&c);
     other_physics_note(&c);
     Ok(())
+}
+
+/// Where a reader finds the report and the figures beside the tables.
+fn where_to_read(c: &pipeline::Collected) {
+    let Some(folder) = c.path.parent() else {
+        return;
+    };
+    let report = folder.join("report.md");
+    if report.is_file() {
+        println!("report: {}", report.display());
+    }
+    let figures = folder.join("figures");
+    if figures.is_dir() {
+        println!("figures: {}", figures.display());
+    }
 }
 
 /// Says so when the tables hold runs of other physics than this binary's.

@@ -175,6 +175,41 @@ impl Pair {
     pub fn below_resolution(&self) -> Option<bool> {
         self.diff.zip(self.resolution).map(|(d, r)| d.abs() < r)
     }
+
+    /// What a significant difference means against the metric's resolution r: a finding only
+    /// when its whole CI lies outside the band (−r, r); a point estimate beyond r whose CI
+    /// reaches into the band is not resolved (the lattice cannot tell it from no change).
+    pub fn verdict(&self) -> Verdict {
+        if self.below_resolution() == Some(true) {
+            return Verdict::BelowResolution;
+        }
+        match (self.resolution, self.ci()) {
+            (Some(r), (Some(lo), Some(hi))) if lo < r && hi > -r => Verdict::NotResolved,
+            _ => Verdict::Finding,
+        }
+    }
+}
+
+/// A pair's difference judged against the metric's resolution ([`Pair::verdict`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Verdict {
+    /// |b − a| is smaller than the resolution.
+    BelowResolution,
+    /// |b − a| exceeds the resolution, but its CI reaches into the band (−r, r).
+    NotResolved,
+    /// The CI lies outside the resolution band (or the metric has no resolution).
+    Finding,
+}
+
+impl Verdict {
+    /// The verdict as the report and `comparisons.parquet` write it.
+    pub fn name(self) -> &'static str {
+        match self {
+            Verdict::BelowResolution => "below resolution",
+            Verdict::NotResolved => "not resolved (CI reaches the resolution band)",
+            Verdict::Finding => "finding",
+        }
+    }
 }
 
 /// The test of a pair and what it measured.
@@ -287,4 +322,47 @@ pub struct Trend {
     pub rho: Option<f64>,
     /// Spearman p.
     pub p: Option<f64>,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The beam's |lateral offset| at M = 20 % against M = 0 (results/paper-beam): 1.3 mm
+    /// with CI [0.66, 1.9] mm against a 1 mm resolution.
+    fn offset_pair(diff: f64, lo: f64, hi: f64) -> Pair {
+        Pair {
+            m_a: 0.0,
+            m_b: 0.2,
+            n_a: 1,
+            n_b: 10,
+            diff: Some(diff),
+            resolution: Some(1e-3),
+            p_holm: Some(0.01),
+            test: PairTest::OneSample(OneSamplePair {
+                ci_low: Some(lo),
+                ci_high: Some(hi),
+                p: Some(0.001),
+                ..OneSamplePair::none(Side::A)
+            }),
+        }
+    }
+
+    #[test]
+    fn a_finding_needs_its_whole_interval_outside_the_resolution_band() {
+        let overlaps = offset_pair(1.3e-3, 0.66e-3, 1.9e-3);
+        assert_eq!(overlaps.verdict(), Verdict::NotResolved);
+        let clear = offset_pair(1.3e-3, 1.05e-3, 1.55e-3);
+        assert_eq!(clear.verdict(), Verdict::Finding);
+        let negative = offset_pair(-1.3e-3, -1.55e-3, -1.05e-3);
+        assert_eq!(negative.verdict(), Verdict::Finding);
+        let below = offset_pair(0.8e-3, 0.5e-3, 1.1e-3);
+        assert_eq!(below.verdict(), Verdict::BelowResolution);
+        // A metric without a resolution (the peak load) is judged by its test alone.
+        let peak = Pair {
+            resolution: None,
+            ..offset_pair(-0.92, -1.14, -0.70)
+        };
+        assert_eq!(peak.verdict(), Verdict::Finding);
+    }
 }

@@ -370,6 +370,13 @@ pub fn table(study: &StudyFile, rows: &[Row]) -> Result<Table, TableError> {
         "below_resolution",
         b(&|r| r.pair().and_then(Pair::below_resolution)),
     )?;
+    t.push(
+        "verdict",
+        s(&|r| {
+            r.pair()
+                .map_or(String::new(), |p| p.verdict().name().to_string())
+        }),
+    )?;
     t.push("spearman_rho", tf(&|t| t.rho))?;
     t.push("spearman_p", tf(&|t| t.p))?;
     Ok(t)

@@ -3,7 +3,8 @@
 //! threshold figures, and the report's section on them. [`write`] is called once from
 //! [`crate::report::write_study`].
 
-use crate::report::groups::{Group, label};
+use crate::report::groups::Group;
+use crate::report::present::{self, grid_label};
 use crate::report::{ReportError, regression, seeds_table, threshold_chart, thresholds};
 use crate::study::{Plan, StudyFile};
 use crate::table::write_parquet;
@@ -101,19 +102,19 @@ fn seeds_md(md: &mut String, study: &StudyFile, groups: &[Group], rows: &[seeds_
         let g = groups
             .iter()
             .find(|g| g.point == r.point)
-            .map(|g| label(&g.grid))
+            .map(|g| grid_label(&g.grid))
             .unwrap_or_default();
         let _ = writeln!(
             md,
             "| {g} | {} | {} | {} | {} | {} | {} | {} | {}{} | {} | {} |",
-            r.metric,
-            r.target,
-            num(r.s0),
+            present::metric_name(&r.metric),
+            present::metric_value(&r.metric, r.target),
+            shown(&r.metric, r.s0),
             r.needed.map_or("–".into(), |n| n.to_string()),
             r.planned,
             r.stored,
-            num(r.mean),
-            num(r.half_width),
+            shown(&r.metric, r.mean),
+            shown(&r.metric, r.half_width),
             if r.deterministic { " (exact)" } else { "" },
             if r.reached { "yes" } else { "no" },
             if r.capped { "yes" } else { "no" },
@@ -144,8 +145,9 @@ fn thresholds_md(
         "\n## Thresholds on `{key}`\n\n\
          Logistic rows: the value where the fitted probability is p, with its delta-method \
          {:.0} % CI. Bracket rows: the highest value that did not turn on and the lowest that \
-         did; for deterministic runs (level 1) the threshold lies inside for sure \
-         (`thresholds.parquet`).\n",
+         did; for deterministic runs (level 1) the threshold lies inside if the outcome is \
+         monotone in the key, which bisection assumes and runs on both sides must confirm \
+         (`thresholds.parquet`, in SI units).\n",
         100.0 * study.output_options.confidence_level
     );
     let _ = writeln!(
@@ -157,13 +159,13 @@ fn thresholds_md(
         let _ = writeln!(
             md,
             "| {} | {} | {} | {} | {} | [{}, {}] | {} | {} |",
-            r.metric,
-            label(&r.context),
+            present::metric_name(&r.metric),
+            grid_label(&r.context),
             r.probability,
             r.kind.name(),
-            sci(r.threshold),
-            sci(r.ci_low),
-            sci(r.ci_high),
+            on_axis(key, r.threshold),
+            on_axis(key, r.ci_low),
+            on_axis(key, r.ci_high),
             r.n,
             r.note
         );
@@ -210,4 +212,17 @@ fn regression_md(md: &mut String, rows: &[regression::Row]) {
             r.note
         );
     }
+}
+
+/// A stored (SI) value of a metric in its shown unit, or "–".
+fn shown(metric: &str, v: Option<f64>) -> String {
+    v.map_or("–".into(), |x| present::metric_value(metric, x))
+}
+
+/// A value of the design key as a reader writes it ("2.51 MPa"), or "–".
+fn on_axis(key: &str, v: Option<f64>) -> String {
+    v.map_or("–".into(), |x| {
+        let (_, scale, _, unit) = present::axis(key);
+        format!("{}{unit}", present::sig(x * scale, 4))
+    })
 }

@@ -1,11 +1,12 @@
 //! `report.md`: what was run, the tables a reader needs, plain-language findings with their
 //! p-values, the Monte-Carlo error against run time, and links to the figures.
 
+use crate::common::Value;
 use crate::record::{self, MetricClass};
 use crate::report::Collected;
 use crate::report::comparisons::{self, Pair, Trend};
-use crate::report::groups::{Group, label};
-use crate::report::present::number;
+use crate::report::groups::Group;
+use crate::report::present::{self, grid_label, number};
 use crate::report::summary;
 use crate::study::StudyFile;
 use std::collections::HashMap;
@@ -18,6 +19,11 @@ fn num(v: Option<f64>) -> String {
         Some(x) if x.abs() >= 1e4 || x.abs() < 1e-3 => format!("{x:.3e}"),
         Some(x) => format!("{x:.4}"),
     }
+}
+
+/// Text in a Markdown table cell: a `|` (as in "|deflection|") would end the cell.
+fn cell(text: &str) -> String {
+    text.replace('|', "\\|")
 }
 
 fn p(v: Option<f64>) -> String {
@@ -80,10 +86,11 @@ pub fn render(r: &ReportInput) -> String {
         .grid
         .iter()
         .map(|(k, v)| {
+            let (_, _, symbol, _) = present::axis(k);
             format!(
-                "`{k}` ∈ {{{}}}",
+                "{symbol} (`{k}`) ∈ {{{}}}",
                 v.iter()
-                    .map(|x| x.to_string())
+                    .map(|x| present::axis_value(k, x))
                     .collect::<Vec<_>>()
                     .join(", ")
             )
@@ -189,14 +196,19 @@ pub fn render(r: &ReportInput) -> String {
         }
     }
     // One label per grid point, looked up by index (10⁴ grid points × 16 metrics of rows).
-    let labels: HashMap<usize, String> =
-        r.groups.iter().map(|g| (g.point, label(&g.grid))).collect();
+    let labels: HashMap<usize, String> = r
+        .groups
+        .iter()
+        .map(|g| (g.point, grid_label(&g.grid)))
+        .collect();
     for m in metrics {
-        let _ = writeln!(o, "### `{m}`\n");
+        let shown = present::metric(m);
+        let _ = writeln!(o, "### {} (`{m}`)\n", shown.label);
         let _ = writeln!(
             o,
             "| grid point | n valid / n | mean | CI | half-width | resolution | median | wall s | seeds to halve |"
         );
+        let num = |v: Option<f64>| v.map_or("–".into(), |x| present::sig(x * shown.scale, 4));
         let _ = writeln!(o, "| --- | --- | --- | --- | --- | --- | --- | --- | --- |");
         let rows: Vec<&summary::Row> = r.summary.iter().filter(|x| x.metric == m).collect();
         for row in rows.iter().take(SHOWN_POINTS) {
@@ -326,20 +338,21 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
                 more[verb] += 1;
                 continue;
             }
-            let tail = match (below, res) {
-                (true, Some(q)) => format!(
+            let tail = match (below, spread, res) {
+                (true, Some(d), Some(q)) => format!(
                     " (largest difference between levels {}: below its resolution, {})",
-                    num(spread),
-                    num(Some(q))
+                    present::metric_value(x.metric, d),
+                    present::metric_value(x.metric, q)
                 ),
                 _ => String::new(),
             };
             let _ = writeln!(
                 o,
-                "- `{}` {} ({}): Spearman ρ = {:.3}, p = {}, n = {} distinct runs{tail}",
+                "- {} (`{}`) {} ({}): Spearman ρ = {:.3}, p = {}, n = {} distinct runs{tail}",
+                present::metric_name(x.metric),
                 x.metric,
                 VERBS[verb],
-                x.context,
+                grid_label(&x.context_values),
                 rho,
                 p(t.p),
                 t.n
@@ -357,9 +370,10 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
             // contexts a fraction α shows a "trend" by chance alone.
             let _ = writeln!(
                 o,
-                "- `{}`, {n_more} more contexts (all in `comparisons.parquet`): {}; each at \
+                "- {} (`{}`), {n_more} more contexts (all in `comparisons.parquet`): {}; each at \
                  p < {a} unadjusted, so about {:.0} of these {n_more} would show a trend by \
                  chance alone",
+                present::metric_name(block[0].0.metric),
                 block[0].0.metric,
                 parts.join("; "),
                 alpha * n_more as f64
@@ -383,8 +397,10 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
     let _ = writeln!(
         o,
         "Pairs of heterogeneity levels that differ at Holm-adjusted p < {a} (the test each row \
-         names; difference b − a with its CI; Hedges' g; one-sample rows also give the Wilcoxon \
-         signed-rank p):\n"
+         names; difference b − a with its CI, in the metric's unit; Hedges' g; one-sample rows \
+         also give the Wilcoxon signed-rank p). A difference is a finding only when its whole CI \
+         lies outside the metric's resolution band (−r, r); one whose CI reaches into the band \
+         is not resolved:\n"
     );
     let _ = writeln!(
         o,
@@ -403,34 +419,41 @@ fn findings(o: &mut String, r: &ReportInput, keep: &dyn Fn(&str) -> bool) {
                 n.to_string()
             }
         };
-        let verdict = if pr.below_resolution() == Some(true) {
-            "below resolution"
-        } else {
-            "finding"
-        };
+        let verdict = pr.verdict().name();
         let wilcoxon = match &pr.test {
             comparisons::PairTest::OneSample(t) => t.wilcoxon_p,
             _ => None,
         };
-        let (lo, hi) = pr.ci();
+        let m = x.metric;
+        let difference = match (pr.diff, pr.ci()) {
+            (Some(d), (Some(lo), Some(hi))) => format!(
+                "{} {}",
+                present::sig(d * present::metric(m).scale, 3),
+                present::metric_interval(m, lo, hi)
+            ),
+            (Some(d), _) if matches!(pr.test, comparisons::PairTest::Exact) => {
+                format!("{} (exact)", present::metric_value(m, d))
+            }
+            (Some(d), _) => present::metric_value(m, d),
+            _ => "–".into(),
+        };
+        let level = |x: f64| present::axis_value("heterogeneity", &Value::Float(x));
         let _ = writeln!(
             o,
-            "| {} | {} | {} → {} | {} | {}, {} | {} [{}, {}] | {} ({}) | {} | {} | {} | {verdict} |",
-            x.metric,
-            x.context,
-            num(Some(pr.m_a)),
-            num(Some(pr.m_b)),
+            "| {} | {} | {} → {} | {} | {}, {} | {difference} | {} ({}) | {} | {} | {} | {verdict} |",
+            cell(&present::metric_name(m)),
+            grid_label(&x.context_values),
+            level(pr.m_a),
+            level(pr.m_b),
             x.test().name(),
             n(da, pr.n_a),
             n(db, pr.n_b),
-            num(pr.diff),
-            num(lo),
-            num(hi),
             p(pr.p()),
             p(pr.p_holm),
             p(wilcoxon),
             num(pr.hedges_g()),
-            num(pr.resolution),
+            pr.resolution
+                .map_or("–".into(), |q| present::metric_value(m, q)),
         );
     }
     if sig.len() > SHOWN_PAIRS {
@@ -520,7 +543,7 @@ mod tests {
         assert!(at90.contains("- confidence level 90 %"), "{at90}");
         assert!(
             at90.contains(
-                "- `crack_length` rises with M (all runs): Spearman ρ = 0.550, p = 0.0700"
+                "- crack length (`crack_length`) rises with M (all runs): Spearman ρ = 0.550, p = 0.0700"
             ),
             "{at90}"
         );
@@ -530,21 +553,21 @@ mod tests {
         );
         assert!(
             at90.contains(
-                "| crack_length | all runs | 0 → 0.0500 | one-sample t | 1 (exact), 10 |"
+                "| crack length | all runs | 0 % → 5 % | one-sample t | 1 (exact), 10 | 2 mm |"
             ),
             "{at90}"
         );
         assert!(!at90.contains("0.05 "), "no α of 0.05 left: {at90}");
         let at95 = report("0.95", &rows);
         assert!(
-            at95.contains("`crack_length` shows no significant monotone trend with M"),
+            at95.contains("(`crack_length`) shows no significant monotone trend with M"),
             "{at95}"
         );
         assert!(
             at95.contains("No pair of heterogeneity levels differs at Holm-adjusted p < 0.05."),
             "{at95}"
         );
-        assert!(!at95.contains("| crack_length |"), "{at95}");
+        assert!(!at95.contains("| crack length |"), "{at95}");
     }
 
     #[test]

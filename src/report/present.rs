@@ -95,6 +95,78 @@ pub fn grid_label(grid: &[(String, Value)]) -> String {
         .join(", ")
 }
 
+/// `x` to `digits` significant figures, trailing zeros dropped: 0.0736, 1.36, 13.2, 2500.
+pub fn sig(x: f64, digits: i32) -> String {
+    if !x.is_finite() {
+        return format!("{x}");
+    }
+    if x == 0.0 {
+        return "0".into();
+    }
+    let e = x.abs().log10().floor() as i32;
+    if !(-4..6).contains(&e) {
+        let s = format!("{:.*e}", (digits - 1).max(0) as usize, x);
+        return match s.split_once('e') {
+            Some((m, exp)) if m.contains('.') => {
+                format!("{}e{exp}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => s,
+        };
+    }
+    let decimals = (digits - 1 - e).max(0) as usize;
+    let s = format!("{x:.decimals$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
+/// The unit a metric is shown in, with the space it takes after a number: " mm", "°", "".
+fn unit_suffix(name: &str) -> String {
+    match record::metric(name).map(|m| m.unit.shown) {
+        None | Some("") => String::new(),
+        Some("°") => "°".into(),
+        Some(u) => format!(" {u}"),
+    }
+}
+
+/// A metric's name as a reader reads it: its label ("crack length"), the column name for
+/// what is no metric.
+pub fn metric_name(name: &str) -> String {
+    record::metric(name).map_or_else(|| name.to_string(), |m| m.label.to_string())
+}
+
+/// A stored (SI) value of a metric in the unit a reader sees, to three significant figures:
+/// `0.25 mm`, `1.36°`, `88.2 µs`, `0.41`.
+pub fn metric_value(name: &str, x: f64) -> String {
+    format!("{}{}", sig(x * metric(name).scale, 3), unit_suffix(name))
+}
+
+/// A stored (SI) interval of a metric in the unit a reader sees: `[0.66, 1.9] mm`.
+pub fn metric_interval(name: &str, low: f64, high: f64) -> String {
+    let s = metric(name).scale;
+    format!(
+        "[{}, {}]{}",
+        sig(low * s, 3),
+        sig(high * s, 3),
+        unit_suffix(name)
+    )
+}
+
+/// A stored value of grid axis `key` as a reader writes it, without the symbol: `2.5 %`,
+/// `2 MPa`.
+pub fn axis_value(key: &str, v: &Value) -> String {
+    let (_, scale, _, unit) = axis(key);
+    match v {
+        Value::Float(_) | Value::Int(_) => {
+            format!("{}{unit}", number(v.as_f64().unwrap_or(f64::NAN) * scale))
+        }
+        Value::Bool(b) => b.to_string(),
+        Value::Text(t) => t.clone(),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -118,5 +190,24 @@ mod tests {
         assert_eq!(number(0.5), "0.5");
         assert_eq!(number(1200.0), "1200");
         assert_eq!(metric("branching_time").scale, 1e6);
+    }
+
+    #[test]
+    fn metric_values_read_in_their_shown_units() {
+        assert_eq!(sig(0.07361, 3), "0.0736");
+        assert_eq!(sig(13.25, 3), "13.2");
+        assert_eq!(sig(2500.0, 3), "2500");
+        assert_eq!(sig(-1.0, 3), "-1");
+        assert_eq!(sig(1.5e-7, 2), "1.5e-7");
+        assert_eq!(metric_value("abs_lateral_offset", 0.0013), "1.3 mm");
+        assert_eq!(metric_value("abs_deflection", 1.3575), "1.36°");
+        assert_eq!(metric_value("branching_time", 88.2e-6), "88.2 µs");
+        assert_eq!(
+            metric_interval("abs_lateral_offset", 6.623e-4, 0.0019),
+            "[0.662, 1.9] mm"
+        );
+        assert_eq!(metric_name("crack_length"), "crack length");
+        assert_eq!(axis_value("heterogeneity", &Value::Float(0.025)), "2.5 %");
+        assert_eq!(axis_value("loading.load", &Value::Float(2e6)), "2 MPa");
     }
 }

@@ -9,7 +9,8 @@
 //!   midpoints.
 //! - Deterministic groups (M = 0: no randomness, so no MLE): the bracket, the highest key
 //!   value that does not turn on and the lowest that does (`crate::study::bracket`); the
-//!   threshold lies inside for sure (`level` 1), `threshold` is its midpoint. Bisection
+//!   threshold lies inside (`level` 1) if the outcome is monotone in the key, which a
+//!   deterministic run near its threshold need not be; `threshold` is its midpoint. Bisection
 //!   (`[design] bisection`) narrows it. A random group whose outcomes separate has no MLE
 //!   either: its bracket is reported with no level (it holds only for these seeds).
 //!
@@ -402,8 +403,8 @@ fn bracket_row(base: &Row, p: f64, b: Bracket, level: Option<f64>) -> Row {
             r.ci_low = Some(low);
             r.ci_high = Some(high);
             if level.is_some() {
-                r.note = "deterministic: the threshold lies in [ci_low, ci_high] for sure; \
-                          threshold is its midpoint"
+                r.note = "deterministic: the outcome changes in [ci_low, ci_high] (the threshold, if the \
+                          outcome is monotone in the key); threshold is its midpoint"
                     .into();
             }
         }

@@ -3,7 +3,8 @@
 //!
 //! Where the outcome is deterministic in the load (M = 0: no randomness), a logistic fit
 //! separates perfectly and has no maximum; what the runs do tell is a bracket: the highest
-//! load that does not branch and the lowest that does. The threshold lies inside for sure.
+//! load that does not branch and the lowest that does. The outcome changes inside; it is the
+//! threshold only if the outcome is monotone in the load, which bisection assumes.
 //! Bisection halves it: a run at the midpoint replaces one end, until the bracket is at most
 //! the tolerance wide. Each step is planned from the stored runs, so it resumes.
 

@@ -85,7 +85,7 @@ pub struct Range {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BisectGroups {
     /// Only groups whose runs cannot depend on the seed (M = 0): there the bracket holds
-    /// the threshold for sure.
+    /// a change of the outcome (the threshold, if the outcome is monotone in the key).
     Deterministic,
     /// Also random groups whose pilot outcomes happen to separate in the key: a new point
     /// at the midpoint, with all pilot seeds, until the outcomes overlap (then the
