@@ -314,3 +314,46 @@ fn status_lists_the_code_of_the_stored_runs() {
     assert!(out.contains(&format!("4 runs by {current}")), "{out}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn the_provenance_page_counts_each_folders_runs_by_the_code_that_made_them() {
+    let dir = tmp("page");
+    let file = study(&dir);
+    let o = pdstudy(&["run", file.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // One record as if an older binary had made it.
+    let recs = records(&dir);
+    assert_eq!(recs.len(), 4);
+    let mut old = json(&recs[0]);
+    old["provenance"]["commit"] = "0123456789abcdef0123456789abcdef01234567".into();
+    old["provenance"]["physics"] = "ffffffffffffffff".into();
+    std::fs::write(&recs[0], serde_json::to_vec(&old).unwrap()).unwrap();
+    let report = pdstudy::pipeline::provenance(&dir).unwrap();
+    assert_eq!(report.folders.len(), 1, "{report:?}");
+    let (folder, codes) = &report.folders[0];
+    assert_eq!(folder, Path::new("out"));
+    let current = Provenance::current();
+    let counts: Vec<(String, usize, usize)> = codes
+        .iter()
+        .map(|c| (c.provenance.physics.clone(), c.runs, c.ok))
+        .collect();
+    assert_eq!(
+        counts,
+        vec![
+            (current.physics.clone(), 3, 3),
+            ("ffffffffffffffff".to_string(), 1, 1)
+        ]
+    );
+    let md = pdstudy::pipeline::provenance_markdown(&dir, &report);
+    // The commit shortened to 12 digits, `+dirty` when the test binary's tree is.
+    assert!(
+        md.contains("| `out` | 1 | 1 | 0.1.0 | `0123456789ab")
+            && md.contains("| `ffffffffffffffff` |"),
+        "{md}"
+    );
+    // A root that is no folder is the user's error.
+    let o = pdstudy(&["provenance", dir.join("nothing").to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("nothing: not a folder"));
+    let _ = std::fs::remove_dir_all(&dir);
+}

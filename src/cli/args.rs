@@ -45,6 +45,14 @@ pub enum Command {
     },
     /// Regenerate the figures of the paper's §4 (Figs 6, 9–11, 13–17) with a README.
     PaperFigures(pdstudy::pipeline::PaperFigureArgs),
+    /// Which code made the stored runs under a folder, from the records, as Markdown.
+    Provenance {
+        /// The folder to search for study folders, e.g. results.
+        root: PathBuf,
+        /// Write the page here (default: print it).
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
 }
 
 /// `pdstudy bench`.

@@ -85,6 +85,7 @@ pub fn main() -> ExitCode {
         Command::Scene(a) => scene::scene(&a),
         Command::Bench(a) => bench::bench(&a),
         Command::Status { folder, shards } => status::status(&folder, shards),
+        Command::Provenance { root, out } => status::provenance(&root, out.as_deref()),
         Command::PaperFigures(a) => pdstudy::pipeline::paper_figures(&a)
             .map(|w| {
                 for p in w {

@@ -1,4 +1,4 @@
-//! `pdstudy status FOLDER`: what it prints.
+//! `pdstudy status FOLDER` and `pdstudy provenance ROOT`: what they print.
 
 use crate::cli::Failure;
 use pdstudy::pipeline::{self, Counts};
@@ -74,6 +74,21 @@ pub fn status(folder: &Path, shards: Option<u64>) -> Result<(), Failure> {
             "  {} stored record(s) belong to an older version of the study file",
             s.stale
         );
+    }
+    Ok(())
+}
+
+/// `pdstudy provenance ROOT [--out FILE]`.
+pub fn provenance(root: &Path, out: Option<&Path>) -> Result<(), Failure> {
+    let report = pipeline::provenance(root)?;
+    let md = pipeline::provenance_markdown(root, &report);
+    match out {
+        Some(path) => {
+            pdstudy::common::write_atomic(path, md.as_bytes())
+                .map_err(|e| Failure::from(pipeline::Error::from(e)))?;
+            println!("wrote {}", path.display());
+        }
+        None => print!("{md}"),
     }
     Ok(())
 }

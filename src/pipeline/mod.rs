@@ -1,5 +1,5 @@
 //! The commands a user runs, from input to files: a study (`pdstudy run STUDY.toml`), a suite
-//! (`pdstudy run SUITE.toml`), `pdstudy collect FOLDER`, `pdstudy status FOLDER` and one scene
+//! (`pdstudy run SUITE.toml`), `pdstudy collect FOLDER`, `pdstudy status FOLDER`, `pdstudy provenance ROOT` and one scene
 //! (`pdstudy scene`). This
 //! is the only module that joins the study layer (plans, runs, records) and the report layer
 //! (tables, figures, report). It returns what it did as data; the CLI prints it.
@@ -7,6 +7,7 @@
 mod error;
 mod keep;
 mod paper_figures;
+mod provenance;
 mod scene;
 mod snapshot_runs;
 mod status;
@@ -17,6 +18,7 @@ pub use crate::report::suite_tables::Written;
 pub use crate::report::{Collected, ReportError};
 pub use error::Error;
 pub use paper_figures::{PaperFigureArgs, paper_figures, readme};
+pub use provenance::{CodeRuns, ProvenanceReport, provenance, provenance_markdown};
 pub use scene::{
     PreparedScene, SceneOutputs, SceneRequest, SceneResult, prepare_scene, run_scene, scene_outputs,
 };
