@@ -37,6 +37,9 @@ pub struct ProvenanceReport {
     pub unreadable: Vec<String>,
 }
 
+/// Distinct and ok runs of one folder by (pdstudy version, code).
+type Tally = BTreeMap<(String, Provenance), (usize, usize)>;
+
 /// Every folder under `root` holding `runs/`, the `runs/` folders themselves not entered.
 fn run_folders(root: &Path, out: &mut Vec<PathBuf>) -> Result<(), Error> {
     let entries = fs::read_dir(root).map_err(|e| IoError::new("read the folder", root, e))?;
@@ -78,8 +81,7 @@ pub fn provenance(root: &Path) -> Result<ProvenanceReport, Error> {
     }
     let mut folders = Vec::new();
     run_folders(root, &mut folders)?;
-    let mut by_study: BTreeMap<PathBuf, BTreeMap<(String, Provenance), (usize, usize)>> =
-        BTreeMap::new();
+    let mut by_study: BTreeMap<PathBuf, Tally> = BTreeMap::new();
     let mut unreadable = Vec::new();
     for f in folders {
         let Some(store) = Store::existing(&f) else {
