@@ -279,7 +279,7 @@ fn count_moments(f: CorrelatedField, step: usize, seeds: u64, mu: f64) -> (f64, 
     (mean, var, counts.len())
 }
 
-// λ < Δx with midpoint sampling tends to today's independent model at the scale of a family:
+// λ < Δx with midpoint sampling tends to the independent model at the scale of a family:
 // the bonds of one point have distinct midpoints, at least Δx/2 apart, so their correlation is
 // at most ρ(Δx/2) = e^-5 = 0.0067 at λ = Δx/10, and a point's broken count tends to
 // Binomial(112, M): mean 5.6, variance 5.32, μ₄ = 88.711 (scipy.stats.binom(112, 0.05)

@@ -95,7 +95,7 @@ fn bond_states(sys: &PdSystem) -> Vec<u8> {
 }
 
 // Equilibrium of one linear elastic increment (d = 2 µm, no bond near s0) against an
-// independent, accurately relaxed reference: today's ADR at ‖F_free‖₂ ≤ 1e-10 ‖R‖₂ from zero.
+// independent, accurately relaxed reference: the ADR driver at ‖F_free‖₂ ≤ 1e-10 ‖R‖₂ from zero.
 // The driver's criterion ‖r_free‖₁ ≤ tol |F_load| bounds the relative force error by tol
 // (solver::quasi_static::newton), so at tol = 1e-3 the force must agree to 1e-3.
 #[test]
@@ -182,7 +182,7 @@ fn bonds_break_at_equilibrium_and_the_crack_does_not_depend_on_the_start() {
     assert!(ra.force_evaluations < rb.force_evaluations);
 }
 
-// Fewer force evaluations than today's ADR (tolerance 1e-3, extrapolating while the force
+// Fewer force evaluations than the ADR driver (tolerance 1e-3, extrapolating while the force
 // rises), both from the first increment through the peak to complete fracture (the scene's
 // stop: the crack reaches the region under the load patch), on the same bond set; and the same
 // first peak to 2 % (ADR at 1e-3 is itself 1.5 % low on the Δx = 2 mm beam). ADR's iterations
@@ -252,7 +252,7 @@ fn fewer_force_evaluations_than_adr_to_complete_fracture() {
 }
 
 // The force–displacement curve rises monotonically to the peak, with pre-broken bonds too
-// (M = 5 %, seed 7), where today's ADR jitters.
+// (M = 5 %, seed 7), where the ADR driver jitters.
 #[test]
 fn the_curve_rises_monotonically_to_the_peak() {
     for m in [0.0, 0.05] {
