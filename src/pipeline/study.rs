@@ -6,6 +6,7 @@ use crate::pipeline::keep::{keep_file, kept_study};
 use crate::pipeline::{Error, Notice};
 use crate::record::{Store, StoredRuns};
 use crate::report::Collected;
+use crate::report::present;
 use crate::scene::{Estimate, Params};
 use crate::study::{
     Executed, GridPoint, OtherPhysics, Plan, Progress, RunOptions, SeedRule, Shard, StudyError,
@@ -57,7 +58,8 @@ fn class_key(params: &Params) -> String {
 /// Grid points that share one estimate (same lattice, material and end time).
 #[derive(Debug, Clone)]
 pub struct PointEstimate {
-    /// `key=value, ...` of the axes that set the class (empty: every grid point).
+    /// The values of the axes that set the class, as a reader writes them (`Δx = 2 mm, m = 3`;
+    /// empty: every grid point).
     pub label: String,
     /// Grid points in this class.
     pub points: usize,
@@ -149,7 +151,7 @@ pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &StoredRuns) -> DryRun {
             .values
             .iter()
             .filter(|(k, _)| varying.contains(&k.as_str()))
-            .map(|(k, v)| format!("{k}={v}"))
+            .map(|(k, v)| present::grid_value(k, v))
             .collect();
         let (estimate, work) = match study.scene.estimate(&p.params) {
             Ok(e) => {
@@ -175,16 +177,24 @@ pub fn dry_run(study: &StudyFile, plan: &Plan, stored: &StoredRuns) -> DryRun {
     let mut axes: Vec<(String, Vec<String>)> = study
         .grid
         .iter()
-        .map(|(k, v)| (k.clone(), v.iter().map(|x| x.to_string()).collect()))
+        .map(|(k, v)| {
+            let shown = v.iter().map(|x| present::axis_value(k, x)).collect();
+            (axis_name(k), shown)
+        })
         .collect();
     axes.extend(study.design.ranges.iter().map(|r| {
-        let scale = match r.scale {
+        let spacing = match r.scale {
             crate::study::RangeScale::Linear => "",
             crate::study::RangeScale::Log => " (log)",
         };
+        let (_, scale, _, unit) = present::axis(&r.key);
         (
-            r.key.clone(),
-            vec![format!("[{}, {}]{scale}", r.low, r.high)],
+            axis_name(&r.key),
+            vec![format!(
+                "[{}, {}]{unit}{spacing}",
+                present::number(r.low * scale),
+                present::number(r.high * scale)
+            )],
         )
     }));
     DryRun {
@@ -493,4 +503,14 @@ pub fn collect(folder: &Path, command: &str) -> Result<Collected, Error> {
         stale,
         command,
     )?)
+}
+
+/// A grid axis as the dry run names it: its symbol and its key, `σ (loading.load)`.
+fn axis_name(key: &str) -> String {
+    let (_, _, symbol, _) = present::axis(key);
+    if symbol == key {
+        key.to_string()
+    } else {
+        format!("{symbol} ({key})")
+    }
 }

@@ -56,10 +56,10 @@ pub fn suite_dry_run(suite: &Suite) -> Vec<String> {
                         String::new()
                     }
                 });
-                let level = case
-                    .level
-                    .as_ref()
-                    .map_or(String::new(), |(k, v)| format!(" {k} = {v}"));
+                let level = case.level.as_ref().map_or(String::new(), |(k, v)| {
+                    let value = crate::common::Value::Float(*v);
+                    format!(" {}", crate::report::present::grid_value(k, &value))
+                });
                 out.push(format!(
                     "  {}: {}{level}, {} run(s){what}",
                     case.name,

@@ -13,7 +13,7 @@ pub mod groups;
 mod markdown;
 mod metadata;
 pub mod paper_figures;
-mod present;
+pub(crate) mod present;
 mod regression;
 mod resolution;
 mod runs_table;
