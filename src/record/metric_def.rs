@@ -148,6 +148,8 @@ pub struct MetricDef {
     pub chart: ChartRule,
     /// Its value from a finished run.
     pub value: ValueFn,
+    /// What it measures, in one or two sentences citing SPEC §3 (`docs/metrics.md`).
+    pub definition: &'static str,
 }
 
 impl MetricDef {
@@ -175,7 +177,13 @@ impl MetricDef {
             resolution: Resolution::None,
             chart: ChartRule::Scaled,
             value,
+            definition: "",
         }
+    }
+
+    /// The same, with its definition.
+    pub const fn defined(self, definition: &'static str) -> MetricDef {
+        MetricDef { definition, ..self }
     }
 
     /// The same, resolved by `r`.

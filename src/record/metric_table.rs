@@ -35,15 +35,18 @@ pub static METRICS: &[MetricDef] = &[
     MetricDef::new("crack_length", "crack length", MM, Float, Finding, |r| {
         num(r.crack().map(|c| c.crack_length))
     })
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("Longest path through the crack (crack points, load damage ≥ the crack threshold, 8-connected to the notch tip) from the notch tip (SPEC §3)."),
     MetricDef::new("crack_tip_x", "crack tip x", MM, Float, Finding, |r| {
         num(r.crack().and_then(|c| c.crack_tip).map(|p| p.0))
     })
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("x of the crack tip, the far end of the longest path from the notch tip (SPEC §3)."),
     MetricDef::new("crack_tip_y", "crack tip y", MM, Float, Finding, |r| {
         num(r.crack().and_then(|c| c.crack_tip).map(|p| p.1))
     })
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("y of the crack tip, the far end of the longest path from the notch tip (SPEC §3)."),
     MetricDef::new(
         "deflection_angle",
         "deflection of the trunk",
@@ -52,7 +55,9 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.deflection_angle)),
     )
-    .resolved(Carried("deflection_resolution")),
+    .resolved(Carried("deflection_resolution"))
+    .defined("Signed angle of a least-squares line along the crack's trunk (from where it leaves the notch to the branch point or tip) to the nominal direction; plate: positive towards +y, beam: towards +x (SPEC §3 rev. 2).")
+    .defined("The angle one lattice spacing Δx makes over the fitted trunk's length: deflections below it are not resolved (SPEC §3 rev. 2)."),
     MetricDef::new(
         "abs_deflection",
         "|deflection| of the trunk",
@@ -61,7 +66,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.abs_deflection)),
     )
-    .resolved(Carried("deflection_resolution")),
+    .resolved(Carried("deflection_resolution"))
+    .defined("|deflection_angle| (SPEC §3)."),
     // The angle one Δx makes over the fitted trunk: deflections below it are not resolved.
     MetricDef::new(
         "deflection_resolution",
@@ -80,7 +86,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.lateral_offset)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("Signed distance of the trunk's end (tip, or branch point) from the notch axis (SPEC §3 rev. 2)."),
     MetricDef::new(
         "abs_lateral_offset",
         "|lateral offset| of the trunk's end",
@@ -89,7 +96,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.lateral_offset).map(f64::abs)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("|lateral_offset| (SPEC §3 rev. 2)."),
     // Branches at the end (0 without a crack): a count, summarised by its mean.
     MetricDef::new(
         "branch_count",
@@ -98,13 +106,15 @@ pub static METRICS: &[MetricDef] = &[
         Int,
         Finding,
         |r| r.crack().map(|c| MetricValue::Int(c.branch_count as i64)),
-    ),
+    )
+    .defined("Branches at the end: endpoints of the thinned crack skeleton other than the root, spurs shorter than about 2δ pruned (straight crack 1, one Y-split 2, no crack 0) (SPEC §3)."),
     // Branching is a property of the history: without samples it is undefined.
     MetricDef::new("branched", "P(branched)", ONE, Bool, Finding, |r| {
         r.has_history()
             .then(|| MetricValue::Bool(r.branch_onset().is_some()))
     })
-    .from_history(),
+    .from_history()
+    .defined("Whether the branch count reaches and stays ≥ 2 from some crack sample on; undefined without crack samples (SPEC §3)."),
     // The first time from which the branch count stays ≥ 2 (dynamic runs only).
     MetricDef::new(
         "branching_time",
@@ -115,7 +125,8 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.branch_onset().filter(|_| r.dynamic())),
     )
     .resolved(SampleInterval)
-    .from_history(),
+    .from_history()
+    .defined("First sample time from which the branch count stays ≥ 2; dynamic runs only, null if the crack never branches (SPEC §3)."),
     // Where the first counted branch leaves the main path.
     MetricDef::new(
         "branch_point_x",
@@ -125,7 +136,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.branch_point).map(|p| p.0)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("x where the first counted branch leaves the main path (SPEC §3)."),
     MetricDef::new(
         "branch_point_y",
         "branch point y",
@@ -134,7 +146,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.branch_point).map(|p| p.1)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("y where the first counted branch leaves the main path (SPEC §3)."),
     MetricDef::new(
         "branch_angle_high",
         "largest branch angle",
@@ -143,7 +156,9 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.branch_angles().map(|a| a.high)),
     )
-    .resolved(Carried("branch_angle_resolution")),
+    .resolved(Carried("branch_angle_resolution"))
+    .defined("Largest of a branched crack's branch angles, each a least-squares line along the branch (SPEC §3 rev. 2).")
+    .defined("The coarser of the two extreme branches' angle resolutions (the angle one Δx makes over the branch's fitted length) (SPEC §3 rev. 2)."),
     MetricDef::new(
         "branch_angle_low",
         "smallest branch angle",
@@ -152,7 +167,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.branch_angles().map(|a| a.low)),
     )
-    .resolved(Carried("branch_angle_resolution")),
+    .resolved(Carried("branch_angle_resolution"))
+    .defined("Smallest of a branched crack's branch angles, each a least-squares line along the branch (SPEC §3 rev. 2)."),
     MetricDef::new(
         "branch_angle_resolution",
         "resolution of the branch angles",
@@ -168,7 +184,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Finding,
         |r| num(r.crack().and_then(|c| c.asymmetry_index)),
-    ),
+    )
+    .defined("Crack points compared with their mirror image about the notch axis at a length scale δ: 0 mirror-symmetric, 1 a branch on one side only (SPEC §3 rev. 2)."),
     MetricDef::new(
         "max_crack_speed",
         "largest crack speed",
@@ -178,7 +195,9 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.speeds().and_then(|s| s.max_crack_speed)),
     )
     .resolved(Carried("max_speed_resolution"))
-    .from_history(),
+    .from_history()
+    .defined("Largest crack-tip speed of the tip history, fitted over a crack advance of at least 2δ (SPEC §3 rev. 2).")
+    .defined("The bound on the fastest window's slope from the sampling interval τ and Δx (a least-squares slope of onsets within ±(v·τ + Δx)/2): differences below it are not resolved (SPEC §3 rev. 2)."),
     MetricDef::new(
         "mean_crack_speed",
         "mean crack speed",
@@ -188,7 +207,9 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.speeds().and_then(|s| s.mean_crack_speed)),
     )
     .resolved(Carried("mean_speed_resolution"))
-    .from_history(),
+    .from_history()
+    .defined("Mean crack-tip speed over the tip history, fitted over a crack advance of at least 2δ (SPEC §3 rev. 2).")
+    .defined("(Δx + v·τ)/T: the mean speed's uncertainty from its end points, uncertain by Δx in length and τ in time, over the growth time T (SPEC §3 rev. 2)."),
     MetricDef::new(
         "max_speed_resolution",
         "resolution of the largest speed",
@@ -219,7 +240,8 @@ pub static METRICS: &[MetricDef] = &[
         },
     )
     .resolved(CarriedOverRayleigh("max_speed_resolution"))
-    .from_history(),
+    .from_history()
+    .defined("max_crack_speed / c_R, the material's Rayleigh speed (SPEC §3)."),
     MetricDef::new(
         "mean_speed_ratio",
         "mean crack speed / Rayleigh speed",
@@ -232,12 +254,14 @@ pub static METRICS: &[MetricDef] = &[
         },
     )
     .resolved(CarriedOverRayleigh("mean_speed_resolution"))
-    .from_history(),
+    .from_history()
+    .defined("mean_crack_speed / c_R, the material's Rayleigh speed (SPEC §3)."),
     // Quasi-static: the largest force of the curve.
     MetricDef::new("peak_load", "peak load", NEWTON, Float, Finding, |r| {
         num(r.outcome.peak_load)
     })
-    .charted(ChartRule::PerMmOfThickness),
+    .charted(ChartRule::PerMmOfThickness)
+    .defined("Quasi-static scenes: the largest force of the force–displacement curve, over the whole thickness (SPEC §3)."),
     MetricDef::new(
         "displacement_at_peak",
         "load-point displacement at the peak",
@@ -246,7 +270,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.outcome.displacement_at_peak),
     )
-    .resolved(PeakInterval),
+    .resolved(PeakInterval)
+    .defined("Quasi-static scenes: the load-point displacement at the peak load (SPEC §3)."),
     // Energy of the bonds at the moment they broke.
     MetricDef::new(
         "dissipated_energy",
@@ -255,7 +280,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Finding,
         |r| num(Some(r.outcome.energies.dissipated)),
-    ),
+    )
+    .defined("Energy the bonds held when they broke, summed over the run (SPEC §3, §1.8)."),
     // The energy balance error (SPEC §1.8).
     MetricDef::new(
         "energy_error",
@@ -264,7 +290,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Health,
         |r| num(Some(r.outcome.energy_error)),
-    ),
+    )
+    .defined("Relative energy balance error of the run: numerical health, not a finding (SPEC §1.8, §3 rev. 2)."),
     // Quasi-static: the energy that left between equilibria (crack jumps, ADR damping).
     MetricDef::new(
         "damped_energy",
@@ -273,7 +300,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Health,
         |r| num(r.outcome.damped_energy),
-    ),
+    )
+    .defined("Quasi-static scenes: the energy that left between equilibria (crack jumps, the fictitious damping of ADR), kept apart from the energy balance (SPEC §3 rev. 2)."),
     // Mean `damage` at t = 0: ≈ M by construction.
     MetricDef::new(
         "initial_damage",
@@ -282,7 +310,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Control,
         |r| num(Some(r.outcome.initial_damage)),
-    ),
+    )
+    .defined("Mean damage at t = 0: ≈ M by construction, a control (SPEC §3)."),
     MetricDef::new(
         "final_damage",
         "final damage (mean)",
@@ -290,7 +319,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Health,
         |r| num(r.outcome.final_damage.as_ref().map(|d| d.mean_damage())),
-    ),
+    )
+    .defined("Mean damage of the final state."),
     // The material's c_R: the same for every run of a grid point, so not summarised.
     MetricDef::new(
         "rayleigh_speed",
@@ -300,7 +330,8 @@ pub static METRICS: &[MetricDef] = &[
         Control,
         |r| num(r.rayleigh_speed()),
     )
-    .summarised(Statistic::None),
+    .summarised(Statistic::None)
+    .defined("The material's Rayleigh wave speed c_R: a constant of the parameters, not summarised (SPEC §3)."),
     MetricDef::new(
         "max_displacement",
         "largest |u| at the end",
@@ -308,7 +339,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Health,
         |r| num(Some(r.outcome.max_displacement)),
-    ),
+    )
+    .defined("Largest displacement magnitude |u| of the final state: numerical health."),
     // Any NaN or infinity in the final state or energies.
     MetricDef::new(
         "non_finite",
@@ -317,7 +349,8 @@ pub static METRICS: &[MetricDef] = &[
         Bool,
         Health,
         |r| Some(MetricValue::Bool(r.outcome.non_finite)),
-    ),
+    )
+    .defined("Whether any NaN or infinity appeared in the final state or the energies (an `unstable` run, SPEC §3)."),
     // Validation scenes: the measured quantity (strain, wave speed).
     MetricDef::new(
         "validation_value",
@@ -326,7 +359,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Health,
         |r| num(r.outcome.validation.as_ref().map(|v| v.measured)),
-    ),
+    )
+    .defined("Validation scenes: the measured quantity (tension-plate: the axial strain; wave: the wave speed) (SPEC §2)."),
     // Validation scenes: measured/expected − 1.
     MetricDef::new(
         "validation_error",
@@ -335,12 +369,14 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Health,
         |r| num(r.outcome.validation.as_ref().map(|v| v.error)),
-    ),
+    )
+    .defined("Validation scenes: measured / expected − 1 (tension-plate: ε = σ/E; wave: c_L) (SPEC §2)."),
     // Specimen files (SPEC §2.1): the separate cracks of the final state, longest first.
     MetricDef::new("crack_count", "separate cracks", ONE, Int, Finding, |r| {
         r.specimen()
             .map(|s| MetricValue::Int(s.pieces.len() as i64))
-    }),
+    })
+    .defined("Specimen files: the separate cracks (connected sets of crack points) of the final state (SPEC §2.1)."),
     MetricDef::new(
         "longest_crack_length",
         "length of the longest crack",
@@ -349,7 +385,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.longest_piece().map(|p| p.length)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("Specimen files: the length of the longest separate crack (SPEC §2.1)."),
     MetricDef::new(
         "longest_crack_angle",
         "direction of the longest crack (from +x)",
@@ -358,7 +395,9 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.longest_piece().map(|p| p.angle)),
     )
-    .resolved(Carried("crack_angle_resolution")),
+    .resolved(Carried("crack_angle_resolution"))
+    .defined("Specimen files: the direction of the longest crack from +x, a least-squares line along it (SPEC §2.1).")
+    .defined("Specimen files: the angle one Δx makes over the longest crack's fitted length (SPEC §3 rev. 2)."),
     MetricDef::new(
         "crack_angle_resolution",
         "resolution of the longest crack's direction",
@@ -377,7 +416,8 @@ pub static METRICS: &[MetricDef] = &[
             r.longest_piece()
                 .map(|p| MetricValue::Int(p.branches as i64))
         },
-    ),
+    )
+    .defined("Specimen files: branches of the longest crack, counted as branch_count is (SPEC §2.1, §3)."),
     // Against the specimen's reference line ([axis]: a Brazilian disc's loaded diameter).
     MetricDef::new(
         "crack_axis_angle",
@@ -387,7 +427,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.longest_piece().and_then(|p| p.axis_angle)),
     )
-    .resolved(Carried("crack_angle_resolution")),
+    .resolved(Carried("crack_angle_resolution"))
+    .defined("Specimen files: angle of the longest crack to the specimen's reference line (`[axis]`, e.g. a Brazilian disc's loaded diameter) (SPEC §2.1)."),
     MetricDef::new(
         "crack_axis_offset",
         "RMS distance of the longest crack from the reference line",
@@ -396,7 +437,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.longest_piece().and_then(|p| p.axis_offset)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("Specimen files: RMS distance of the longest crack's points from the reference line (SPEC §2.1)."),
     // The cracks leaving the watched flaw tips: the mean kink angle over the tips that have one.
     MetricDef::new(
         "kink_angle",
@@ -410,7 +452,9 @@ pub static METRICS: &[MetricDef] = &[
                 .map(|k| k.iter().map(|k| k.angle).sum::<f64>() / k.len() as f64))
         },
     )
-    .resolved(Carried("kink_resolution")),
+    .resolved(Carried("kink_resolution"))
+    .defined("Specimen files: the direction of the whole trunk of the crack leaving each watched flaw tip, averaged over the tips that have one (SPEC §2.1).")
+    .defined("Specimen files: the angle one Δx makes over the shortest fitted kink, the coarsest tip's (SPEC §3 rev. 2)."),
     MetricDef::new(
         "kink_resolution",
         "resolution of the kink angle (coarsest tip)",
@@ -435,7 +479,9 @@ pub static METRICS: &[MetricDef] = &[
             num((!k.is_empty()).then(|| k.iter().map(|k| k.0).sum::<f64>() / k.len() as f64))
         },
     )
-    .resolved(Carried("initial_kink_resolution")),
+    .resolved(Carried("initial_kink_resolution"))
+    .defined("Specimen files: the crack's direction between δ and 3δ from each watched flaw tip (what a fracture criterion predicts), averaged over the tips (SPEC §2.1).")
+    .defined("Specimen files: the resolution of the initial kink angle, the coarsest tip's (SPEC §3 rev. 2)."),
     MetricDef::new(
         "initial_kink_resolution",
         "resolution of the initial kink angle",
@@ -457,16 +503,19 @@ pub static METRICS: &[MetricDef] = &[
             r.specimen()
                 .map(|s| MetricValue::Int(s.kinks.iter().filter(|k| k.is_some()).count() as i64))
         },
-    ),
+    )
+    .defined("Specimen files: watched flaw tips from which a crack leaves (SPEC §2.1)."),
     // Where damage by loading first appeared.
     MetricDef::new("initiation_x", "initiation x", MM, Float, Finding, |r| {
         num(r.specimen().and_then(|s| s.initiation).map(|p| p.0))
     })
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("Specimen files: x where damage by loading first appeared (SPEC §2.1)."),
     MetricDef::new("initiation_y", "initiation y", MM, Float, Finding, |r| {
         num(r.specimen().and_then(|s| s.initiation).map(|p| p.1))
     })
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("Specimen files: y where damage by loading first appeared (SPEC §2.1)."),
     MetricDef::new(
         "initiation_offset",
         "distance of the initiation from the reference line",
@@ -475,7 +524,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.specimen().and_then(|s| s.initiation_offset)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .defined("Specimen files: distance of the initiation point from the reference line (SPEC §2.1)."),
     // The opening probe ([[probe]] kind = "opening", a CMOD).
     MetricDef::new(
         "opening_at_peak",
@@ -484,8 +534,10 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Finding,
         |r| num(r.specimen().and_then(|s| s.opening_at_peak)),
-    ),
+    )
+    .defined("Specimen files: the opening probe's value (`[[probe]] kind = \"opening\"`, a CMOD) at the peak load (SPEC §2.1)."),
     MetricDef::new("max_opening", "largest opening", MM, Float, Finding, |r| {
         num(r.specimen().and_then(|s| s.max_opening))
-    }),
+    })
+    .defined("Specimen files: the largest value of the opening probe over the run (SPEC §2.1)."),
 ];
