@@ -43,6 +43,12 @@ pub enum Command {
         #[arg(long)]
         shards: Option<u64>,
     },
+    /// Write the key reference and the metric list (reference.md, metrics.md) from the code.
+    Docs {
+        /// The folder they go to.
+        #[arg(long, default_value = "docs")]
+        out: PathBuf,
+    },
     /// Regenerate the figures of the paper's §4 (Figs 6, 9–11, 13–17) with a README.
     PaperFigures(pdstudy::pipeline::PaperFigureArgs),
 }

@@ -54,6 +54,19 @@ fn install_panic_hook() {
     }));
 }
 
+/// `pdstudy docs`: writes the generated documentation into `out`.
+fn docs(out: &std::path::Path) -> Result<(), Failure> {
+    std::fs::create_dir_all(out)
+        .map_err(|e| Failure::Failed(format!("cannot create {}: {e}", out.display())))?;
+    for (name, text) in pdstudy::pipeline::generated_docs() {
+        let path = out.join(name);
+        pdstudy::common::write_atomic(&path, text.as_bytes())
+            .map_err(|e| Failure::Failed(e.to_string()))?;
+        println!("wrote {}", path.display());
+    }
+    Ok(())
+}
+
 /// Parses the command line, runs the subcommand, prints, and returns the exit code.
 pub fn main() -> ExitCode {
     install_panic_hook();
@@ -85,6 +98,7 @@ pub fn main() -> ExitCode {
         Command::Scene(a) => scene::scene(&a),
         Command::Bench(a) => bench::bench(&a),
         Command::Status { folder, shards } => status::status(&folder, shards),
+        Command::Docs { out } => docs(&out),
         Command::PaperFigures(a) => pdstudy::pipeline::paper_figures(&a)
             .map(|w| {
                 for p in w {

@@ -14,7 +14,7 @@ mod study;
 mod suite;
 
 pub use crate::report::suite_tables::Written;
-pub use crate::report::{Collected, ReportError};
+pub use crate::report::{Collected, ReportError, generated_docs};
 pub use error::Error;
 pub use paper_figures::{PaperFigureArgs, paper_figures, readme};
 pub use scene::{

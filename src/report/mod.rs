@@ -9,11 +9,14 @@ mod charts;
 mod comparison_rows;
 pub mod comparisons;
 mod designs;
+mod doc_table;
 pub mod groups;
 mod markdown;
 mod metadata;
+mod metrics_doc;
 pub mod paper_figures;
 mod present;
+mod reference;
 mod regression;
 mod resolution;
 mod runs_table;
@@ -28,6 +31,18 @@ mod threshold_chart;
 mod thresholds;
 
 pub use metadata::{metadata, table_metadata};
+pub use metrics_doc::metrics_markdown;
+pub use reference::reference_markdown;
+
+/// The generated documentation, as (file name under `docs/`, Markdown): the key reference
+/// and the metrics. `pdstudy docs` writes them; `tests/docs_reference.rs` compares them with
+/// the committed files.
+pub fn generated_docs() -> [(&'static str, String); 2] {
+    [
+        ("reference.md", reference_markdown()),
+        ("metrics.md", metrics_markdown()),
+    ]
+}
 
 use crate::common::{IoError, write_atomic};
 use crate::figures::FigureError;

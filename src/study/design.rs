@@ -32,6 +32,7 @@ use crate::scene::Params;
 use crate::stats::{
     DesignError, SOBOL_MAX_DIMS, SOBOL_MAX_POINTS, latin_hypercube, sobol_point, to_ranges,
 };
+use crate::study::file::spec::names;
 use crate::study::keys::{Ctx, StudyError, type_name};
 
 /// How the design points are chosen.
@@ -127,19 +128,8 @@ pub struct Design {
     pub stable_width: f64,
 }
 
-const DESIGN_KEYS: [&str; 7] = [
-    "kind",
-    "points",
-    "seed",
-    "bisection",
-    "seed_input",
-    "second_order",
-    "stable_width",
-];
-
 /// Default [`Design::stable_width`]: an interval of a tenth of the variance.
 pub const DEFAULT_STABLE_WIDTH: f64 = 0.1;
-const BISECTION_KEYS: [&str; 4] = ["key", "tolerance", "metric", "groups"];
 
 impl Design {
     /// The design of a study without `[design]`: its grid.
@@ -437,7 +427,7 @@ fn unknown_or(reason: String, name: &str, key: &str, params: &Params) -> String 
     if !reason.starts_with("unknown key") {
         return reason;
     }
-    let near = crate::scene::params::nearest(name, DESIGN_KEYS.iter().copied())
+    let near = crate::scene::params::nearest(name, names("design").into_iter())
         .or_else(|| crate::scene::params::nearest(key, params.specs().iter().map(|s| s.key)));
     match near {
         Some(n) => {
@@ -505,9 +495,10 @@ fn parse_bisection(
             "expected a table such as { key = \"load\", tolerance = 0.05e6 }",
         )
     })?;
+    let keys = names(path);
     for k in t.keys() {
-        if !BISECTION_KEYS.contains(&k.as_str()) {
-            return Err(ctx.unknown(&format!("{path}.{k}"), &BISECTION_KEYS));
+        if !keys.contains(&k.as_str()) {
+            return Err(ctx.unknown(&format!("{path}.{k}"), &keys));
         }
     }
     let key = t

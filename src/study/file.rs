@@ -13,6 +13,7 @@ mod metrics;
 mod output;
 mod overrides;
 mod section;
+pub mod spec;
 mod study_table;
 
 pub use output::OutputOptions;

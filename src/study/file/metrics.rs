@@ -3,11 +3,10 @@
 //! parameters `metrics.<key>`.
 
 use super::overrides::set_param;
+use super::spec::names;
 use crate::record::MetricSet;
 use crate::scene::params::Params;
 use crate::study::keys::{Ctx, StudyError};
-
-const METRICS_KEYS: [&str; 3] = ["names", "crack_threshold", "sample_interval"];
 
 /// Reads `[metrics]` (all metrics without one); its parameters go into `params`.
 pub(super) fn read_metrics(
@@ -21,7 +20,7 @@ pub(super) fn read_metrics(
         match k.as_str() {
             "names" => metrics = metric_names(ctx, &path, v)?,
             "crack_threshold" | "sample_interval" => set_param(ctx, params, &path, &path, v)?,
-            _ => return Err(ctx.unknown(&path, &METRICS_KEYS)),
+            _ => return Err(ctx.unknown(&path, &names("metrics"))),
         }
     }
     Ok(metrics)

@@ -5,22 +5,12 @@
 use super::grid::Axes;
 use super::overrides::param_key;
 use super::section::number;
+use super::spec::names;
 use crate::record::{MetricKind, MetricSet, metric_kind};
 use crate::scene::SnapshotAt;
 use crate::study::design::Design;
 use crate::study::keys::{Ctx, StudyError, type_name};
 use crate::study::seeds::SeedRule;
-
-const OUTPUT_KEYS: [&str; 8] = [
-    "figures",
-    "figure_format",
-    "snapshots",
-    "vtk",
-    "confidence_level",
-    "target_ci",
-    "threshold_probability",
-    "threshold_key",
-];
 
 /// The `[output]` table.
 #[derive(Debug, Clone, PartialEq)]
@@ -89,7 +79,7 @@ pub(super) fn read_output(
                 let k = v.as_str().ok_or_else(|| err("expected a parameter key"))?;
                 out.threshold_key = Some(param_key("grid", k));
             }
-            _ => return Err(ctx.unknown(&path, &OUTPUT_KEYS)),
+            _ => return Err(ctx.unknown(&path, &names("output"))),
         }
     }
     Ok(out)

@@ -3,31 +3,19 @@
 //! (`material.heterogeneity` is the short `heterogeneity`); a key the scene does not have is
 //! refused with the nearest parameter name.
 
+use super::spec::table_names;
 use crate::scene::params::{Params, nearest};
 use crate::study::keys::{Ctx, StudyError, type_name, value};
-
-/// Every table a study file may have.
-const SECTIONS: [&str; 10] = [
-    "study",
-    "scene",
-    "material",
-    "heterogeneity",
-    "loading",
-    "solver",
-    "grid",
-    "design",
-    "metrics",
-    "output",
-];
 
 /// The tables whose keys are scene parameters, in the order they are applied.
 const OVERRIDES: [&str; 5] = ["scene", "material", "heterogeneity", "loading", "solver"];
 
 /// Refuses a top-level key that is not a known table, or a known one that is not a table.
 pub(super) fn check_sections(ctx: &Ctx, doc: &toml::Table) -> Result<(), StudyError> {
+    let sections = table_names();
     for (k, v) in doc {
-        if !SECTIONS.contains(&k.as_str()) {
-            return Err(ctx.unknown(k, &SECTIONS));
+        if !sections.contains(&k.as_str()) {
+            return Err(ctx.unknown(k, &sections));
         }
         if !v.is_table() {
             return Err(ctx.err(k, format!("must be a table ([{k}]), got {}", type_name(v))));

@@ -2,21 +2,11 @@
 //! `{ pilot, max }`, study::seeds), base seed, output folder and per-run time limit.
 
 use super::section::{Section, number};
+use super::spec::names;
 use crate::scene::Scene;
 use crate::study::keys::{Ctx, StudyError, name_rule, valid_name};
 use crate::study::seeds::SeedRule;
 use std::path::PathBuf;
-
-const STUDY_KEYS: [&str; 7] = [
-    "name",
-    "scene",
-    "description",
-    "seeds",
-    "base_seed",
-    "output",
-    "run_timeout_s",
-];
-const SEEDS_KEYS: [&str; 2] = ["pilot", "max"];
 
 /// What `[study]` says, checked.
 pub(super) struct StudyTable {
@@ -38,7 +28,7 @@ impl StudyTable {
             name: "study",
             table,
         };
-        s.only(&STUDY_KEYS)?;
+        s.only(&names("study"))?;
         let name = s.required_string("name")?;
         if !valid_name(&name) {
             return Err(s.err("name", name_rule(&name)));
@@ -89,7 +79,7 @@ fn stein_seeds(ctx: &Ctx, table: &toml::Table) -> Result<SeedRule, StudyError> {
         name: "study.seeds",
         table,
     };
-    s.only(&SEEDS_KEYS)?;
+    s.only(&names("study.seeds"))?;
     let int = |k: &str| -> Result<u64, StudyError> {
         match table.get(k) {
             Some(toml::Value::Integer(i)) if *i >= 2 => Ok(*i as u64),
