@@ -56,8 +56,7 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.crack().and_then(|c| c.deflection_angle)),
     )
     .resolved(Carried("deflection_resolution"))
-    .defined("Signed angle of a least-squares line along the crack's trunk (from where it leaves the notch to the branch point or tip) to the nominal direction; plate: positive towards +y, beam: towards +x (SPEC §3 rev. 2).")
-    .defined("The angle one lattice spacing Δx makes over the fitted trunk's length: deflections below it are not resolved (SPEC §3 rev. 2)."),
+    .defined("Signed angle of a least-squares line along the crack's trunk (from where it leaves the notch to the branch point or tip) to the nominal direction; plate: positive towards +y, beam: towards +x (SPEC §3 rev. 2)."),
     MetricDef::new(
         "abs_deflection",
         "|deflection| of the trunk",
@@ -76,7 +75,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Resolution,
         |r| num(r.crack().and_then(|c| c.deflection_resolution)),
-    ),
+    )
+    .defined("The angle one lattice spacing Δx makes over the fitted trunk's length: deflections below it are not resolved (SPEC §3 rev. 2)."),
     // Signed distance of the trunk's end (tip, or branch point) from the notch axis.
     MetricDef::new(
         "lateral_offset",
@@ -157,8 +157,7 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.branch_angles().map(|a| a.high)),
     )
     .resolved(Carried("branch_angle_resolution"))
-    .defined("Largest of a branched crack's branch angles, each a least-squares line along the branch (SPEC §3 rev. 2).")
-    .defined("The coarser of the two extreme branches' angle resolutions (the angle one Δx makes over the branch's fitted length) (SPEC §3 rev. 2)."),
+    .defined("Largest of a branched crack's branch angles, each a least-squares line along the branch (SPEC §3 rev. 2)."),
     MetricDef::new(
         "branch_angle_low",
         "smallest branch angle",
@@ -176,7 +175,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Resolution,
         |r| num(r.branch_angles().and_then(|a| a.resolution)),
-    ),
+    )
+    .defined("The coarser of the two extreme branches' angle resolutions (the angle one Δx makes over the branch's fitted length) (SPEC §3 rev. 2)."),
     MetricDef::new(
         "asymmetry_index",
         "asymmetry index (0 symmetric, 1 one-sided)",
@@ -196,8 +196,7 @@ pub static METRICS: &[MetricDef] = &[
     )
     .resolved(Carried("max_speed_resolution"))
     .from_history()
-    .defined("Largest crack-tip speed of the tip history, fitted over a crack advance of at least 2δ (SPEC §3 rev. 2).")
-    .defined("The bound on the fastest window's slope from the sampling interval τ and Δx (a least-squares slope of onsets within ±(v·τ + Δx)/2): differences below it are not resolved (SPEC §3 rev. 2)."),
+    .defined("Largest crack-tip speed of the tip history, fitted over a crack advance of at least 2δ (SPEC §3 rev. 2)."),
     MetricDef::new(
         "mean_crack_speed",
         "mean crack speed",
@@ -208,8 +207,7 @@ pub static METRICS: &[MetricDef] = &[
     )
     .resolved(Carried("mean_speed_resolution"))
     .from_history()
-    .defined("Mean crack-tip speed over the tip history, fitted over a crack advance of at least 2δ (SPEC §3 rev. 2).")
-    .defined("(Δx + v·τ)/T: the mean speed's uncertainty from its end points, uncertain by Δx in length and τ in time, over the growth time T (SPEC §3 rev. 2)."),
+    .defined("Mean crack-tip speed over the tip history, fitted over a crack advance of at least 2δ (SPEC §3 rev. 2)."),
     MetricDef::new(
         "max_speed_resolution",
         "resolution of the largest speed",
@@ -218,7 +216,8 @@ pub static METRICS: &[MetricDef] = &[
         Resolution,
         |r| num(r.speeds().and_then(|s| s.max_speed_resolution)),
     )
-    .from_history(),
+    .from_history()
+    .defined("The bound on the fastest window's slope from the sampling interval τ and Δx (a least-squares slope of onsets within ±(v·τ + Δx)/2): differences below it are not resolved (SPEC §3 rev. 2)."),
     MetricDef::new(
         "mean_speed_resolution",
         "resolution of the mean speed",
@@ -227,7 +226,8 @@ pub static METRICS: &[MetricDef] = &[
         Resolution,
         |r| num(r.speeds().and_then(|s| s.mean_speed_resolution)),
     )
-    .from_history(),
+    .from_history()
+    .defined("(Δx + v·τ)/T: the mean speed's uncertainty from its end points, uncertain by Δx in length and τ in time, over the growth time T (SPEC §3 rev. 2)."),
     MetricDef::new(
         "max_speed_ratio",
         "largest crack speed / Rayleigh speed",
@@ -396,8 +396,7 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.longest_piece().map(|p| p.angle)),
     )
     .resolved(Carried("crack_angle_resolution"))
-    .defined("Specimen files: the direction of the longest crack from +x, a least-squares line along it (SPEC §2.1).")
-    .defined("Specimen files: the angle one Δx makes over the longest crack's fitted length (SPEC §3 rev. 2)."),
+    .defined("Specimen files: the direction of the longest crack from +x, a least-squares line along it (SPEC §2.1)."),
     MetricDef::new(
         "crack_angle_resolution",
         "resolution of the longest crack's direction",
@@ -405,7 +404,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Resolution,
         |r| num(r.longest_piece().map(|p| p.angle_resolution)),
-    ),
+    )
+    .defined("Specimen files: the angle one Δx makes over the longest crack's fitted length (SPEC §3 rev. 2)."),
     MetricDef::new(
         "longest_crack_branches",
         "branches of the longest crack",
@@ -453,8 +453,7 @@ pub static METRICS: &[MetricDef] = &[
         },
     )
     .resolved(Carried("kink_resolution"))
-    .defined("Specimen files: the direction of the whole trunk of the crack leaving each watched flaw tip, averaged over the tips that have one (SPEC §2.1).")
-    .defined("Specimen files: the angle one Δx makes over the shortest fitted kink, the coarsest tip's (SPEC §3 rev. 2)."),
+    .defined("Specimen files: the direction of the whole trunk of the crack leaving each watched flaw tip, averaged over the tips that have one (SPEC §2.1)."),
     MetricDef::new(
         "kink_resolution",
         "resolution of the kink angle (coarsest tip)",
@@ -466,7 +465,8 @@ pub static METRICS: &[MetricDef] = &[
                 .kinks()
                 .map(|k| k.iter().map(|k| k.resolution).fold(0.0, f64::max)))
         },
-    ),
+    )
+    .defined("Specimen files: the angle one Δx makes over the shortest fitted kink, the coarsest tip's (SPEC §3 rev. 2)."),
     // The direction at δ to 3δ from the tip: what a fracture criterion predicts.
     MetricDef::new(
         "initial_kink_angle",
@@ -480,8 +480,7 @@ pub static METRICS: &[MetricDef] = &[
         },
     )
     .resolved(Carried("initial_kink_resolution"))
-    .defined("Specimen files: the crack's direction between δ and 3δ from each watched flaw tip (what a fracture criterion predicts), averaged over the tips (SPEC §2.1).")
-    .defined("Specimen files: the resolution of the initial kink angle, the coarsest tip's (SPEC §3 rev. 2)."),
+    .defined("Specimen files: the crack's direction between δ and 3δ from each watched flaw tip (what a fracture criterion predicts), averaged over the tips (SPEC §2.1)."),
     MetricDef::new(
         "initial_kink_resolution",
         "resolution of the initial kink angle",
@@ -492,7 +491,8 @@ pub static METRICS: &[MetricDef] = &[
             let k: Vec<(f64, f64)> = r.kinks()?.iter().filter_map(|k| k.initial).collect();
             num(k.iter().map(|k| k.1).reduce(f64::max))
         },
-    ),
+    )
+    .defined("Specimen files: the resolution of the initial kink angle, the coarsest tip's (SPEC §3 rev. 2)."),
     MetricDef::new(
         "kinked_tips",
         "flaw tips with a crack",
