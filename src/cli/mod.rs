@@ -99,6 +99,7 @@ pub fn main() -> ExitCode {
         Command::Bench(a) => bench::bench(&a),
         Command::Status { folder, shards } => status::status(&folder, shards),
         Command::Docs { out } => docs(&out),
+        Command::Provenance { root, out } => status::provenance(&root, out.as_deref()),
         Command::PaperFigures(a) => pdstudy::pipeline::paper_figures(&a)
             .map(|w| {
                 for p in w {
