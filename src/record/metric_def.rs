@@ -146,6 +146,9 @@ pub struct MetricDef {
     pub resolution: Resolution,
     /// How figures draw it.
     pub chart: ChartRule,
+    /// The range its values cannot leave (an index or a fraction in [0, 1]): its mean's
+    /// interval is then bounded too ([`crate::stats::bounded_mean_ci`]); `None`: unbounded.
+    pub bounds: Option<(f64, f64)>,
     /// Its value from a finished run.
     pub value: ValueFn,
 }
@@ -174,6 +177,7 @@ impl MetricDef {
             needs_history: false,
             resolution: Resolution::None,
             chart: ChartRule::Scaled,
+            bounds: None,
             value,
         }
     }
@@ -198,6 +202,14 @@ impl MetricDef {
     pub const fn summarised(self, s: Statistic) -> MetricDef {
         MetricDef {
             statistic: s,
+            ..self
+        }
+    }
+
+    /// The same, with values in `[lo, hi]`.
+    pub const fn bounded(self, lo: f64, hi: f64) -> MetricDef {
+        MetricDef {
+            bounds: Some((lo, hi)),
             ..self
         }
     }

@@ -168,7 +168,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Finding,
         |r| num(r.crack().and_then(|c| c.asymmetry_index)),
-    ),
+    )
+    .bounded(0.0, 1.0),
     MetricDef::new(
         "max_crack_speed",
         "largest crack speed",
@@ -282,7 +283,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Control,
         |r| num(Some(r.outcome.initial_damage)),
-    ),
+    )
+    .bounded(0.0, 1.0),
     MetricDef::new(
         "final_damage",
         "final damage (mean)",
@@ -290,7 +292,8 @@ pub static METRICS: &[MetricDef] = &[
         Float,
         Health,
         |r| num(r.outcome.final_damage.as_ref().map(|d| d.mean_damage())),
-    ),
+    )
+    .bounded(0.0, 1.0),
     // The material's c_R: the same for every run of a grid point, so not summarised.
     MetricDef::new(
         "rayleigh_speed",

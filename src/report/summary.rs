@@ -1,5 +1,6 @@
 //! `summary.parquet`: tidy, one row per grid point and metric (SPEC §4–5): n, n_valid, mean,
-//! std, sem, t-based CI at the study's level, median, min, max; proportions (`branched`) with a
+//! std, sem, t-based CI at the study's level (for a metric bounded in [0, 1], the t interval
+//! on the logit scale, `stats::bounded`), median, min, max; proportions (`branched`) with a
 //! Wilson interval; the compute time spent and the seeds needed for a target half-width; the
 //! metric's resolution there.
 //!
@@ -11,7 +12,7 @@ use crate::common::Value;
 use crate::record::Statistic;
 use crate::report::groups::{Group, summarised};
 use crate::report::resolution::resolution;
-use crate::stats::{describe_at, mc_error, wilson};
+use crate::stats::{bounded_mean_ci, describe_at, mc_error, wilson};
 use crate::study::StudyFile;
 use crate::table::{Column, Table, TableError};
 
@@ -99,7 +100,12 @@ pub fn rows(study: &StudyFile, groups: &[Group]) -> Vec<Row> {
                 continue;
             }
             let vals = g.values(metric);
-            let d = describe_at(&vals, level);
+            let mut d = describe_at(&vals, level);
+            // An index or fraction bounded in [lo, hi]: its mean's interval stays inside.
+            if let Some(b) = m.bounds {
+                let ci = bounded_mean_ci(&d, b);
+                (d.ci_low, d.ci_high) = (ci.map(|c| c.0), ci.map(|c| c.1));
+            }
             let runs: Vec<(f64, f64)> = g
                 .distinct()
                 .map(|r| (r.value(metric).unwrap_or(f64::NAN), r.cost().wall_s))

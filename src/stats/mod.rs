@@ -15,6 +15,7 @@
 //! Sign convention for two-group comparisons: differences and effect sizes are
 //! **b − a** (second argument minus first). Mann–Whitney reports U of sample a.
 
+pub mod bounded;
 pub mod describe;
 pub mod design_matrix;
 pub mod dist;
@@ -32,6 +33,7 @@ pub mod sobol_indices;
 pub mod stein;
 pub mod ttest;
 
+pub use bounded::bounded_mean_ci;
 pub use describe::{
     Cleaned, DEFAULT_LEVEL, Describe, clean, clean_options, complete_pairs, describe, describe_at,
 };
