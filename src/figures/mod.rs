@@ -12,6 +12,7 @@ pub mod chart;
 mod colormap;
 mod font;
 mod nephogram;
+pub mod print;
 mod render;
 mod text;
 mod vtk;

@@ -61,7 +61,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.abs_deflection)),
     )
-    .resolved(Carried("deflection_resolution")),
+    .resolved(Carried("deflection_resolution"))
+    .bounded(0.0, f64::INFINITY),
     // The angle one Δx makes over the fitted trunk: deflections below it are not resolved.
     MetricDef::new(
         "deflection_resolution",
@@ -89,7 +90,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.lateral_offset).map(f64::abs)),
     )
-    .resolved(Spacing),
+    .resolved(Spacing)
+    .bounded(0.0, f64::INFINITY),
     // Branches at the end (0 without a crack): a count, summarised by its mean.
     MetricDef::new(
         "branch_count",

@@ -11,15 +11,17 @@
 
 use crate::figures::FigureError;
 use crate::figures::chart::{
-    Axis, Chart, Color, CurveGroup, Interval, Layer, Point, RefLine, Series, StripChart, StripGroup,
+    Axis, Band, Chart, Color, CurveGroup, Interval, Layer, Point, RefLine, Series, StripChart,
+    StripGroup,
 };
+use crate::report::paper_values::{paper_values, sources};
 use crate::record::{self, ChartRule, Statistic};
 use crate::report::ReportError;
 use crate::report::groups::{Group, summarised};
 use crate::report::present::{self, grid_label};
 use crate::report::resolution::resolution;
 use crate::report::summary::Row;
-use crate::stats::half_width_series;
+use crate::stats::{dominant_period, half_width_series, moving_mean};
 use crate::study::StudyFile;
 use std::collections::HashMap;
 use std::path::Path;
@@ -111,7 +113,13 @@ fn point(g: &Group, r: &Row, x: f64) -> Option<Point> {
 }
 
 /// One series of a metric against grid axis `xi` per value of the other axes.
-fn series_against(groups: &[Group], rows: &[Row], metric: &str, xi: usize) -> Vec<Series> {
+fn series_against(
+    groups: &[Group],
+    rows: &[Row],
+    metric: &str,
+    xi: usize,
+    pct: f64,
+) -> Vec<Series> {
     let (_, xs, _, _) = present::axis(
         &groups
             .first()
@@ -134,7 +142,14 @@ fn series_against(groups: &[Group], rows: &[Row], metric: &str, xi: usize) -> Ve
         let Some(p) = point(g, r, xv * xs) else {
             continue;
         };
-        let label = context(g, xi);
+        let label = match context(g, xi) {
+            // One series: the legend says what its points are.
+            c if c.is_empty() => match r.kind {
+                Statistic::Proportion => format!("fraction of runs ± {pct:.0} % CI"),
+                _ => format!("mean ± {pct:.0} % CI"),
+            },
+            c => c,
+        };
         match out.iter_mut().find(|s| s.label == label) {
             Some(s) => s.points.push(p),
             None => out.push(Series::line(label, vec![p])),
@@ -212,8 +227,9 @@ fn metric_series<'s>(
     metric: &str,
     is_flag: bool,
 ) -> Option<(Vec<Series>, &'s str)> {
+    let pct = 100.0 * study.output_options.confidence_level;
     let (mi, key) = x_axis(study)?;
-    let s = series_against(groups, rows, metric, mi);
+    let s = series_against(groups, rows, metric, mi, pct);
     if s.len() <= MAX_SERIES {
         return Some((s, key));
     }
@@ -221,12 +237,73 @@ fn metric_series<'s>(
     if is_flag && akey == LOAD {
         return None;
     }
-    let t = series_against(groups, rows, metric, ai);
+    let t = series_against(groups, rows, metric, ai, pct);
     Some(if t.len() <= MAX_SERIES {
         (t, akey)
     } else {
         (s, key)
     })
+}
+
+/// The index of grid axis `key`.
+fn mi_of(study: &StudyFile, key: &str) -> usize {
+    axis_index(study, key).unwrap_or(0)
+}
+
+/// The references a verdict on `metric` rests on, added to its chart against grid axis `xi`:
+/// the band [0, resolution] of a magnitude (|deflection|, |offset|: a value inside it is not
+/// resolved), the mean resolution of the grid points at each abscissa; and, against M, the
+/// paper's values for the study's scene (`paper_values.rs`).
+fn references(chart: &mut Chart, study: &StudyFile, groups: &[Group], metric: &str, xi: usize) {
+    let (_, xs, _, _) = present::axis(&study.grid.get(xi).map_or(String::new(), |a| a.0.clone()));
+    if metric.starts_with("abs_") {
+        let mut at: Vec<(f64, f64, usize)> = Vec::new();
+        for g in groups {
+            let (Some(x), Some(q)) = (g.grid[xi].1.as_f64(), resolution(metric, g)) else {
+                continue;
+            };
+            let (x, q) = (x * xs, q * scale(metric, g));
+            match at.iter_mut().find(|(a, _, _)| (*a - x).abs() <= 1e-9 * x.abs().max(1.0)) {
+                Some(e) => {
+                    e.1 += q;
+                    e.2 += 1;
+                }
+                None => at.push((x, q, 1)),
+            }
+        }
+        at.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut pts: Vec<(f64, f64, f64)> = at.iter().map(|&(x, q, n)| (x, 0.0, q / n as f64)).collect();
+        if pts.len() == 1 {
+            // One abscissa: a band of a visible width around it.
+            let (x, lo, hi) = pts[0];
+            let w = 0.05 * x.abs().max(1.0);
+            pts = vec![(x - w, lo, hi), (x + w, lo, hi)];
+        }
+        if !pts.is_empty() {
+            chart.layers.insert(
+                0,
+                Layer::Band(Band {
+                    label: "[0, resolution]: not resolved".into(),
+                    points: pts,
+                    n: 0,
+                    color: Color::Rgb([120, 120, 120]),
+                }),
+            );
+        }
+    }
+    if study.grid.get(xi).is_some_and(|a| a.0 == M) {
+        let paper = paper_values(study.scene.name(), metric);
+        if !paper.is_empty() {
+            let pts = paper
+                .iter()
+                .map(|p| Point::plain(p.m * xs, p.value))
+                .collect();
+            chart.layers.push(Layer::Series(Series {
+                color: Color::Rgb([0, 0, 0]),
+                ..Series::scatter(format!("the paper ({})", sources(&paper)), pts)
+            }));
+        }
+    }
 }
 
 /// Whether a metric takes more than one value over the study (a constant gets no figure).
@@ -255,7 +332,7 @@ pub fn write(
     let mut made = Vec::new();
     let ext = study.output_options.figure_format.as_str();
     let pct = 100.0 * study.output_options.confidence_level;
-    let subtitle = format!("study {}, scene {}", study.name, study.scene.name());
+    let subtitle = present::scene_line(study);
     let mut put = |title: String,
                    name: String,
                    main: bool,
@@ -300,7 +377,16 @@ pub fn write(
                 chart.note =
                     format!("means of {most} design points a series (CIs in summary.parquet)");
             } else if !is_flag {
-                chart.note = format!("bars: {pct:.0} % t CI, none where n < {MIN_N_FOR_BAR}");
+                chart.note = match def.bounds {
+                    Some((_, hi)) if hi.is_finite() => {
+                        format!("CI: t on logit scale; none for n < {MIN_N_FOR_BAR}")
+                    }
+                    Some(_) => format!("CI: t on log scale; none for n < {MIN_N_FOR_BAR}"),
+                    None => format!("CI: t interval; none for n < {MIN_N_FOR_BAR}"),
+                };
+            }
+            if key == M || key == "heterogeneity.correlation_length" {
+                references(&mut chart, study, groups, metric, mi_of(study, key));
             }
             let suffix = if key == M {
                 "M"
@@ -316,7 +402,7 @@ pub fn write(
         }
         if is_flag {
             if let Some(li) = axis_index(study, LOAD) {
-                let s = series_against(groups, rows, metric, li);
+                let s = series_against(groups, rows, metric, li, pct);
                 let (xl, _, _, _) = present::axis(LOAD);
                 let title = format!("{} against load (Wilson {pct:.0} % CI)", shown.label);
                 let mut chart = s.into_iter().fold(
@@ -328,10 +414,17 @@ pub fn write(
                     .subtitled(subtitle.clone()),
                     |c, s| c.with(Layer::Series(s)),
                 );
-                if let Some(most) = without_bars_if_crowded(&mut chart) {
-                    chart.note =
-                        format!("no bars: CIs in summary.parquet ({most} points a series)");
+                // P(branched) is known at the loads that were run only: points, never a line
+                // through loads that were not run.
+                for l in chart.layers.iter_mut() {
+                    if let Layer::Series(s) = l {
+                        s.join = false;
+                    }
                 }
+                chart.note = match without_bars_if_crowded(&mut chart) {
+                    Some(most) => format!("no bars: CIs in summary.parquet ({most} points a series)"),
+                    None => "Wilson CI, at the loads run".to_string(),
+                };
                 put(
                     title,
                     format!("{metric}_vs_load.{ext}"),
@@ -403,18 +496,37 @@ pub fn write(
         })?;
     }
     // The beam's force–displacement curves, one colour per grid point: `ok` runs only, as the
-    // statistics (an unstable run's last states are not a response of the beam).
+    // statistics (an unstable run's last states are not a response of the beam). An explicit
+    // (undamped) run rings elastically about its response: its force is drawn as the moving
+    // mean over one period of the ringing it shows, its raw force faint behind.
+    let explicit = matches!(
+        study.params.value("solver.method"),
+        Some(crate::common::Value::Text(m)) if m == "explicit"
+    );
     let mut curves: Vec<CurveGroup> = Vec::new();
     let mut on_top: Vec<CurveGroup> = Vec::new();
+    let mut raw: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut periods_mm: Vec<f64> = Vec::new();
     for g in groups {
         let k = 1e-3 / g.thickness;
-        let c: Vec<Vec<(f64, f64)>> = g
+        let mut c: Vec<Vec<(f64, f64)>> = g
             .distinct()
             .filter(|r| r.is_ok() && !r.curve().is_empty())
             .map(|r| r.curve().iter().map(|(d, f)| (d * 1e3, f * k)).collect())
             .collect();
         if c.is_empty() {
             continue;
+        }
+        if explicit {
+            for curve in c.iter_mut() {
+                let (dd, ys): (Vec<f64>, Vec<f64>) = curve.iter().copied().unzip();
+                if let Some(l) = dominant_period(&ys) {
+                    let step = (dd[dd.len() - 1] - dd[0]) / (dd.len() - 1) as f64;
+                    periods_mm.push(l as f64 * step);
+                    raw.push(std::mem::take(curve));
+                    *curve = dd.into_iter().zip(moving_mean(&ys, l)).collect();
+                }
+            }
         }
         let group = CurveGroup {
             label: grid_label(&g.grid),
@@ -434,15 +546,33 @@ pub fn write(
     curves.extend(on_top);
     if !curves.is_empty() {
         let title = "force against load-point displacement".to_string();
-        let chart = curves.into_iter().fold(
-            Chart::new(
-                title.clone(),
-                Axis::linear("load-point displacement (mm)"),
-                Axis::linear("force (N per mm of thickness)"),
-            )
-            .subtitled(subtitle.clone()),
-            |c, g| c.with(Layer::Curves(g)),
-        );
+        let mut y_label = "force (N per mm of thickness)".to_string();
+        let mut chart = Chart::new(
+            title.clone(),
+            Axis::linear("load-point displacement (mm)"),
+            Axis::linear(""),
+        )
+        .subtitled(subtitle.clone());
+        if !raw.is_empty() {
+            periods_mm.sort_by(f64::total_cmp);
+            let p = periods_mm[periods_mm.len() / 2];
+            let v = match study.params.value("loading.velocity") {
+                Some(x) => x.as_f64(),
+                None => None,
+            };
+            let period = match v.filter(|v| *v > 0.0) {
+                Some(v) => format!("{} µs", present::sig(p * 1e-3 / v * 1e6, 2)),
+                None => format!("{} mm of displacement", present::sig(p, 2)),
+            };
+            y_label = format!("force (N/mm), mean over 1 ringing period ({period})");
+            chart = chart.with(Layer::Curves(CurveGroup {
+                label: "raw force (undamped ringing)".into(),
+                curves: raw,
+                color: Color::Rgb([200, 200, 200]),
+            }));
+        }
+        chart.y = Axis::linear(y_label);
+        let chart = curves.into_iter().fold(chart, |c, g| c.with(Layer::Curves(g)));
         put(title, format!("force_displacement.{ext}"), true, &|p| {
             chart.write(p)
         })?;

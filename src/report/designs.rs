@@ -58,7 +58,7 @@ pub fn write(
             &fitted,
             &trows,
             study.output_options.confidence_level,
-            &study.name,
+            &crate::report::present::scene_line(study),
         )?;
     }
     let mut md = String::new();

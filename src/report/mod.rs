@@ -13,6 +13,7 @@ pub mod groups;
 mod markdown;
 mod metadata;
 pub mod paper_figures;
+mod paper_values;
 mod present;
 mod regression;
 mod resolution;
@@ -189,7 +190,7 @@ fn write_sensitivity(
             &dir,
             &study.output_options.figure_format,
             &rows,
-            &study.name,
+            &present::scene_line(study),
         )?;
     }
     Ok(sensitivity_md::section(study, &rows, &figures))

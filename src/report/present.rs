@@ -84,6 +84,47 @@ pub fn grid_value(key: &str, v: &Value) -> String {
     }
 }
 
+/// What a study's runs are, as a figure's subtitle says it: the specimen in words, its
+/// lattice spacing and horizon factor (unless a grid axis varies them) and a driver other than
+/// the default: "three-point bending beam, Δx = 2 mm, m = 3, explicit dynamics".
+pub fn scene_line(study: &crate::study::StudyFile) -> String {
+    let name = study.scene.name();
+    let mut parts = vec![match name {
+        "three-point-bending" => "three-point bending beam".to_string(),
+        "notched-plate" => "notched plate".to_string(),
+        "tension-plate" => "plate in tension".to_string(),
+        "wave" => "wave in a bar".to_string(),
+        other => other.replace('-', " "),
+    }];
+    let varied = |k: &str| study.grid.iter().any(|(g, _)| g == k);
+    for key in ["scene.spacing", "scene.horizon_factor"] {
+        if let Some(v) = study.params.value(key).filter(|_| !varied(key)) {
+            parts.push(grid_value(key, v));
+        }
+    }
+    if let Some(Value::Text(m)) = study.params.value("solver.method") {
+        if m == "explicit" && !varied("solver.method") {
+            parts.push("explicit dynamics".into());
+        }
+    }
+    parts.join(", ")
+}
+
+/// A number to `sig` significant figures, without trailing zeros: 2.35, 0.0412, 1200.
+pub fn sig(x: f64, sig: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { x.to_string() };
+    }
+    let mag = x.abs().log10().floor() as i32;
+    let dec = (sig as i32 - 1 - mag).max(0) as usize;
+    let s = format!("{x:.dec$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// A grid point (or part of one) as a reader writes it: `M = 2.5 %, σ = 2 MPa`.
 pub fn grid_label(grid: &[(String, Value)]) -> String {
     if grid.is_empty() {
@@ -116,6 +157,10 @@ mod tests {
             "kernel = conical"
         );
         assert_eq!(number(0.5), "0.5");
+        assert_eq!(sig(1.23456, 3), "1.23");
+        assert_eq!(sig(0.041234, 2), "0.041");
+        assert_eq!(sig(1234.5, 3), "1235");
+        assert_eq!(sig(2.0, 3), "2");
         assert_eq!(number(1200.0), "1200");
         assert_eq!(metric("branching_time").scale, 1e6);
     }

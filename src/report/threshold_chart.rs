@@ -5,7 +5,7 @@
 //! probability. Drawn with the chart API of `crate::figures::chart`.
 
 use crate::figures::FigureError;
-use crate::figures::chart::{Axis, Band, Chart, Curve, HInterval, Layer, Point, Series};
+use crate::figures::chart::{Axis, Band, Chart, Curve, HInterval, Key, Layer, Point, Series};
 use crate::report::present;
 use crate::report::thresholds::{Fitted, Kind, Row};
 use crate::stats::{LogitFit, wilson, z_critical};
@@ -61,7 +61,15 @@ pub fn curve_and_band(f: &LogitFit, lo: f64, hi: f64, others: &[f64]) -> (Vec<(f
     (curve, band)
 }
 
-/// The chart of one metric: every group's data, fit and threshold.
+/// Vertical step (in P) between the threshold intervals of successive groups: every group's
+/// interval sits at its probability, shifted by its rank so that intervals at the same level
+/// (all at P = 0.5) do not hide one another.
+const INTERVAL_STEP: f64 = 0.04;
+
+/// The chart of one metric: every group's data, fit and threshold. The legend has one entry
+/// per group (its points; its fit and threshold interval take its colour) and one key per
+/// kind of mark, so it stays short with many groups; a fit's band is drawn only when one
+/// group is shown (several bands overlap past reading).
 pub fn chart(
     metric: &str,
     key: &str,
@@ -72,15 +80,17 @@ pub fn chart(
 ) -> Chart {
     let pct = 100.0 * level;
     // The key in the unit a reader uses (σ in MPa), as the other study figures.
-    let (x_label, sx, symbol, unit) = present::axis(key);
+    let (x_label, sx, symbol, _) = present::axis(key);
     let mut c = Chart::new(
-        format!("P({metric}) against {symbol}, with the threshold where P crosses its level"),
+        format!("P({metric}) against {symbol} and the threshold"),
         Axis::linear(x_label),
         Axis::linear(format!("P({metric})")).including(&[0.0, 1.0]),
     )
     .subtitled(subtitle);
-    c.note = format!("bars and bands: {pct:.0} % CI; thresholds drawn at their P");
-    for f in fitted {
+    let with_bands = fitted.iter().filter(|f| f.fit.is_some()).count() == 1;
+    let (mut any_fit, mut any_joint, mut any_ci, mut any_bracket) = (false, false, false, false);
+    let groups = fitted.len();
+    for (gk, f) in fitted.iter().enumerate() {
         let points: Vec<Point> = f
             .data
             .iter()
@@ -99,11 +109,11 @@ pub fn chart(
             })
             .collect();
         let label = if f.label == "all runs" {
-            String::new()
+            format!("fraction of runs ± {pct:.0} % Wilson CI")
         } else {
             f.label.clone()
         };
-        c = c.with(Layer::Series(Series::scatter(label.clone(), points)));
+        c = c.with(Layer::Series(Series::scatter(label, points)));
         let xs = f.data.iter().map(|d| d.0).filter(|x| x.is_finite());
         let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| {
             (a.min(x), b.max(x))
@@ -112,24 +122,27 @@ pub fn chart(
             && lo < hi
         {
             if f.others.is_empty() {
+                any_fit = true;
                 let (curve, band) = curve_and_band(fit, lo, hi, &[]);
                 let curve = curve.into_iter().map(|(x, y)| (x * sx, y)).collect();
-                let band = band.into_iter().map(|(x, a, b)| (x * sx, a, b)).collect();
-                c = c
-                    .with(Layer::Band(Band {
-                        label: String::new(),
+                if with_bands {
+                    let band = band.into_iter().map(|(x, a, b)| (x * sx, a, b)).collect();
+                    c = c.with(Layer::Band(Band {
+                        label: format!("fit's {pct:.0} % band"),
                         points: band,
-                        n: fit.n,
                         ..Band::default()
-                    }))
-                    .with(Layer::Curve(Curve {
-                        label: format!("logistic fit {label}"),
-                        points: curve,
-                        ..Curve::default()
                     }));
+                }
+                c = c.with(Layer::Curve(Curve {
+                    points: curve,
+                    ..Curve::default()
+                }));
             } else {
-                // A joint fit: the curve at the ends and the middle of the first other range.
+                // A joint fit: the curve at the ends (dashed) and the middle of the first
+                // other range.
+                any_joint = true;
                 let (name, a, b) = &f.others[0];
+                let (_, so, osym, ounit) = present::axis(name);
                 let mids: Vec<f64> = f.others.iter().map(|o| 0.5 * (o.1 + o.2)).collect();
                 for (k, v) in [*a, 0.5 * (a + b), *b].into_iter().enumerate() {
                     let mut at = mids.clone();
@@ -137,7 +150,11 @@ pub fn chart(
                     let (curve, _) = curve_and_band(fit, lo, hi, &at);
                     let curve = curve.into_iter().map(|(x, y)| (x * sx, y)).collect();
                     c = c.with(Layer::Curve(Curve {
-                        label: format!("fit at {name} = {v:.4}"),
+                        label: if groups == 1 {
+                            format!("fit at {osym} = {}{ounit}", present::sig(v * so, 3))
+                        } else {
+                            String::new()
+                        },
                         points: curve,
                         dashed: k != 1,
                         ..Curve::default()
@@ -145,31 +162,44 @@ pub fn chart(
                 }
             }
         }
+        let shift = INTERVAL_STEP * (gk as f64 - 0.5 * (groups as f64 - 1.0));
         for &i in &f.rows {
             let r = &rows[i];
             if let (Some(x), Some(low), Some(high)) = (r.threshold, r.ci_low, r.ci_high) {
-                let what = if r.kind == Kind::Bracket {
-                    "bracket"
+                if r.kind == Kind::Bracket {
+                    any_bracket = true;
                 } else {
-                    "threshold"
-                };
-                let (x, low, high) = (x * sx, low * sx, high * sx);
+                    any_ci = true;
+                }
                 c = c.with(Layer::HInterval(HInterval {
-                    label: format!(
-                        "{what} {}{unit} [{}, {}]",
-                        present::number(x),
-                        present::number(low),
-                        present::number(high)
-                    ),
-                    y: r.probability,
-                    x,
-                    low,
-                    high,
-                    n: r.n,
+                    y: r.probability + shift,
+                    x: x * sx,
+                    low: low * sx,
+                    high: high * sx,
                     ..HInterval::default()
                 }));
             }
         }
+    }
+    if any_fit {
+        c.keys.push(Key::Line("logistic fit".into()));
+    }
+    if any_joint && groups > 1 {
+        c.keys.push(Key::Line("joint fit (dashed: range ends)".into()));
+    }
+    let at = rows
+        .iter()
+        .map(|r| r.probability)
+        .next()
+        .map_or(String::new(), |p| format!(" at P = {}", present::sig(p, 2)));
+    match (any_ci, any_bracket) {
+        (true, true) => c.keys.push(Key::Interval(format!("threshold CI or bracket{at}"))),
+        (true, false) => c.keys.push(Key::Interval(format!("threshold {pct:.0} % CI{at}"))),
+        (false, true) => c.keys.push(Key::Interval(format!("bracket (deterministic){at}"))),
+        _ => {}
+    }
+    if groups > 1 && (any_ci || any_bracket) {
+        c.note = "intervals shifted in P to show each".into();
     }
     c
 }

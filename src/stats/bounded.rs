@@ -9,6 +9,9 @@
 //! middle it equals the plain t interval to first order. Where the logit is undefined — a
 //! mean at a bound (every run there, sem = 0) — the interval is the plain t interval clamped to
 //! the bounds (a single point when sem = 0).
+//!
+//! A quantity bounded below only ([lo, ∞): a magnitude such as |deflection|) uses the log
+//! scale the same way: lo + exp(ln(x̄ − lo) ± t · sem/(x̄ − lo)), which stays above lo.
 
 use super::describe::Describe;
 use super::dist::{finite, t_critical, valid_level};
@@ -18,10 +21,22 @@ use super::dist::{finite, t_critical, valid_level};
 /// (n < 2, invalid level, lo ≥ hi).
 pub fn bounded_mean_ci(d: &Describe, (lo, hi): (f64, f64)) -> Option<(f64, f64)> {
     let (mean, sem) = (d.mean?, d.sem?);
-    if !(lo < hi && lo.is_finite() && hi.is_finite()) || !valid_level(d.level) || d.n < 2 {
+    if !(lo < hi && lo.is_finite() && !hi.is_nan()) || !valid_level(d.level) || d.n < 2 {
         return None;
     }
     let t = t_critical(d.level, d.n as f64 - 1.0)?;
+    if hi == f64::INFINITY {
+        let a = mean - lo;
+        if a <= 0.0 || sem == 0.0 {
+            let h = t * sem;
+            return Some((finite((mean - h).max(lo))?, finite(mean + h)?));
+        }
+        let se = sem / a;
+        return Some((
+            finite(lo + a * (-t * se).exp())?,
+            finite(lo + a * (t * se).exp())?,
+        ));
+    }
     let w = hi - lo;
     let u = (mean - lo) / w;
     let su = sem / w;
@@ -90,6 +105,19 @@ mod tests {
             d.ci_low
         );
         assert!((b - d.ci_high.unwrap()).abs() < 1.5 * h.powi(3));
+    }
+
+    // A magnitude in [0, ∞): ten values 0, …, 0, 3 (x̄ = 0.3, sem = 0.3, t₉ = 2.2622): the
+    // plain interval [−0.379, 0.979] crosses 0; on the log scale 0.3·exp(∓2.2622) =
+    // [0.0312, 2.881] stays above it.
+    #[test]
+    fn log_interval_of_a_magnitude() {
+        let d = describe_at(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 3.0], 0.95);
+        assert!((d.sem.unwrap() - 0.3).abs() < 1e-12);
+        let (a, b) = bounded_mean_ci(&d, (0.0, f64::INFINITY)).unwrap();
+        let t: f64 = 2.262_157_162_8;
+        assert!((a - 0.3 * (-t).exp()).abs() < 1e-9 && (b - 0.3 * t.exp()).abs() < 1e-9);
+        assert!((a - 0.03122).abs() < 1e-4 && (b - 2.8811).abs() < 1e-3, "[{a}, {b}]");
     }
 
     // Every run at a bound: the interval is that point; other bounds are mapped linearly.

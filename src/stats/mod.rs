@@ -22,6 +22,7 @@ pub mod dist;
 pub mod effect;
 pub mod logistic;
 pub mod mc_error;
+pub mod moving_mean;
 pub mod multiple;
 pub mod ols;
 pub mod proportion;
@@ -45,6 +46,7 @@ pub use dist::{
 pub use effect::{HedgesG, hedges_g, hedges_j};
 pub use logistic::{DEFAULT_THRESHOLD_P, Logistic, LogitFit, Separation, Threshold, logistic};
 pub use mc_error::{McError, McPoint, half_width_series, mc_error, seeds_for_half_width};
+pub use moving_mean::{dominant_period, moving_mean};
 pub use multiple::holm;
 pub use ols::{Coefficient, Ols, ols};
 pub use proportion::{Proportion, proportion_of, wilson};

@@ -16,7 +16,8 @@ use super::super::font::ensure_font;
 use super::super::render::{Renderable, draw_err, render};
 use super::super::text::font;
 use super::axis::{AxisPlan, Scale};
-use super::frame::{self, PAD};
+use super::super::print::px;
+use super::frame::{self, LINE, PAD, THIN};
 use super::keyed::Keyed;
 use super::layer::{Interval, Layer, Series};
 use super::legend;
@@ -28,11 +29,11 @@ use super::{Chart, check_size};
 const DENSE_CURVE: usize = 400;
 
 /// Radius of point markers (px) and width of error-bar caps (px).
-const MARKER_R: i32 = 5;
-const CAP_W: u32 = 10;
+const MARKER_R: i32 = px(2.2);
+const CAP_W: u32 = px(4.4) as u32;
 /// Cap height of a horizontal interval (px); `ErrorBar` also draws a ring of half this
 /// radius at the estimate, which the estimate's marker covers.
-const H_CAP_W: u32 = 12;
+const H_CAP_W: u32 = px(5.0) as u32;
 
 pub(super) fn write(chart: &Chart, path: &Path) -> Result<(), FigureError> {
     super::super::render::ImageFormat::from_path(path)?;
@@ -210,7 +211,7 @@ impl Layers<'_> {
     {
         if run.len() == 1 {
             // An isolated point (between two gaps) stays visible as a dot.
-            let r = (style.stroke_width as i32 + 2).max(3);
+            let r = (style.stroke_width as i32 + 2).max(px(1.0));
             chart
                 .draw_series(std::iter::once(Circle::new(
                     run[0],
@@ -220,7 +221,7 @@ impl Layers<'_> {
                 .map_err(draw_err)?;
         } else if dashed {
             chart
-                .draw_series(DashedLineSeries::new(run, 10, 6, style))
+                .draw_series(DashedLineSeries::new(run, px(3.5) as u32, px(2.0) as u32, style))
                 .map_err(draw_err)?;
         } else {
             chart
@@ -253,25 +254,25 @@ impl Layers<'_> {
             Layer::RefLine(r) => {
                 if let Some(y) = self.y.t(r.y) {
                     let run = vec![(self.x.lo, y), (self.x.hi, y)];
-                    self.polyline(chart, run, c.stroke_width(2), true)?;
+                    self.polyline(chart, run, c.stroke_width(LINE), true)?;
                 }
             }
             Layer::Curve(cv) => {
                 for run in self.runs(cv.points.iter().copied()) {
-                    self.polyline(chart, run, c.stroke_width(2), cv.dashed)?;
+                    self.polyline(chart, run, c.stroke_width(LINE), cv.dashed)?;
                 }
             }
             Layer::Curves(g) => {
                 let (color, width) = if self.many_curves {
-                    (RGBAColor(c.0, c.1, c.2, 0.75), 1)
+                    (RGBAColor(c.0, c.1, c.2, 0.75), THIN)
                 } else {
-                    (c, 2)
+                    (c, LINE)
                 };
                 for curve in &g.curves {
                     // A wide line's joins overshoot at sharp reversals, far past the data on a
                     // dense oscillating curve (an undamped explicit beam drew spikes outside the
                     // frame): such curves are drawn one pixel wide.
-                    let width = if curve.len() > DENSE_CURVE { 1 } else { width };
+                    let width = if curve.len() > DENSE_CURVE { THIN } else { width };
                     for run in self.runs(curve.iter().copied()) {
                         self.polyline(chart, run, color.stroke_width(width), false)?;
                     }
@@ -290,7 +291,7 @@ impl Layers<'_> {
                         lo,
                         x,
                         hi,
-                        c.stroke_width(2),
+                        c.stroke_width(LINE),
                         H_CAP_W,
                     )))
                     .map_err(draw_err)?;
@@ -348,7 +349,7 @@ impl Layers<'_> {
         if s.join {
             for run in self.runs(pts.iter().map(|p| (p.x, p.y))) {
                 let run = run.into_iter().map(|(x, y)| (shift(x), y)).collect();
-                self.polyline(chart, run, c.stroke_width(2), false)?;
+                self.polyline(chart, run, c.stroke_width(LINE), false)?;
             }
         }
         for p in &pts {
@@ -366,7 +367,7 @@ impl Layers<'_> {
                     self.x.shift(x, -half, self.plot_w),
                     self.x.shift(x, half, self.plot_w),
                 );
-                let style = c.stroke_width(2);
+                let style = c.stroke_width(LINE);
                 let mut paths = vec![vec![(x, lo.min(y)), (x, hi.max(y))]];
                 for end in [lo, hi] {
                     if end != y {

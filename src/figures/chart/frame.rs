@@ -6,20 +6,25 @@ use plotters::coord::ranged1d::{Ranged, ValueFormatter};
 use plotters::prelude::*;
 
 use super::super::FigureError;
+use super::super::print::{self, px};
 use super::super::render::draw_err;
 use super::super::text::{ellipsize, font, text_size};
 use super::axis::AxisPlan;
 
-/// Text sizes (px) and spacing of charts.
-pub(crate) const TITLE: f64 = 26.0;
-pub(crate) const SUBTITLE: f64 = 19.0;
-pub(crate) const LABEL: f64 = 21.0;
-pub(crate) const TICK: f64 = 17.0;
-pub(crate) const SMALL: f64 = 15.0;
-pub(crate) const PAD: i32 = 16;
-pub(crate) const TICK_LEN: i32 = 6;
+/// Text sizes (px) and spacing of charts, at their printed size (`figures::print`).
+pub(crate) const TITLE: f64 = print::chart::TITLE;
+pub(crate) const SUBTITLE: f64 = print::chart::SUBTITLE;
+pub(crate) const LABEL: f64 = print::chart::LABEL;
+pub(crate) const TICK: f64 = print::chart::TICK;
+pub(crate) const SMALL: f64 = print::chart::SMALL;
+pub(crate) const PAD: i32 = px(7.0);
+pub(crate) const TICK_LEN: i32 = px(2.5);
 /// Space between the title lines and the plot's top edge (px).
-pub(crate) const PLOT_TOP: i32 = 12;
+pub(crate) const PLOT_TOP: i32 = px(5.0);
+/// Width of data lines and error bars (px): 1 pt.
+pub(crate) const LINE: u32 = px(1.0) as u32;
+/// Width of thin lines (dense curves, grid-like marks): 0.5 pt.
+pub(crate) const THIN: u32 = px(0.5) as u32;
 const GRID: RGBColor = RGBColor(215, 215, 215);
 const GRID_MINOR: RGBColor = RGBColor(236, 236, 236);
 
@@ -49,22 +54,22 @@ pub(crate) fn titles<DB: DrawingBackend>(
 /// the axis label if any.
 pub(crate) fn x_area(rows_of_ticks: i32, desc: bool) -> i32 {
     let desc = if desc {
-        10 + text_size("Ag", LABEL).1
+        px(4.0) + text_size("Ag", LABEL).1
     } else {
         0
     };
-    TICK_LEN + 8 + rows_of_ticks * text_size("0", TICK).1 + desc + 4
+    TICK_LEN + px(3.0) + rows_of_ticks * text_size("0", TICK).1 + desc + 4
 }
 
 /// Width of the area left of the plot for tick labels `labels` and an axis label.
 pub(crate) fn y_area<'a>(labels: impl Iterator<Item = &'a str>) -> i32 {
     let wt = labels.map(|s| text_size(s, TICK).0).max().unwrap_or(0);
-    TICK_LEN + 8 + wt + 12 + text_size("Ag", LABEL).1 + 4
+    TICK_LEN + px(3.0) + wt + px(4.5) + text_size("Ag", LABEL).1 + 4
 }
 
 /// How many x tick labels of width `label_w` fit along `len_px`.
 pub(crate) fn tick_target(len_px: i32, label_w: i32) -> usize {
-    (len_px / (label_w + 36).max(1)).clamp(2, 10) as usize
+    (len_px / (label_w + px(12.0)).max(1)).clamp(2, 10) as usize
 }
 
 /// Draws grid, ticks, tick labels and axis labels with plotters' mesh, the labels taken from
@@ -106,7 +111,7 @@ pub(crate) fn close<DB: DrawingBackend, X: Ranged, Y: Ranged>(
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     root.draw(&Rectangle::new(
         [(xr.start, yr.start), (xr.end - 1, yr.end - 1)],
-        BLACK.stroke_width(1),
+        BLACK.stroke_width(THIN),
     ))
     .map_err(draw_err)
 }

@@ -10,20 +10,26 @@ use plotters_backend::{BackendCoord, DrawingErrorKind};
 
 use super::super::FigureError;
 use super::super::font::FAMILY;
+use super::super::print::{self, px};
 use super::super::render::draw_err;
 use super::super::text::{ellipsize, text_size};
 use super::style::Marker;
 
 /// Legend text size (px).
-pub(crate) const LEGEND_FONT: f64 = 17.0;
+pub(crate) const LEGEND_FONT: f64 = print::chart::LEGEND;
 /// Width of the glyph column of the legend (px).
-const GLYPH_W: i32 = 40;
+const GLYPH_W: i32 = px(17.0);
 /// Inner margin of the legend box (px).
-const MARGIN: i32 = 8;
-/// Longest legend text (px); longer labels are shortened with "…".
-const TEXT_MAX: i32 = 300;
+const MARGIN: i32 = px(3.5);
+/// Longest legend text (px, 140 pt: about 38 characters at 7.5 pt); longer labels are
+/// shortened with "…".
+const TEXT_MAX: i32 = px(140.0);
 /// Gap between the plot and the legend (px).
-pub(crate) const GAP: i32 = 16;
+pub(crate) const GAP: i32 = px(7.0);
+/// A glyph's geometry, designed on a 40-unit glyph column, in pixels.
+const fn g(v: i32) -> i32 {
+    v * GLYPH_W / 40
+}
 
 /// The small picture before a legend text.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,7 +78,8 @@ impl<DB: DrawingBackend> Drawable<DB> for GlyphElement {
         let Some((x, y)) = points.next() else {
             return Ok(());
         };
-        let mid = (x + GLYPH_W / 2 - 2, y);
+        let mid = (x + GLYPH_W / 2 - g(2), y);
+        let line = px(1.0) as u32;
         match self.glyph {
             Glyph::Line {
                 color,
@@ -88,26 +95,26 @@ impl<DB: DrawingBackend> Drawable<DB> for GlyphElement {
                     &[(0, 36)]
                 };
                 for &(a, c) in segs {
-                    b.draw_line((x + a, y), (x + c, y), &style)?;
+                    b.draw_line((x + g(a), y), (x + g(c), y), &style)?;
                 }
                 if bar {
-                    b.draw_line((mid.0, y - 8), (mid.0, y + 8), &color.stroke_width(2))?;
+                    b.draw_line((mid.0, y - g(8)), (mid.0, y + g(8)), &color.stroke_width(line))?;
                 }
                 if let Some((m, filled)) = marker {
-                    m.draw_on(b, mid, 5, color, filled)?;
+                    m.draw_on(b, mid, g(5), color, filled)?;
                 }
                 Ok(())
             }
-            Glyph::Marker(m, color, filled) => m.draw_on(b, mid, 6, color, filled),
-            Glyph::Patch(color) => b.draw_rect((x + 2, y - 7), (x + 34, y + 7), &color, true),
+            Glyph::Marker(m, color, filled) => m.draw_on(b, mid, g(6), color, filled),
+            Glyph::Patch(color) => b.draw_rect((x + g(2), y - g(7)), (x + g(34), y + g(7)), &color, true),
             Glyph::HInterval(color) => {
-                let s = color.stroke_width(2);
-                b.draw_line((x + 4, y), (x + 32, y), &s)?;
-                b.draw_line((x + 4, y - 6), (x + 4, y + 6), &s)?;
-                b.draw_line((x + 32, y - 6), (x + 32, y + 6), &s)?;
-                Marker::Circle.draw_on(b, mid, 5, color, true)
+                let s = color.stroke_width(line);
+                b.draw_line((x + g(4), y), (x + g(32), y), &s)?;
+                b.draw_line((x + g(4), y - g(6)), (x + g(4), y + g(6)), &s)?;
+                b.draw_line((x + g(32), y - g(6)), (x + g(32), y + g(6)), &s)?;
+                Marker::Circle.draw_on(b, mid, g(5), color, true)
             }
-            Glyph::Bar(color) => b.draw_line((x + 6, y), (x + 30, y), &color.stroke_width(3)),
+            Glyph::Bar(color) => b.draw_line((x + g(6), y), (x + g(30), y), &color.stroke_width(px(1.4) as u32)),
             Glyph::None => Ok(()),
         }
     }
@@ -136,7 +143,7 @@ pub(crate) fn width(entries: &[LegendEntry]) -> i32 {
         .map(|e| text_size(&e.label, LEGEND_FONT).0)
         .max()
     {
-        Some(w) => GAP + 2 * MARGIN + GLYPH_W + w + 6,
+        Some(w) => GAP + 2 * MARGIN + GLYPH_W + w + px(2.0),
         None => 0,
     }
 }

@@ -30,8 +30,11 @@ pub use strip::{StripChart, StripGroup};
 
 use super::FigureError;
 
-/// Default chart size (px).
-pub const DEFAULT_SIZE: (u32, u32) = (1200, 760);
+/// Default chart size (px): 140 mm × 90 mm at 300 dpi (`figures::print`).
+pub const DEFAULT_SIZE: (u32, u32) = (
+    super::print::mm_px(super::print::CHART_WIDTH_MM),
+    super::print::mm_px(super::print::CHART_HEIGHT_MM),
+);
 
 /// A chart: title lines, two axes and the layers drawn on them.
 #[derive(Debug, Clone, PartialEq)]
@@ -46,6 +49,9 @@ pub struct Chart {
     pub y: Axis,
     /// Layers, in legend order (bands are drawn first, then lines, then points).
     pub layers: Vec<Layer>,
+    /// Legend lines that explain a kind of mark shared by several layers (e.g. "logistic fit"
+    /// for the unlabelled fit curves of every series), drawn in black after the layers'.
+    pub keys: Vec<Key>,
     /// A last legend line without glyph (e.g. "error bars: 95 % CI"); empty: none.
     pub note: String,
     /// Size in pixels (width 300..=8000, height 200..=8000).
@@ -61,6 +67,7 @@ impl Chart {
             x,
             y,
             layers: Vec::new(),
+            keys: Vec::new(),
             note: String::new(),
             size: DEFAULT_SIZE,
         }
@@ -82,6 +89,19 @@ impl Chart {
     pub fn write(&self, path: &Path) -> Result<(), FigureError> {
         draw::write(self, path)
     }
+}
+
+/// A legend line for a kind of mark (see [`Chart::keys`]).
+#[derive(Debug, Clone, PartialEq)]
+pub enum Key {
+    /// A solid line.
+    Line(String),
+    /// A dashed line.
+    Dashed(String),
+    /// A horizontal interval with caps and a central marker.
+    Interval(String),
+    /// A filled patch.
+    Patch(String),
 }
 
 /// Checks a figure size.

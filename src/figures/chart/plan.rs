@@ -7,8 +7,9 @@ use plotters::style::RGBAColor;
 
 use super::super::FigureError;
 use super::super::text::text_size;
-use super::Chart;
+use super::{Chart, Key};
 use super::axis::{AxisPlan, Scale};
+use super::super::print::px;
 use super::frame::{self, PAD, TICK};
 use super::layer::{Interval, Layer, Series};
 use super::legend::{self, Glyph, LegendEntry};
@@ -27,7 +28,7 @@ pub(super) struct Plan {
     pub(super) right: i32,
 }
 
-/// " (n = 10)", " (n = 6–10)", or "" when no count is stated.
+/// " (n = 10 runs)", " (n = 6–10 runs)", or "" when no count is stated.
 pub(super) fn n_suffix(ns: impl Iterator<Item = usize>) -> String {
     let (mut lo, mut hi) = (usize::MAX, 0);
     for n in ns.filter(|n| *n > 0) {
@@ -36,8 +37,8 @@ pub(super) fn n_suffix(ns: impl Iterator<Item = usize>) -> String {
     }
     match (lo, hi) {
         (usize::MAX, _) => String::new(),
-        (a, b) if a == b => format!(" (n = {a})"),
-        (a, b) => format!(" (n = {a}–{b})"),
+        (a, b) if a == b => format!(" (n = {a} runs)"),
+        (a, b) => format!(" (n = {a}–{b} runs)"),
     }
 }
 
@@ -94,11 +95,11 @@ impl Plan {
         ]
         .iter()
         .filter(|(t, _)| !t.is_empty())
-        .map(|(_, s)| text_size("Ag", *s).1 + 10)
+        .map(|(_, s)| text_size("Ag", *s).1 + px(2.5))
         .sum::<i32>();
         let x_area = frame::x_area(1, !chart.x.label.is_empty());
         let plot_h = h - title_h - x_area - 2 * PAD;
-        let y_target = (plot_h / 70).clamp(3, 8) as usize;
+        let y_target = (plot_h / px(17.0)).clamp(3, 8) as usize;
         let y_plan = if xs.is_empty() {
             None
         } else {
@@ -218,7 +219,7 @@ fn legend_entries(chart: &Chart, paints: &[Paint]) -> Vec<LegendEntry> {
                 let glyph = if s.join {
                     Glyph::Line {
                         color: c,
-                        width: 2,
+                        width: frame::LINE,
                         dashed: false,
                         marker: Some((p.marker, filled)),
                         bar: has_ci(s),
@@ -231,7 +232,7 @@ fn legend_entries(chart: &Chart, paints: &[Paint]) -> Vec<LegendEntry> {
             Layer::Curve(cv) if !cv.label.is_empty() => {
                 let glyph = Glyph::Line {
                     color: c,
-                    width: 2,
+                    width: frame::LINE,
                     dashed: cv.dashed,
                     marker: None,
                     bar: false,
@@ -243,7 +244,7 @@ fn legend_entries(chart: &Chart, paints: &[Paint]) -> Vec<LegendEntry> {
                 let label = format!("{} ({k} run{})", g.label, if k == 1 { "" } else { "s" });
                 let glyph = Glyph::Line {
                     color: c,
-                    width: 2,
+                    width: frame::LINE,
                     dashed: false,
                     marker: None,
                     bar: false,
@@ -257,7 +258,7 @@ fn legend_entries(chart: &Chart, paints: &[Paint]) -> Vec<LegendEntry> {
             Layer::RefLine(r) if !r.label.is_empty() => {
                 let glyph = Glyph::Line {
                     color: c,
-                    width: 2,
+                    width: frame::LINE,
                     dashed: true,
                     marker: None,
                     bar: false,
@@ -271,9 +272,30 @@ fn legend_entries(chart: &Chart, paints: &[Paint]) -> Vec<LegendEntry> {
             _ => {}
         }
     }
+    let black = BLACK.to_rgba();
+    for k in &chart.keys {
+        let line = |label: &str, dashed: bool| {
+            LegendEntry::new(
+                label,
+                Glyph::Line {
+                    color: black,
+                    width: frame::LINE,
+                    dashed,
+                    marker: None,
+                    bar: false,
+                },
+            )
+        };
+        out.push(match k {
+            Key::Line(l) => line(l, false),
+            Key::Dashed(l) => line(l, true),
+            Key::Interval(l) => LegendEntry::new(l, Glyph::HInterval(black)),
+            Key::Patch(l) => LegendEntry::new(l, Glyph::Patch(band_color(black))),
+        });
+    }
     if any_exact {
         out.push(LegendEntry::new(
-            "exact value (deterministic, n = 1)",
+            "hollow: exact (one deterministic run)",
             Glyph::Marker(Marker::Circle, BLACK.to_rgba(), false),
         ));
     }

@@ -18,6 +18,7 @@ use super::super::font::ensure_font;
 use super::super::render::{Renderable, draw_err, render};
 use super::super::text::{ellipsize, font, text_size};
 use super::axis::{Axis, AxisPlan, Scale};
+use super::super::print::px;
 use super::frame::{self, PAD, TICK};
 use super::keyed::Keyed;
 use super::legend::{self, Glyph, LegendEntry};
@@ -266,7 +267,7 @@ impl NLabels {
 }
 
 /// Longest vertical group label (px).
-const VLABEL_MAX: i32 = 230;
+const VLABEL_MAX: i32 = px(100.0);
 
 /// Fill of the mean ± resolution band: light enough for the dots to read over it.
 const RESOLUTION_BAND: RGBColor = RGBColor(222, 222, 222);
@@ -397,9 +398,9 @@ impl StripFigure<'_> {
             return frame::close(root, &chart);
         }
         let plot_w = chart.plotting_area().dim_in_pixel().0 as f64;
-        let px = 1.0 / (plot_w / ng as f64).max(1.0); // one pixel in column units
-        let jitter = (0.55 * self.slot).min(120.0) * px;
-        let half = (0.4 * self.slot).min(90.0) * px;
+        let unit = 1.0 / (plot_w / ng as f64).max(1.0); // one pixel in column units
+        let jitter = (0.55 * self.slot).min(220.0) * unit;
+        let half = (0.4 * self.slot).min(165.0) * unit;
         let nonnegative = self.values.iter().flatten().all(|v| *v >= 0.0);
         for (k, vals) in self.values.iter().enumerate() {
             if vals.is_empty() {
@@ -407,7 +408,7 @@ impl StripFigure<'_> {
             }
             let cx = k as f64;
             let color = palette(k).mix(0.55);
-            let r = if vals.len() > 300 { 2 } else { 4 };
+            let r = if vals.len() > 300 { px(0.6) } else { px(1.4) };
             let mean = vals.iter().sum::<f64>() / vals.len() as f64;
             let res = self.chart.groups[k].resolution.filter(|q| q.is_finite());
             if let Some(q) = res {
@@ -438,7 +439,7 @@ impl StripFigure<'_> {
                 chart
                     .draw_series(std::iter::once(PathElement::new(
                         vec![(cx - half, m), (cx + half, m)],
-                        BLACK.stroke_width(3),
+                        BLACK.stroke_width(px(1.4) as u32),
                     )))
                     .map_err(draw_err)?;
             }
@@ -446,7 +447,7 @@ impl StripFigure<'_> {
                 chart
                     .draw_series(std::iter::once(Marker::Diamond.at(
                         (cx, m),
-                        7,
+                        px(2.4),
                         BLACK.to_rgba(),
                         false,
                     )))

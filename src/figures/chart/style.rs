@@ -10,6 +10,7 @@ use plotters::prelude::*;
 use plotters::style::{Color as _, RGBAColor};
 use plotters_backend::{BackendCoord, DrawingErrorKind};
 
+use super::super::print::px;
 use super::layer::Color;
 
 /// Tableau-10 colours (grey replaced by near-black, since grey means "no value" in the
@@ -122,7 +123,7 @@ impl Marker {
     }
 
     /// Draws the marker of radius `r` px centred on `c`: filled, or hollow (white inside,
-    /// a 2 px outline in `color`).
+    /// a 0.7 pt outline in `color`).
     pub(crate) fn draw_on<DB: DrawingBackend>(
         self,
         backend: &mut DB,
@@ -132,7 +133,7 @@ impl Marker {
         filled: bool,
     ) -> Result<(), DrawingErrorKind<DB::ErrorType>> {
         let fill = if filled { color } else { WHITE.to_rgba() };
-        let edge = color.stroke_width(if filled { 1 } else { 2 });
+        let edge = color.stroke_width(if filled { px(0.35) } else { px(0.7) } as u32);
         let rf = r as f64;
         let poly = |pts: &[(f64, f64)]| -> Vec<BackendCoord> {
             pts.iter()
