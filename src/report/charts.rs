@@ -14,10 +14,10 @@ use crate::figures::chart::{
     Axis, Band, Chart, Color, CurveGroup, Interval, Layer, Point, RefLine, Series, StripChart,
     StripGroup,
 };
-use crate::report::paper_values::{paper_values, sources};
 use crate::record::{self, ChartRule, Statistic};
 use crate::report::ReportError;
 use crate::report::groups::{Group, summarised};
+use crate::report::paper_values::{paper_values, sources};
 use crate::report::present::{self, grid_label};
 use crate::report::resolution::resolution;
 use crate::report::summary::Row;
@@ -245,6 +245,9 @@ fn metric_series<'s>(
     })
 }
 
+/// Periods of an explicit run's observed ringing its force is averaged over.
+const RINGING_PERIODS: usize = 3;
+
 /// The index of grid axis `key`.
 fn mi_of(study: &StudyFile, key: &str) -> usize {
     axis_index(study, key).unwrap_or(0)
@@ -263,7 +266,10 @@ fn references(chart: &mut Chart, study: &StudyFile, groups: &[Group], metric: &s
                 continue;
             };
             let (x, q) = (x * xs, q * scale(metric, g));
-            match at.iter_mut().find(|(a, _, _)| (*a - x).abs() <= 1e-9 * x.abs().max(1.0)) {
+            match at
+                .iter_mut()
+                .find(|(a, _, _)| (*a - x).abs() <= 1e-9 * x.abs().max(1.0))
+            {
                 Some(e) => {
                     e.1 += q;
                     e.2 += 1;
@@ -272,7 +278,8 @@ fn references(chart: &mut Chart, study: &StudyFile, groups: &[Group], metric: &s
             }
         }
         at.sort_by(|a, b| a.0.total_cmp(&b.0));
-        let mut pts: Vec<(f64, f64, f64)> = at.iter().map(|&(x, q, n)| (x, 0.0, q / n as f64)).collect();
+        let mut pts: Vec<(f64, f64, f64)> =
+            at.iter().map(|&(x, q, n)| (x, 0.0, q / n as f64)).collect();
         if pts.len() == 1 {
             // One abscissa: a band of a visible width around it.
             let (x, lo, hi) = pts[0];
@@ -422,7 +429,9 @@ pub fn write(
                     }
                 }
                 chart.note = match without_bars_if_crowded(&mut chart) {
-                    Some(most) => format!("no bars: CIs in summary.parquet ({most} points a series)"),
+                    Some(most) => {
+                        format!("no bars: CIs in summary.parquet ({most} points a series)")
+                    }
                     None => "Wilson CI, at the loads run".to_string(),
                 };
                 put(
@@ -498,7 +507,9 @@ pub fn write(
     // The beam's force–displacement curves, one colour per grid point: `ok` runs only, as the
     // statistics (an unstable run's last states are not a response of the beam). An explicit
     // (undamped) run rings elastically about its response: its force is drawn as the moving
-    // mean over one period of the ringing it shows, its raw force faint behind.
+    // mean over RINGING_PERIODS periods of the ringing it shows (whole periods cancel that
+    // oscillation exactly; three also average the broadband rest of the sampled ringing), its
+    // raw force faint behind.
     let explicit = matches!(
         study.params.value("solver.method"),
         Some(crate::common::Value::Text(m)) if m == "explicit"
@@ -524,7 +535,8 @@ pub fn write(
                     let step = (dd[dd.len() - 1] - dd[0]) / (dd.len() - 1) as f64;
                     periods_mm.push(l as f64 * step);
                     raw.push(std::mem::take(curve));
-                    *curve = dd.into_iter().zip(moving_mean(&ys, l)).collect();
+                    let w = RINGING_PERIODS * l;
+                    *curve = dd.into_iter().zip(moving_mean(&ys, w)).collect();
                 }
             }
         }
@@ -564,15 +576,18 @@ pub fn write(
                 Some(v) => format!("{} µs", present::sig(p * 1e-3 / v * 1e6, 2)),
                 None => format!("{} mm of displacement", present::sig(p, 2)),
             };
-            y_label = format!("force (N/mm), mean over 1 ringing period ({period})");
+            y_label =
+                format!("force (N/mm), mean over {RINGING_PERIODS} ringing periods of {period}");
             chart = chart.with(Layer::Curves(CurveGroup {
                 label: "raw force (undamped ringing)".into(),
                 curves: raw,
-                color: Color::Rgb([200, 200, 200]),
+                color: Color::Rgb([215, 215, 215]),
             }));
         }
         chart.y = Axis::linear(y_label);
-        let chart = curves.into_iter().fold(chart, |c, g| c.with(Layer::Curves(g)));
+        let chart = curves
+            .into_iter()
+            .fold(chart, |c, g| c.with(Layer::Curves(g)));
         put(title, format!("force_displacement.{ext}"), true, &|p| {
             chart.write(p)
         })?;

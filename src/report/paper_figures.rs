@@ -2,9 +2,12 @@
 //! runs' parameters, the paper's caption, what the paper says of it, what the runs show (crack
 //! length, trunk deflection with its resolution, branching, asymmetry) and whether that matches.
 //!
-//! Layout, as the paper's: Fig 6 a row of initial-damage panels (a 10 mm window away from the
-//! notch, so that single pre-broken bonds show; 6λ for a correlated field); Figs 9–11 and 13–15 a row of damage snapshots
-//! over a row of uₓ snapshots of one run; Figs 16–17 one row of damage snapshots per M.
+//! Layout, as the paper's: Fig 6 initial-damage panels in rows of four, every panel the same
+//! 24 mm window away from the notch (single pre-broken bonds show as pixels, a correlated
+//! field's patches of λ = 4δ = 6 mm several times), on one damage scale 0–0.2 with one colour
+//! bar; Figs 9–11 and 13–15 a row of damage snapshots over a row of uₓ snapshots of one run;
+//! Figs 16–17 the same two rows for each M. Damage snapshots use the scale 0–0.5 (saturating
+//! above): a crack's damage is ≈ 0.5 across a band two points wide, and shows at full colour.
 
 use crate::common::write_atomic;
 use crate::figures::{self, Panel, PanelGrid, PanelRow, Window};
@@ -111,17 +114,31 @@ pub struct PanelRun {
     pub metrics: RunMetrics,
 }
 
-/// A row of one run's snapshots of `values` (damage or uₓ).
+/// Top of the damage scale of the snapshots: a crack's damage (≈ 0.5) at full colour.
+const CRACK_DAMAGE_TOP: f64 = 0.5;
+/// Top of Fig 6's initial-damage scale: pre-broken fractions of 1–10 % show.
+const INITIAL_DAMAGE_TOP: f64 = 0.2;
+
+/// A damage row on the scale 0..`top`, saturating above (the figure's subtitle says so).
+fn damage_row(panels: Vec<Panel>, top: f64) -> PanelRow {
+    let mut row = PanelRow::damage(panels);
+    row.range = figures::ValueRange::Fixed { min: 0.0, max: top };
+    row.colorbar_label = "damage φ".into();
+    row
+}
+
+/// A row of one run's snapshots of `values` (damage, or uₓ in µm).
 fn snapshot_panels(r: &PanelRun, tag: &str, ux: bool) -> Vec<Panel> {
     let o = &r.outcome;
     o.snapshots
         .iter()
         .enumerate()
         .map(|(k, s)| {
-            let mut p = Panel::new(
-                field(o, if ux { &s.ux } else { &s.damage }, &s.present),
-                format!("({tag}{}) {}", k + 1, when(o, s)),
-            );
+            let mut f = field(o, if ux { &s.ux } else { &s.damage }, &s.present);
+            if ux {
+                f.values.iter_mut().for_each(|v| *v *= 1e6);
+            }
+            let mut p = Panel::new(f, format!("({tag}{}) {}", k + 1, short_when(o, s)));
             p.crop = view(o);
             p.outlines.extend(notch_outline(o));
             p
@@ -129,20 +146,28 @@ fn snapshot_panels(r: &PanelRun, tag: &str, ux: bool) -> Vec<Panel> {
         .collect()
 }
 
-/// The window of Fig 6, centred three quarters along the plate at its middle height: 10 mm
-/// (single pre-broken bonds show), or 6λ for a correlated field (several of its patches show;
-/// a 10 mm window at λ = 4δ = 6 mm can fall between two patches and show none), clipped to the
-/// plate.
+/// Side of Fig 6's window, the same for every panel: 4λ of the λ = 4δ = 6 mm field (a
+/// smaller window can fall between two of its patches), ≈ 100 points across at Δx = 0.25 mm.
+const INITIAL_WINDOW: f64 = 24e-3;
+
+/// When a snapshot was taken, short enough for a panel's label: the load-point displacement
+/// of a quasi-static run, the time in µs and in steps Δt (the paper's unit) of a dynamic one.
+fn short_when(o: &RunOutcome, s: &crate::scene::Snapshot) -> String {
+    if o.increments > 0 {
+        o.curve
+            .get((s.step as usize).saturating_sub(1))
+            .map_or_else(|| when(o, s), |(d, _)| format!("d = {:.3} mm", d * 1e3))
+    } else {
+        format!("{:.1} µs, {} Δt", s.time * 1e6, s.step)
+    }
+}
+
+/// The window of Fig 6, centred three quarters along the plate at its middle height, clipped
+/// to the plate.
 fn initial_window(r: &PanelRun) -> Window {
     let o = &r.outcome;
     let (l, h) = (o.nx as f64 * o.dx, o.ny as f64 * o.dx);
-    let lambda = r
-        .sets
-        .iter()
-        .find(|(k, _)| k == "heterogeneity.correlation_length")
-        .and_then(|(_, v)| v.parse::<f64>().ok())
-        .unwrap_or(0.0);
-    let half = (0.5 * 10e-3f64).max(3.0 * lambda).min(0.5 * h);
+    let half = (0.5 * INITIAL_WINDOW).min(0.5 * h);
     let cx = (0.75 * l).min(l - half);
     Window {
         x: (cx - half, cx + half),
@@ -166,10 +191,21 @@ fn window_mean(o: &RunOutcome, values: &[f64], present: &[bool], w: &Window) -> 
     if n > 0 { s / n as f64 } else { f64::NAN }
 }
 
+/// Panels of Fig 6 a row.
+const INITIAL_COLUMNS: usize = 4;
+
 fn grid_of(fig: &Figure, runs: &[PanelRun]) -> PanelGrid {
+    let ux_label = "uₓ (µm)";
+    let pair = |r: &PanelRun, t: &str, tp: &str| {
+        [
+            damage_row(snapshot_panels(r, t, false), CRACK_DAMAGE_TOP),
+            PanelRow::displacement(snapshot_panels(r, tp, true), ux_label),
+        ]
+    };
     let rows = match fig.number {
-        6 => vec![PanelRow::damage(
-            runs.iter()
+        6 => {
+            let panels: Vec<Panel> = runs
+                .iter()
                 .filter_map(|r| {
                     let s = r.outcome.snapshots.first()?;
                     let mut p =
@@ -177,37 +213,39 @@ fn grid_of(fig: &Figure, runs: &[PanelRun]) -> PanelGrid {
                     p.crop = Some(initial_window(r));
                     Some(p)
                 })
-                .collect(),
-        )],
+                .collect();
+            panels
+                .chunks(INITIAL_COLUMNS)
+                .map(|c| damage_row(c.to_vec(), INITIAL_DAMAGE_TOP))
+                .collect()
+        }
         16 | 17 => runs
             .iter()
-            .zip(['a', 'b'])
-            .map(|(r, t)| PanelRow::damage(snapshot_panels(r, &t.to_string(), false)))
+            .zip([("a", "a′"), ("b", "b′")])
+            .flat_map(|(r, (t, tp))| pair(r, t, tp))
             .collect(),
-        _ => runs
-            .iter()
-            .flat_map(|r| {
-                [
-                    PanelRow::damage(snapshot_panels(r, "a", false)),
-                    PanelRow::displacement(snapshot_panels(r, "b", true), "uₓ (m)"),
-                ]
-            })
-            .collect(),
+        _ => runs.iter().flat_map(|r| pair(r, "a", "b")).collect(),
     };
-    let scene = runs.first().map_or(String::new(), |r| {
-        r.outcome.frame.map_or("", |_| "").to_string()
-    });
     let mut g = PanelGrid::new(format!("Fig {}: {}", fig.number, fig.title), rows);
-    g.subtitle = match fig.number {
-        6 => "damage φ at t = 0 in a window of the plate: 10 mm (each pixel one point), 6λ for a correlated field".into(),
-        16 | 17 => runs
-            .iter()
-            .zip(["(a)", "(b)"])
-            .map(|(r, t)| format!("{t} {}", r.label))
-            .collect::<Vec<_>>()
-            .join(", "),
-        _ => runs.first().map_or(scene, |r| r.label.clone()),
+    let seed = |r: &PanelRun| match set_value(r, "heterogeneity") {
+        Some(m) if m.parse::<f64>().is_ok_and(|m| m > 0.0) => format!("; seed index {}", r.seed),
+        _ => String::new(),
     };
+    g.subtitle = match fig.number {
+        6 => format!(
+            "damage φ at t = 0 in the same {} mm window of the plate (a pixel a point); scale 0–{INITIAL_DAMAGE_TOP}, saturating above",
+            INITIAL_WINDOW * 1e3
+        ),
+        16 | 17 => format!(
+            "each run: damage φ (a, b; scale 0–{CRACK_DAMAGE_TOP}, saturating) over horizontal displacement uₓ (a′, b′){}",
+            runs.first().map_or(String::new(), seed)
+        ),
+        _ => format!(
+            "(a) damage φ (scale 0–{CRACK_DAMAGE_TOP}, saturating), (b) horizontal displacement uₓ{}",
+            runs.first().map_or(String::new(), seed)
+        ),
+    };
+    g.shared_bar = fig.number == 6;
     g
 }
 

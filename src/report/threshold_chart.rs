@@ -185,7 +185,8 @@ pub fn chart(
         c.keys.push(Key::Line("logistic fit".into()));
     }
     if any_joint && groups > 1 {
-        c.keys.push(Key::Line("joint fit (dashed: range ends)".into()));
+        c.keys
+            .push(Key::Line("joint fit (dashed: range ends)".into()));
     }
     let at = rows
         .iter()
@@ -193,9 +194,15 @@ pub fn chart(
         .next()
         .map_or(String::new(), |p| format!(" at P = {}", present::sig(p, 2)));
     match (any_ci, any_bracket) {
-        (true, true) => c.keys.push(Key::Interval(format!("threshold CI or bracket{at}"))),
-        (true, false) => c.keys.push(Key::Interval(format!("threshold {pct:.0} % CI{at}"))),
-        (false, true) => c.keys.push(Key::Interval(format!("bracket (deterministic){at}"))),
+        (true, true) => c
+            .keys
+            .push(Key::Interval(format!("threshold CI or bracket{at}"))),
+        (true, false) => c
+            .keys
+            .push(Key::Interval(format!("threshold {pct:.0} % CI{at}"))),
+        (false, true) => c
+            .keys
+            .push(Key::Interval(format!("loads bracketing the crossing{at}"))),
         _ => {}
     }
     if groups > 1 && (any_ci || any_bracket) {

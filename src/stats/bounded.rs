@@ -117,7 +117,10 @@ mod tests {
         let (a, b) = bounded_mean_ci(&d, (0.0, f64::INFINITY)).unwrap();
         let t: f64 = 2.262_157_162_8;
         assert!((a - 0.3 * (-t).exp()).abs() < 1e-9 && (b - 0.3 * t.exp()).abs() < 1e-9);
-        assert!((a - 0.03122).abs() < 1e-4 && (b - 2.8811).abs() < 1e-3, "[{a}, {b}]");
+        assert!(
+            (a - 0.03122).abs() < 1e-4 && (b - 2.8811).abs() < 1e-3,
+            "[{a}, {b}]"
+        );
     }
 
     // Every run at a bound: the interval is that point; other bounds are mapped linearly.

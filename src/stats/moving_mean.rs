@@ -50,7 +50,14 @@ pub fn dominant_period(ys: &[f64]) -> Option<usize> {
     if var <= 0.0 || !var.is_finite() {
         return None;
     }
-    let acf = |lag: usize| r[..n - lag].iter().zip(&r[lag..]).map(|(a, b)| a * b).sum::<f64>() / var;
+    let acf = |lag: usize| {
+        r[..n - lag]
+            .iter()
+            .zip(&r[lag..])
+            .map(|(a, b)| a * b)
+            .sum::<f64>()
+            / var
+    };
     let max_lag = n / 4;
     let mut lag = 1;
     while lag < max_lag && acf(lag) > 0.0 {

@@ -13,10 +13,10 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::super::FigureError;
 use super::super::font::ensure_font;
+use super::super::print::px;
 use super::super::render::{Renderable, draw_err, render};
 use super::super::text::font;
 use super::axis::{AxisPlan, Scale};
-use super::super::print::px;
 use super::frame::{self, LINE, PAD, THIN};
 use super::keyed::Keyed;
 use super::layer::{Interval, Layer, Series};
@@ -221,7 +221,12 @@ impl Layers<'_> {
                 .map_err(draw_err)?;
         } else if dashed {
             chart
-                .draw_series(DashedLineSeries::new(run, px(3.5) as u32, px(2.0) as u32, style))
+                .draw_series(DashedLineSeries::new(
+                    run,
+                    px(3.5) as u32,
+                    px(2.0) as u32,
+                    style,
+                ))
                 .map_err(draw_err)?;
         } else {
             chart
@@ -272,7 +277,7 @@ impl Layers<'_> {
                     // A wide line's joins overshoot at sharp reversals, far past the data on a
                     // dense oscillating curve (an undamped explicit beam drew spikes outside the
                     // frame): such curves are drawn one pixel wide.
-                    let width = if curve.len() > DENSE_CURVE { THIN } else { width };
+                    let width = if curve.len() > DENSE_CURVE { 1 } else { width };
                     for run in self.runs(curve.iter().copied()) {
                         self.polyline(chart, run, color.stroke_width(width), false)?;
                     }

@@ -98,7 +98,11 @@ impl<DB: DrawingBackend> Drawable<DB> for GlyphElement {
                     b.draw_line((x + g(a), y), (x + g(c), y), &style)?;
                 }
                 if bar {
-                    b.draw_line((mid.0, y - g(8)), (mid.0, y + g(8)), &color.stroke_width(line))?;
+                    b.draw_line(
+                        (mid.0, y - g(8)),
+                        (mid.0, y + g(8)),
+                        &color.stroke_width(line),
+                    )?;
                 }
                 if let Some((m, filled)) = marker {
                     m.draw_on(b, mid, g(5), color, filled)?;
@@ -106,7 +110,9 @@ impl<DB: DrawingBackend> Drawable<DB> for GlyphElement {
                 Ok(())
             }
             Glyph::Marker(m, color, filled) => m.draw_on(b, mid, g(6), color, filled),
-            Glyph::Patch(color) => b.draw_rect((x + g(2), y - g(7)), (x + g(34), y + g(7)), &color, true),
+            Glyph::Patch(color) => {
+                b.draw_rect((x + g(2), y - g(7)), (x + g(34), y + g(7)), &color, true)
+            }
             Glyph::HInterval(color) => {
                 let s = color.stroke_width(line);
                 b.draw_line((x + g(4), y), (x + g(32), y), &s)?;
@@ -114,7 +120,11 @@ impl<DB: DrawingBackend> Drawable<DB> for GlyphElement {
                 b.draw_line((x + g(32), y - g(6)), (x + g(32), y + g(6)), &s)?;
                 Marker::Circle.draw_on(b, mid, g(5), color, true)
             }
-            Glyph::Bar(color) => b.draw_line((x + g(6), y), (x + g(30), y), &color.stroke_width(px(1.4) as u32)),
+            Glyph::Bar(color) => b.draw_line(
+                (x + g(6), y),
+                (x + g(30), y),
+                &color.stroke_width(px(1.4) as u32),
+            ),
             Glyph::None => Ok(()),
         }
     }

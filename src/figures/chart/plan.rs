@@ -6,14 +6,14 @@ use plotters::prelude::*;
 use plotters::style::RGBAColor;
 
 use super::super::FigureError;
-use super::super::text::text_size;
-use super::{Chart, Key};
-use super::axis::{AxisPlan, Scale};
 use super::super::print::px;
+use super::super::text::text_size;
+use super::axis::{AxisPlan, Scale};
 use super::frame::{self, PAD, TICK};
 use super::layer::{Interval, Layer, Series};
 use super::legend::{self, Glyph, LegendEntry};
 use super::style::{Marker, Paint, PaintBox};
+use super::{Chart, Key};
 
 /// What the renderer decided before drawing.
 pub(super) struct Plan {

@@ -15,10 +15,10 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::super::FigureError;
 use super::super::font::ensure_font;
+use super::super::print::px;
 use super::super::render::{Renderable, draw_err, render};
 use super::super::text::{ellipsize, font, text_size};
 use super::axis::{Axis, AxisPlan, Scale};
-use super::super::print::px;
 use super::frame::{self, PAD, TICK};
 use super::keyed::Keyed;
 use super::legend::{self, Glyph, LegendEntry};

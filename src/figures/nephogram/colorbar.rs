@@ -70,7 +70,7 @@ impl ColorBar<'_> {
         };
         let along = if self.vertical { r.h } else { r.w };
         let per = if self.vertical { 2.2 } else { 4.5 };
-        let n = (along as f64 / (per * base)).clamp(2.0, 11.0) as usize;
+        let n = (along as f64 / (per * base)).clamp(3.0, 11.0) as usize;
         let step = (hi - lo) / n as f64;
         let fmt = move |v: &f64| fmt_tick(*v, step);
         let mut b = ChartBuilder::on(&area);

@@ -11,11 +11,12 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::super::colormap::ColorMap;
 use super::super::font::ensure_font;
+use super::super::print;
 use super::super::render::{ImageFormat, Renderable, draw_err, render};
 use super::super::text::{ellipsize, font};
 use super::super::{Field2D, FigureError, validate_field};
 use super::colorbar::ColorBar;
-use super::layout::{Areas, MAX_HEIGHT, PanelLayout, Rect, aspect, base_font, check_width};
+use super::layout::{Areas, MAX_HEIGHT, PanelLayout, Rect, aspect, check_width};
 use super::panel::{PanelSpec, draw_panel};
 use super::raster::{crop, resolve_range};
 use super::{Downsample, LengthUnit, Outline, ValueRange, Window};
@@ -97,17 +98,22 @@ pub struct PanelGrid {
     pub width_px: u32,
     /// Axis unit of every panel.
     pub length_unit: LengthUnit,
+    /// One colour bar for the whole grid, horizontal under it, with the first row's range,
+    /// map and label (every row must then show the same quantity); `false`: one vertical bar
+    /// per row.
+    pub shared_bar: bool,
 }
 
 impl PanelGrid {
-    /// A grid 1800 px wide with axes in mm.
+    /// A grid as wide as a journal page (175 mm at 300 dpi, `figures::print`) with axes in mm.
     pub fn new(title: impl Into<String>, rows: Vec<PanelRow>) -> Self {
         Self {
             title: title.into(),
             subtitle: String::new(),
             rows,
-            width_px: 1800,
+            width_px: print::mm_px(print::DOUBLE_COLUMN_MM),
             length_unit: LengthUnit::Auto,
+            shared_bar: false,
         }
     }
 }
@@ -137,28 +143,42 @@ pub fn panel_grid(grid: &PanelGrid, path: &Path) -> Result<(), FigureError> {
         ranges.push(resolve_range(row.range, fields.iter())?);
         shown.push(fields);
     }
+    if grid.shared_bar {
+        let all = resolve_range(grid.rows[0].range, shown.iter().flatten())?;
+        ranges.iter_mut().for_each(|r| *r = all);
+    }
     let width = grid.width_px as i32;
-    let big = base_font(width);
-    let outer = (0.5 * big).round() as i32;
-    let px = |f: f64| (f * big).round() as i32;
+    // Text at its printed size (`figures::print`): a 9 pt title, an 8 pt subtitle, panel
+    // text from a base whose tick labels (0.85 × base) are 7 pt, smaller only when the
+    // columns are too narrow for it.
+    let (title_size, subtitle_size) = (print::pt(9.0), print::pt(8.0));
+    let big = title_size;
+    let outer = print::px(3.0);
     let mut top = outer;
     let title_y = (!grid.title.is_empty()).then_some(top);
     if title_y.is_some() {
-        top += px(1.25 * 1.45);
+        top += (1.45 * title_size).round() as i32;
     }
     let subtitle_y = (!grid.subtitle.is_empty()).then_some(top);
     if subtitle_y.is_some() {
-        top += px(1.4);
+        top += (1.45 * subtitle_size).round() as i32;
     }
-    // Panel text size from a first estimate of the cell width; then the bar column.
-    let base = ((width - 2 * outer) as f64 / columns as f64 / 26.0).clamp(9.0, big);
-    let bar_thick = (1.1 * base).round() as i32;
-    let bar_gap = (0.8 * base).round() as i32;
-    let bar_lab = ranges
-        .iter()
-        .map(|&r| Areas::bar(base, r).0)
-        .max()
-        .unwrap_or(0);
+    let base = (print::pt(print::MIN_FONT_PT) / 0.85)
+        .min((width - 2 * outer) as f64 / columns as f64 / 11.0)
+        .max(9.0);
+    let (bar_thick, bar_gap, bar_lab) = if grid.shared_bar {
+        (0, 0, 0)
+    } else {
+        (
+            (1.1 * base).round() as i32,
+            (0.8 * base).round() as i32,
+            ranges
+                .iter()
+                .map(|&r| Areas::bar(base, r).0)
+                .max()
+                .unwrap_or(0),
+        )
+    };
     let cell_w = (width - 2 * outer - bar_gap - bar_thick - bar_lab) / columns as i32;
     let mut rows = Vec::with_capacity(grid.rows.len());
     let mut y = top;
@@ -192,6 +212,19 @@ pub fn panel_grid(grid: &PanelGrid, path: &Path) -> Result<(), FigureError> {
         rows.push(RowPlan { panels, bar });
         y += height;
     }
+    let shared = grid.shared_bar.then(|| {
+        let w = (0.5 * (columns as i32 * cell_w) as f64).round() as i32;
+        let r = Rect {
+            x: outer + (columns as i32 * cell_w - w) / 2,
+            y: y + (0.3 * base).round() as i32,
+            w,
+            h: (1.0 * base).round() as i32,
+        };
+        (r, Areas::bar(base, ranges[0]).1)
+    });
+    if let Some((r, lab)) = shared {
+        y = r.y + r.h + lab;
+    }
     let height = y + outer;
     if height > MAX_HEIGHT {
         return Err(FigureError::InvalidOptions(format!(
@@ -208,8 +241,10 @@ pub fn panel_grid(grid: &PanelGrid, path: &Path) -> Result<(), FigureError> {
         title_y,
         subtitle_y,
         big,
+        subtitle_size,
         bar_lab,
         base,
+        shared,
     };
     render(&fig, path)
 }
@@ -230,8 +265,11 @@ struct GridFigure<'a> {
     title_y: Option<i32>,
     subtitle_y: Option<i32>,
     big: f64,
+    subtitle_size: f64,
     bar_lab: i32,
     base: f64,
+    /// The one horizontal colour bar and its label height, when shared.
+    shared: Option<(Rect, i32)>,
 }
 
 impl Renderable for GridFigure<'_> {
@@ -244,8 +282,8 @@ impl Renderable for GridFigure<'_> {
         let top_center = Pos::new(HPos::Center, VPos::Top);
         let max_w = self.width - 2 * (0.5 * self.big) as i32;
         for (y, text, size) in [
-            (self.title_y, &self.grid.title, 1.25 * self.big),
-            (self.subtitle_y, &self.grid.subtitle, 0.95 * self.big),
+            (self.title_y, &self.grid.title, self.big),
+            (self.subtitle_y, &self.grid.subtitle, self.subtitle_size),
         ] {
             if let Some(y) = y {
                 let text = ellipsize(text, size, max_w);
@@ -265,15 +303,31 @@ impl Renderable for GridFigure<'_> {
                     unit: self.grid.length_unit,
                     downsample: row.downsample,
                     outlines: &panel.outlines,
+                    title_scale: 1.0,
                 };
                 draw_panel(root, *origin, lay, &spec, self.ranges[r], &lut)?;
             }
+            if self.shared.is_none() {
+                ColorBar {
+                    r: plan.bar,
+                    lab: self.bar_lab,
+                    vertical: true,
+                    range: self.ranges[r],
+                    lut: &lut,
+                    label: &row.colorbar_label,
+                    base: self.base,
+                }
+                .draw(root)?;
+            }
+        }
+        if let Some((r, lab)) = self.shared {
+            let row = &self.grid.rows[0];
             ColorBar {
-                r: plan.bar,
-                lab: self.bar_lab,
-                vertical: true,
-                range: self.ranges[r],
-                lut: &lut,
+                r,
+                lab,
+                vertical: false,
+                range: self.ranges[0],
+                lut: &row.colormap.lut(),
                 label: &row.colorbar_label,
                 base: self.base,
             }

@@ -2,6 +2,7 @@
 //! ratio, the label areas measured with the embedded font, and the colour bar at the right
 //! (when the plot is tall enough) or below.
 
+use super::super::print;
 use super::super::text::{fmt_tick, text_size};
 use super::super::{Field2D, FigureError};
 use super::LengthUnit;
@@ -62,9 +63,11 @@ pub(crate) fn check_width(w: u32) -> Result<(), FigureError> {
     }
 }
 
-/// Base text size (px) of a figure `width` px wide.
+/// Base text size (px) of a figure `width` px wide, printed a column wide
+/// (`figures::print`): its tick labels (0.85 × base) are 7 pt at 85 mm.
 pub(crate) fn base_font(width: i32) -> f64 {
-    (width as f64 / 55.0).clamp(11.0, 48.0)
+    let at_column = print::pt(print::MIN_FONT_PT) / 0.85;
+    (at_column * width as f64 / print::mm_px(print::SINGLE_COLUMN_MM) as f64).clamp(11.0, 80.0)
 }
 
 pub(crate) fn tick_len(base: f64) -> i32 {

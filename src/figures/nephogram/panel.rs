@@ -66,6 +66,9 @@ pub(crate) struct PanelSpec<'a> {
     pub(crate) unit: LengthUnit,
     pub(crate) downsample: Downsample,
     pub(crate) outlines: &'a [Outline],
+    /// Title size over the base text size: 1.25 for a figure's own title, 1 for a panel's
+    /// label in a grid (never larger than the grid's title).
+    pub(crate) title_scale: f64,
 }
 
 /// Draws a panel at `(ox, oy)` of `root` with layout `lay`, colours `range` through `lut`.
@@ -81,8 +84,12 @@ pub(crate) fn draw_panel<DB: DrawingBackend>(
     let cx = ox + p.x + p.w / 2;
     let top_center = Pos::new(HPos::Center, VPos::Top);
     if let Some(y) = lay.title_y {
-        root.draw_text(spec.title, &font(1.25 * base).pos(top_center), (cx, oy + y))
-            .map_err(draw_err)?;
+        root.draw_text(
+            spec.title,
+            &font(spec.title_scale * base).pos(top_center),
+            (cx, oy + y),
+        )
+        .map_err(draw_err)?;
     }
     if let (Some(y), Some(text)) = (lay.subtitle_y, &spec.subtitle) {
         root.draw_text(text, &font(0.95 * base).pos(top_center), (cx, oy + y))
@@ -112,7 +119,7 @@ pub(crate) fn draw_panel<DB: DrawingBackend>(
         .ok_or_else(|| FigureError::Draw("bitmap size mismatch".into()))?;
     root.draw(&elem).map_err(draw_err)?;
 
-    let nxl = (p.w as f64 / (5.0 * base)).clamp(2.0, 12.0) as usize;
+    let nxl = (p.w as f64 / (3.5 * base)).clamp(2.0, 12.0) as usize;
     let nyl = (p.h as f64 / (2.2 * base)).clamp(2.0, 12.0) as usize;
     let xstep = (x1 - x0) / nxl as f64;
     let ystep = (y1 - y0) / nyl as f64;

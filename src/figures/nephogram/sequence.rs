@@ -136,6 +136,7 @@ impl Renderable for Sequence<'_> {
                 unit: opts.length_unit,
                 downsample: opts.downsample,
                 outlines: &opts.outlines,
+                title_scale: 1.0,
             };
             draw_panel(
                 root,

@@ -75,6 +75,7 @@ impl Renderable for Single<'_> {
             unit: self.opts.length_unit,
             downsample: self.opts.downsample,
             outlines: &self.opts.outlines,
+            title_scale: 1.25,
         };
         let lay = &self.layout;
         draw_panel(root, (0, 0), lay, &spec, self.range, &lut)?;

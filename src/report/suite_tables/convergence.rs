@@ -441,14 +441,14 @@ pub(super) fn figures(
     let wall = |r: &ConvergenceRow| r.wall_s;
     let refined = |r: &ConvergenceRow| {
         if r.refine == "scene.spacing" {
-            r.spacing
+            r.spacing * 1e3
         } else {
             r.horizon_factor
         }
     };
     let x_name = |refine: &str| {
         if refine == "scene.spacing" {
-            ("dx", "Δx (m), m = δ/Δx fixed")
+            ("dx", "Δx (mm), m = δ/Δx fixed")
         } else {
             ("m", "m = δ/Δx, δ fixed")
         }
@@ -529,20 +529,26 @@ pub(super) fn figures(
             Axis::log(xl),
             Axis::log("error against the reference (relative)"),
         )
-        .subtitled(format!("suite {}", suite.name));
+        .subtitled("each series' error relative to its finest level");
         for m in &series {
             if m.ordered {
                 chart.layers.extend(convergence_layers(&m.label, &m.points));
             } else {
                 chart = chart.with(Layer::Series(Series::line(
-                    format!("{} (no order: not monotone)", m.label),
+                    format!("{} (no order)", m.label),
                     m.points.iter().map(|&(x, y)| Point::plain(x, y)).collect(),
                 )));
             }
         }
-        if series.iter().any(|m| m.ordered) {
-            chart.note = "dashed: least-squares power law".into();
-        }
+        chart.note = match (
+            series.iter().any(|m| m.ordered),
+            series.iter().any(|m| !m.ordered),
+        ) {
+            (true, true) => "dashed: power-law fit; no order: not monotone".into(),
+            (true, false) => "dashed: least-squares power law".into(),
+            (false, true) => "no order: error not monotone".into(),
+            (false, false) => String::new(),
+        };
         chart.write(&path)?;
         written.push(path);
     }
