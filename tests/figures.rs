@@ -122,8 +122,26 @@ fn png_left_right_halves_match_colormap() {
     assert!(b - a > 200, "half width {}", b - a);
     assert_eq!(img.get_pixel(((a + b) / 2) as u32, y).0, c0);
     assert_eq!(img.get_pixel(((b + c) / 2) as u32, y).0, c1);
-    // Both halves share the plot's rows.
-    assert!(bb0.1.abs_diff(bb1.1) <= 1 && bb0.3.abs_diff(bb1.3) <= 1);
+    // Both halves share the plot's rows: the columns through their centres hold their
+    // colour over the same rows (the colour bar, under the plot, is off these columns' runs).
+    let rows_of = |x: u32, c: [u8; 3]| -> (u32, u32) {
+        let ys: Vec<u32> = (0..h).filter(|&y| img.get_pixel(x, y).0 == c).collect();
+        let y = m0.1.round() as u32;
+        let top = (0..=y)
+            .rev()
+            .take_while(|yy| ys.contains(yy))
+            .last()
+            .unwrap_or(y);
+        let bottom = (y..h).take_while(|yy| ys.contains(yy)).last().unwrap_or(y);
+        (top, bottom)
+    };
+    let (t0, b0) = rows_of(((a + b) / 2) as u32, c0);
+    let (t1, b1) = rows_of(((b + c) / 2) as u32, c1);
+    assert!(
+        t0.abs_diff(t1) <= 1 && b0.abs_diff(b1) <= 1,
+        "{t0}..{b0} vs {t1}..{b1}"
+    );
+    let _ = (bb0, bb1);
 }
 
 #[test]

@@ -106,21 +106,22 @@ fn error_bars_span_the_ci_and_an_exact_point_has_none() -> Result<(), FigureErro
         let c = x_of(x).round() as u32;
         let (top, bottom, _) = rows_of(&img, MAGENTA, c - 1, c + 1).expect("bar drawn");
         assert!(
-            (top as f64 - y_of(high)).abs() <= 2.0,
+            // A 1 pt (4 px) cap reaches 2 px past its value.
+            (top as f64 - y_of(high)).abs() <= 3.0,
             "upper end at x = {x}: {top} px, CI {high} maps to {:.1} px",
             y_of(high)
         );
         assert!(
-            (bottom as f64 - y_of(low)).abs() <= 2.0,
+            (bottom as f64 - y_of(low)).abs() <= 3.0,
             "lower end at x = {x}: {bottom} px, CI {low} maps to {:.1} px",
             y_of(low)
         );
     }
-    // The exact point: only its marker (radius 6 px, 2 px outline) in its column, hollow.
+    // The exact point: only its marker (radius 10 px, 3 px outline) in its column, hollow.
     let c = x_of(3.0).round() as u32;
     let (top, bottom, _) = rows_of(&img, MAGENTA, c - 1, c + 1).expect("marker drawn");
     assert!(
-        bottom - top <= 2 * 6 + 3,
+        bottom - top <= 2 * 10 + 4,
         "exact point spans {top}..{bottom} px: a bar was drawn"
     );
     let centre = (c, y_of(6.0).round() as u32);
@@ -133,8 +134,8 @@ fn error_bars_span_the_ci_and_an_exact_point_has_none() -> Result<(), FigureErro
     let svg = d.path("bars.svg");
     chart.write(&svg)?;
     let text = std::fs::read_to_string(&svg).unwrap_or_default();
-    assert!(text.contains("σ = 2 MPa (n = 12)"), "n in the legend");
-    assert!(text.contains("exact value (deterministic, n = 1)"));
+    assert!(text.contains("σ = 2 MPa (n = 12 runs)"), "n in the legend");
+    assert!(text.contains("hollow: exact (one deterministic run)"));
     // The legend box's top and bottom edges: runs of its border colour longer than 100 px
     // (anti-aliased text may hit that grey on single pixels, never in long runs).
     let border = [170, 170, 170];
@@ -313,7 +314,7 @@ fn threshold_interval_and_fit_band() -> Result<(), FigureError> {
         color: Color::Auto,
     };
     let threshold = HInterval {
-        label: "P = 50 % at 2.0 MPa [1.7, 2.3]".into(),
+        label: "threshold [1.7, 2.3]".into(),
         y: 0.5,
         x: 2.0,
         low: 1.7,
@@ -361,9 +362,9 @@ fn threshold_interval_and_fit_band() -> Result<(), FigureError> {
     chart.write(&svg)?;
     let text = std::fs::read_to_string(&svg).unwrap_or_default();
     for want in [
-        "M = 2.5 % (n = 12)",
-        "95 % CI of the fit (n = 60)",
-        "[1.7, 2.3] (n = 60)",
+        "M = 2.5 % (n = 12 runs)",
+        "95 % CI of the fit (n = 60 runs)",
+        "[1.7, 2.3] (n = 60 runs)",
         "load σ (MPa)",
     ] {
         assert!(text.contains(want), "{want:?} missing in the SVG");

@@ -21,7 +21,7 @@ fn check_png(p: &Path) {
     assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "{p:?}: PNG signature");
     let w = u32::from_be_bytes([b[16], b[17], b[18], b[19]]);
     let h = u32::from_be_bytes([b[20], b[21], b[22], b[23]]);
-    assert_eq!((w, h), (1200, 760), "{p:?}: size");
+    assert_eq!((w, h), pdstudy::figures::chart::DEFAULT_SIZE, "{p:?}: size");
 }
 
 fn check_svg(p: &Path, title: &str) {
@@ -92,8 +92,8 @@ fn chart_gallery_of_a_study_report() -> Result<(), FigureError> {
         &[
             "heterogeneity M (%)",
             "deflection (°)",
-            "σ = 3 MPa (n = 10)",
-            "exact value (deterministic, n = 1)",
+            "σ = 3 MPa (n = 10 runs)",
+            "hollow: exact (one deterministic run)",
         ],
     );
 
@@ -155,8 +155,8 @@ fn chart_gallery_of_a_study_report() -> Result<(), FigureError> {
         &svg,
         &[
             "load σ (MPa)",
-            "(n = 50)",
-            "M = 2.5 %, Wilson 95 % CI (n = 10)",
+            "(n = 50 runs)",
+            "M = 2.5 %, Wilson 95 % CI (n = 10 runs)",
         ],
     );
 
@@ -324,6 +324,6 @@ fn chart_gallery_of_a_study_report() -> Result<(), FigureError> {
         color: ChartColor::Auto,
     }));
     let svg = both(&scatter, &d, "deflection_vs_lambda")?;
-    assert_has(&svg, &["correlation length λ (mm)", "(n = 40)"]);
+    assert_has(&svg, &["correlation length λ (mm)", "(n = 40 runs)"]);
     Ok(())
 }

@@ -180,7 +180,14 @@ fn plot_frame(img: &image::RgbImage) -> (u32, u32, u32, u32) {
     let rows: Vec<u32> = (0..h)
         .filter(|&y| long(w, &|x| black(x, y), w / 3))
         .collect();
-    let (y0, y1) = (rows[0], rows[rows.len() - 1]);
+    // The plot's top and bottom edges: the first row, and the first one after a gap (a
+    // colour bar under the plot has long frame rows of its own further down).
+    let y0 = rows[0];
+    let y1 = rows
+        .iter()
+        .copied()
+        .find(|&y| y > y0 + 2)
+        .unwrap_or(rows[rows.len() - 1]);
     let cols: Vec<u32> = (0..w)
         .filter(|&x| long(y1 - y0 + 1, &|y| black(x, y0 + y), (y1 - y0) * 9 / 10))
         .collect();
@@ -385,7 +392,7 @@ fn panel_grid_has_one_colour_bar_per_row() -> Result<(), FigureError> {
     let path = dir.join("fig9.png");
     panel_grid(&grid, &path)?;
     let img = decode(&path);
-    assert_eq!(img.width(), 1800);
+    assert_eq!(img.width(), grid.width_px);
     // The bar column: the first with damage colours above 0.9 (the panels reach 0.5).
     let half = img.height() / 2;
     let bar_x = (0..img.width())

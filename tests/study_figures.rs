@@ -238,7 +238,7 @@ fn check_png(p: &Path) {
     assert_eq!(&b[12..16], b"IHDR", "{p:?}: IHDR");
     let w = u32::from_be_bytes([b[16], b[17], b[18], b[19]]);
     let h = u32::from_be_bytes([b[20], b[21], b[22], b[23]]);
-    assert_eq!((w, h), (1200, 760), "{p:?}: size");
+    assert_eq!((w, h), pdstudy::figures::chart::DEFAULT_SIZE, "{p:?}: size");
     // The atomic writer's temporary files are `.<name>.<pid>.<n>.tmp` beside the target.
     let dir = p.parent().unwrap_or(Path::new("."));
     let left = std::fs::read_dir(dir)

@@ -117,6 +117,11 @@ pub fn sig(x: f64, sig: usize) -> String {
     }
     let mag = x.abs().log10().floor() as i32;
     let dec = (sig as i32 - 1 - mag).max(0) as usize;
+    if mag + 1 > sig as i32 {
+        // More integer digits than significant figures: round to tens, hundreds, …
+        let f = 10f64.powi(mag + 1 - sig as i32);
+        return format!("{:.0}", (x / f).round() * f);
+    }
     let s = format!("{x:.dec$}");
     if s.contains('.') {
         s.trim_end_matches('0').trim_end_matches('.').to_string()
@@ -159,7 +164,7 @@ mod tests {
         assert_eq!(number(0.5), "0.5");
         assert_eq!(sig(1.23456, 3), "1.23");
         assert_eq!(sig(0.041234, 2), "0.041");
-        assert_eq!(sig(1234.5, 3), "1235");
+        assert_eq!(sig(1234.5, 3), "1230");
         assert_eq!(sig(2.0, 3), "2");
         assert_eq!(number(1200.0), "1200");
         assert_eq!(metric("branching_time").scale, 1e6);

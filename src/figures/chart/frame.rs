@@ -111,7 +111,7 @@ pub(crate) fn close<DB: DrawingBackend, X: Ranged, Y: Ranged>(
     let (xr, yr) = chart.plotting_area().get_pixel_range();
     root.draw(&Rectangle::new(
         [(xr.start, yr.start), (xr.end - 1, yr.end - 1)],
-        BLACK.stroke_width(THIN),
+        BLACK.stroke_width(1),
     ))
     .map_err(draw_err)
 }

@@ -64,10 +64,15 @@ pub(crate) fn check_width(w: u32) -> Result<(), FigureError> {
 }
 
 /// Base text size (px) of a figure `width` px wide, printed a column wide
-/// (`figures::print`): its tick labels (0.85 × base) are 7 pt at 85 mm.
+/// (`figures::print`): its tick labels (0.85 × base) are 7 pt at 85 mm. An image narrower
+/// than a column at 300 dpi (a preview, not for print) keeps width/55.
 pub(crate) fn base_font(width: i32) -> f64 {
+    let column = print::mm_px(print::SINGLE_COLUMN_MM) as f64;
+    if (width as f64) < column {
+        return (width as f64 / 55.0).clamp(11.0, 48.0);
+    }
     let at_column = print::pt(print::MIN_FONT_PT) / 0.85;
-    (at_column * width as f64 / print::mm_px(print::SINGLE_COLUMN_MM) as f64).clamp(11.0, 80.0)
+    (at_column * width as f64 / column).clamp(11.0, 80.0)
 }
 
 pub(crate) fn tick_len(base: f64) -> i32 {
