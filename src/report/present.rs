@@ -102,10 +102,11 @@ pub fn scene_line(study: &crate::study::StudyFile) -> String {
             parts.push(grid_value(key, v));
         }
     }
-    if let Some(Value::Text(m)) = study.params.value("solver.method") {
-        if m == "explicit" && !varied("solver.method") {
-            parts.push("explicit dynamics".into());
-        }
+    if let Some(Value::Text(m)) = study.params.value("solver.method")
+        && m == "explicit"
+        && !varied("solver.method")
+    {
+        parts.push("explicit dynamics".into());
     }
     parts.join(", ")
 }

@@ -21,7 +21,8 @@ use super::dist::{finite, t_critical, valid_level};
 /// (n < 2, invalid level, lo ≥ hi).
 pub fn bounded_mean_ci(d: &Describe, (lo, hi): (f64, f64)) -> Option<(f64, f64)> {
     let (mean, sem) = (d.mean?, d.sem?);
-    if !(lo < hi && lo.is_finite() && !hi.is_nan()) || !valid_level(d.level) || d.n < 2 {
+    let usable = lo < hi && lo.is_finite() && !hi.is_nan() && valid_level(d.level);
+    if !usable || d.n < 2 {
         return None;
     }
     let t = t_critical(d.level, d.n as f64 - 1.0)?;
