@@ -66,7 +66,8 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.crack().and_then(|c| c.abs_deflection)),
     )
     .resolved(Carried("deflection_resolution"))
-    .defined("|deflection_angle| (SPEC §3)."),
+    .defined("|deflection_angle| (SPEC §3).")
+    .bounded(0.0, f64::INFINITY),
     // The angle one Δx makes over the fitted trunk: deflections below it are not resolved.
     MetricDef::new(
         "deflection_resolution",
@@ -97,7 +98,8 @@ pub static METRICS: &[MetricDef] = &[
         |r| num(r.crack().and_then(|c| c.lateral_offset).map(f64::abs)),
     )
     .resolved(Spacing)
-    .defined("|lateral_offset| (SPEC §3 rev. 2)."),
+    .defined("|lateral_offset| (SPEC §3 rev. 2).")
+    .bounded(0.0, f64::INFINITY),
     // Branches at the end (0 without a crack): a count, summarised by its mean.
     MetricDef::new(
         "branch_count",
@@ -185,7 +187,8 @@ pub static METRICS: &[MetricDef] = &[
         Finding,
         |r| num(r.crack().and_then(|c| c.asymmetry_index)),
     )
-    .defined("Crack points compared with their mirror image about the notch axis at a length scale δ: 0 mirror-symmetric, 1 a branch on one side only (SPEC §3 rev. 2)."),
+    .defined("Crack points compared with their mirror image about the notch axis at a length scale δ: 0 mirror-symmetric, 1 a branch on one side only (SPEC §3 rev. 2).")
+    .bounded(0.0, 1.0),
     MetricDef::new(
         "max_crack_speed",
         "largest crack speed",
@@ -311,7 +314,8 @@ pub static METRICS: &[MetricDef] = &[
         Control,
         |r| num(Some(r.outcome.initial_damage)),
     )
-    .defined("Mean damage at t = 0: ≈ M by construction, a control (SPEC §3)."),
+    .defined("Mean damage at t = 0: ≈ M by construction, a control (SPEC §3).")
+    .bounded(0.0, 1.0),
     MetricDef::new(
         "final_damage",
         "final damage (mean)",
@@ -320,7 +324,8 @@ pub static METRICS: &[MetricDef] = &[
         Health,
         |r| num(r.outcome.final_damage.as_ref().map(|d| d.mean_damage())),
     )
-    .defined("Mean damage of the final state."),
+    .defined("Mean damage of the final state.")
+    .bounded(0.0, 1.0),
     // The material's c_R: the same for every run of a grid point, so not summarised.
     MetricDef::new(
         "rayleigh_speed",

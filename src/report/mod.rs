@@ -15,6 +15,7 @@ mod markdown;
 mod metadata;
 mod metrics_doc;
 pub mod paper_figures;
+mod paper_values;
 pub(crate) mod present;
 mod reference;
 mod regression;
@@ -204,7 +205,7 @@ fn write_sensitivity(
             &dir,
             &study.output_options.figure_format,
             &rows,
-            &study.name,
+            &present::scene_line(study),
         )?;
     }
     Ok(sensitivity_md::section(study, &rows, &figures))

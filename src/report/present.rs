@@ -84,6 +84,63 @@ pub fn grid_value(key: &str, v: &Value) -> String {
     }
 }
 
+/// What a study's runs are, as a figure's subtitle says it: the specimen in words, its
+/// lattice spacing and horizon factor (unless a grid axis varies them) and a driver other than
+/// the default: "three-point bending beam, Δx = 2 mm, m = 3, explicit dynamics".
+pub fn scene_line(study: &crate::study::StudyFile) -> String {
+    let name = study.scene.name();
+    let mut parts = vec![match name {
+        "three-point-bending" => "three-point bending beam".to_string(),
+        "notched-plate" => "notched plate".to_string(),
+        "tension-plate" => "plate in tension".to_string(),
+        "wave" => "wave in a bar".to_string(),
+        other => other.replace('-', " "),
+    }];
+    let varied = |k: &str| study.grid.iter().any(|(g, _)| g == k);
+    for key in ["scene.spacing", "scene.horizon_factor"] {
+        if let Some(v) = study.params.value(key).filter(|_| !varied(key)) {
+            parts.push(grid_value(key, v));
+        }
+    }
+    if let Some(Value::Text(m)) = study.params.value("solver.method")
+        && m == "explicit"
+        && !varied("solver.method")
+    {
+        parts.push("explicit dynamics".into());
+    }
+    parts.join(", ")
+}
+
+/// A number to `sig` significant figures, without trailing zeros: 2.35, 0.0412, 1200.
+pub fn sig(x: f64, sig: usize) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return if x == 0.0 { "0".into() } else { x.to_string() };
+    }
+    let mag = x.abs().log10().floor() as i32;
+    if !(-4..9).contains(&mag) {
+        // Far from 1: scientific notation, 1.5e-7.
+        let s = format!("{:.*e}", sig.saturating_sub(1), x);
+        return match s.split_once('e') {
+            Some((m, exp)) if m.contains('.') => {
+                format!("{}e{exp}", m.trim_end_matches('0').trim_end_matches('.'))
+            }
+            _ => s,
+        };
+    }
+    let dec = (sig as i32 - 1 - mag).max(0) as usize;
+    if mag + 1 > sig as i32 {
+        // More integer digits than significant figures: round to tens, hundreds, …
+        let f = 10f64.powi(mag + 1 - sig as i32);
+        return format!("{:.0}", (x / f).round() * f);
+    }
+    let s = format!("{x:.dec$}");
+    if s.contains('.') {
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    } else {
+        s
+    }
+}
+
 /// A grid point (or part of one) as a reader writes it: `M = 2.5 %, σ = 2 MPa`.
 pub fn grid_label(grid: &[(String, Value)]) -> String {
     if grid.is_empty() {
@@ -93,33 +150,6 @@ pub fn grid_label(grid: &[(String, Value)]) -> String {
         .map(|(k, v)| grid_value(k, v))
         .collect::<Vec<_>>()
         .join(", ")
-}
-
-/// `x` to `digits` significant figures, trailing zeros dropped: 0.0736, 1.36, 13.2, 2500.
-pub fn sig(x: f64, digits: i32) -> String {
-    if !x.is_finite() {
-        return format!("{x}");
-    }
-    if x == 0.0 {
-        return "0".into();
-    }
-    let e = x.abs().log10().floor() as i32;
-    if !(-4..6).contains(&e) {
-        let s = format!("{:.*e}", (digits - 1).max(0) as usize, x);
-        return match s.split_once('e') {
-            Some((m, exp)) if m.contains('.') => {
-                format!("{}e{exp}", m.trim_end_matches('0').trim_end_matches('.'))
-            }
-            _ => s,
-        };
-    }
-    let decimals = (digits - 1 - e).max(0) as usize;
-    let s = format!("{x:.decimals$}");
-    if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    } else {
-        s
-    }
 }
 
 /// The unit a metric is shown in, with the space it takes after a number: " mm", "°", "".
@@ -188,6 +218,10 @@ mod tests {
             "kernel = conical"
         );
         assert_eq!(number(0.5), "0.5");
+        assert_eq!(sig(1.23456, 3), "1.23");
+        assert_eq!(sig(0.041234, 2), "0.041");
+        assert_eq!(sig(1234.5, 3), "1230");
+        assert_eq!(sig(2.0, 3), "2");
         assert_eq!(number(1200.0), "1200");
         assert_eq!(metric("branching_time").scale, 1e6);
     }

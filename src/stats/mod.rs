@@ -15,12 +15,14 @@
 //! Sign convention for two-group comparisons: differences and effect sizes are
 //! **b − a** (second argument minus first). Mann–Whitney reports U of sample a.
 
+pub mod bounded;
 pub mod describe;
 pub mod design_matrix;
 pub mod dist;
 pub mod effect;
 pub mod logistic;
 pub mod mc_error;
+pub mod moving_mean;
 pub mod multiple;
 pub mod ols;
 pub mod proportion;
@@ -32,6 +34,7 @@ pub mod sobol_indices;
 pub mod stein;
 pub mod ttest;
 
+pub use bounded::bounded_mean_ci;
 pub use describe::{
     Cleaned, DEFAULT_LEVEL, Describe, clean, clean_options, complete_pairs, describe, describe_at,
 };
@@ -43,6 +46,7 @@ pub use dist::{
 pub use effect::{HedgesG, hedges_g, hedges_j};
 pub use logistic::{DEFAULT_THRESHOLD_P, Logistic, LogitFit, Separation, Threshold, logistic};
 pub use mc_error::{McError, McPoint, half_width_series, mc_error, seeds_for_half_width};
+pub use moving_mean::{dominant_period, moving_mean};
 pub use multiple::holm;
 pub use ols::{Coefficient, Ols, ols};
 pub use proportion::{Proportion, proportion_of, wilson};
