@@ -257,6 +257,14 @@ fn the_figure_is_written_and_the_study_resumes() {
         .join("figures")
         .join("abs_deflection_sensitivity.png");
     assert!(std::fs::metadata(&png).unwrap().len() > 10_000);
+    // No chart against M or a design axis: the design's points are single runs, one series
+    // of n = 1 each.
+    let charts: Vec<String> = std::fs::read_dir(s.output.join("figures"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.contains("_vs_") || n.contains("_strip"))
+        .collect();
+    assert!(charts.is_empty(), "{charts:?}");
     let first = std::fs::read(s.output.join("sensitivity.parquet")).unwrap();
     // A rerun finds every run stored: nothing to do, and the same table.
     let (again, rounds) = fill(&s, &outcome);

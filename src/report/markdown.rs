@@ -8,7 +8,7 @@ use crate::report::comparisons::{self, Pair, Trend};
 use crate::report::groups::Group;
 use crate::report::present::{self, grid_label, number};
 use crate::report::summary;
-use crate::study::StudyFile;
+use crate::study::{DesignKind, StudyFile};
 use std::collections::HashMap;
 use std::fmt::Write;
 
@@ -142,6 +142,16 @@ pub fn render(r: &ReportInput) -> String {
         100.0 * s.output_options.confidence_level
     );
 
+    if s.design.kind == DesignKind::Saltelli {
+        let _ = writeln!(
+            o,
+            "A Saltelli design runs each row once at its own point of the input space: it asks \
+             which input drives each metric (the Sobol indices below), not how levels of M \
+             compare, so per-point comparisons, summaries and charts are left out. Every run's \
+             values are in `runs.parquet`, every point's in `summary.parquet`.\n"
+        );
+        return o;
+    }
     let physical = |m: &str| record::metric(m).is_some_and(|d| d.class == MetricClass::Finding);
     let _ = writeln!(o, "## Findings\n");
     let _ = writeln!(

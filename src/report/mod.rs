@@ -153,7 +153,11 @@ pub fn write_study(
         }
     }
     let wall_total = present.iter().map(|r| r.cost().wall_s).sum();
-    let figures = if study.output_options.figures {
+    // A Saltelli design's points are single runs across the input space: charts against M or
+    // the load would draw one series of n = 1 per point; its figures are the indices'.
+    let figures = if study.output_options.figures
+        && study.design.kind != crate::study::DesignKind::Saltelli
+    {
         charts::write(folder, study, &groups, &srows)?
     } else {
         Vec::new()
