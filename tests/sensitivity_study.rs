@@ -262,7 +262,7 @@ fn the_figure_is_written_and_the_study_resumes() {
     let charts: Vec<String> = std::fs::read_dir(s.output.join("figures"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-        .filter(|n| n.contains("_vs_") || n.contains("_strip"))
+        .filter(|n| n.contains("_vs_") || n.contains("_strip") || n.contains("threshold"))
         .collect();
     assert!(charts.is_empty(), "{charts:?}");
     let first = std::fs::read(s.output.join("sensitivity.parquet")).unwrap();

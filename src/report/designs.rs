@@ -46,7 +46,10 @@ pub fn write(
         &folder.join("regression.parquet"),
     )?;
     let mut figures = Vec::new();
+    // A Saltelli design's rows are single runs scattered over every input: drawn against the
+    // load they are a wall of yes/no points; its thresholds stay in the table.
     if study.output_options.figures
+        && study.design.kind != crate::study::DesignKind::Saltelli
         && !trows.is_empty()
         && let Some(key) = study.threshold_key()
     {

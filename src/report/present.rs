@@ -97,10 +97,20 @@ pub fn scene_line(study: &crate::study::StudyFile) -> String {
         other => other.replace('-', " "),
     }];
     let varied = |k: &str| study.grid.iter().any(|(g, _)| g == k);
-    for key in ["scene.spacing", "scene.horizon_factor"] {
-        if let Some(v) = study.params.value(key).filter(|_| !varied(key)) {
-            parts.push(grid_value(key, v));
-        }
+    // The lattice spacing a run uses is scene.spacing / scene.resolution (scene::setup).
+    let number_of = |k: &str| study.params.value(k).and_then(Value::as_f64);
+    let spacing = number_of("scene.spacing")
+        .filter(|_| !varied("scene.spacing") && !varied("scene.resolution"))
+        .map(|s| s / number_of("scene.resolution").unwrap_or(1.0));
+    if let Some(dx) = spacing {
+        parts.push(grid_value("scene.spacing", &Value::Float(dx)));
+    }
+    if let Some(v) = study
+        .params
+        .value("scene.horizon_factor")
+        .filter(|_| !varied("scene.horizon_factor"))
+    {
+        parts.push(grid_value("scene.horizon_factor", v));
     }
     if let Some(Value::Text(m)) = study.params.value("solver.method")
         && m == "explicit"
@@ -243,5 +253,13 @@ mod tests {
         assert_eq!(metric_name("crack_length"), "crack length");
         assert_eq!(axis_value("heterogeneity", &Value::Float(0.025)), "2.5 %");
         assert_eq!(axis_value("loading.load", &Value::Float(2e6)), "2 MPa");
+    }
+
+    #[test]
+    fn the_subtitle_names_the_spacing_the_runs_use() {
+        let text = "[study]\nname = \"t\"\nscene = \"notched-plate\"\noutput = \"out\"\n\
+                    [scene]\nresolution = 0.5\n[grid]\nheterogeneity = [0.0, 0.05]\n";
+        let s = crate::study::StudyFile::parse(text, "t.toml").unwrap();
+        assert_eq!(scene_line(&s), "notched plate, Δx = 0.5 mm, m = 6");
     }
 }
