@@ -440,12 +440,14 @@ fn summary_and_comparisons_agree_with_the_runs() {
             assert!(lo[k].is_none() && sd[k].is_none(), "{k}");
         } else {
             assert_eq!((n[k], det[k]), (Some(3), Some(false)), "{k}");
-            // t(0.975, 2) = 4.302652729911275 (scipy.stats.t.ppf(0.975, 2))
-            let hw = 4.302652729911275 * sd[k].unwrap() / 3f64.sqrt();
-            assert!(
-                (mean[k].unwrap() - lo[k].unwrap() - hw).abs() <= 1e-9 * hw.max(1e-300),
-                "{k}"
-            );
+            // The initial damage is bounded in [0, 1]: the t interval of the mean on the logit
+            // scale, back-transformed (stats::bounded). t(0.975, 2) = 4.302652729911275
+            // (scipy.stats.t.ppf(0.975, 2)).
+            let (mu, se) = (mean[k].unwrap(), sd[k].unwrap() / 3f64.sqrt());
+            let z = (mu / (1.0 - mu)).ln() - 4.302652729911275 * se / (mu * (1.0 - mu));
+            let expected = 1.0 / (1.0 + (-z).exp());
+            assert!((lo[k].unwrap() - expected).abs() <= 1e-9 * expected, "{k}");
+            assert!(lo[k].unwrap() > 0.0, "{k}: inside the bounds");
         }
         checked += 1;
     }

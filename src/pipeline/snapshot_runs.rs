@@ -134,7 +134,7 @@ pub(crate) fn draw_snapshots(
                 .run(req)
                 .map_err(|e| e.to_string())
                 .and_then(|out| {
-                    let sub = format!("study {}", study.name);
+                    let sub = crate::report::present::scene_line(study);
                     run_figure(&out, &caption, &sub, &f.path).map_err(|e| e.to_string())
                 });
             match drawn {

@@ -13,7 +13,7 @@ use crate::common::write_atomic;
 use crate::figures::{self, Panel, PanelGrid, PanelRow, Window};
 use crate::record::RunMetrics;
 use crate::report::ReportError;
-use crate::report::snapshots::{field, notch_outline, view, when};
+use crate::report::snapshots::{CRACK_DAMAGE_TOP, damage_row, field};
 use crate::scene::RunOutcome;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -114,53 +114,17 @@ pub struct PanelRun {
     pub metrics: RunMetrics,
 }
 
-/// Top of the damage scale of the snapshots: a crack's damage (≈ 0.5) at full colour.
-const CRACK_DAMAGE_TOP: f64 = 0.5;
 /// Top of Fig 6's initial-damage scale: pre-broken fractions of 1–10 % show.
 const INITIAL_DAMAGE_TOP: f64 = 0.2;
 
-/// A damage row on the scale 0..`top`, saturating above (the figure's subtitle says so).
-fn damage_row(panels: Vec<Panel>, top: f64) -> PanelRow {
-    let mut row = PanelRow::damage(panels);
-    row.range = figures::ValueRange::Fixed { min: 0.0, max: top };
-    row.colorbar_label = "damage φ".into();
-    row
-}
-
-/// A row of one run's snapshots of `values` (damage, or uₓ in µm).
+/// A row of one run's snapshots of damage, or of uₓ in µm.
 fn snapshot_panels(r: &PanelRun, tag: &str, ux: bool) -> Vec<Panel> {
-    let o = &r.outcome;
-    o.snapshots
-        .iter()
-        .enumerate()
-        .map(|(k, s)| {
-            let mut f = field(o, if ux { &s.ux } else { &s.damage }, &s.present);
-            if ux {
-                f.values.iter_mut().for_each(|v| *v *= 1e6);
-            }
-            let mut p = Panel::new(f, format!("({tag}{}) {}", k + 1, short_when(o, s)));
-            p.crop = view(o);
-            p.outlines.extend(notch_outline(o));
-            p
-        })
-        .collect()
+    crate::report::snapshots::snapshot_panels(&r.outcome, tag, ux)
 }
 
 /// Side of Fig 6's window, the same for every panel: 4λ of the λ = 4δ = 6 mm field (a
 /// smaller window can fall between two of its patches), ≈ 100 points across at Δx = 0.25 mm.
 const INITIAL_WINDOW: f64 = 24e-3;
-
-/// When a snapshot was taken, short enough for a panel's label: the load-point displacement
-/// of a quasi-static run, the time in µs and in steps Δt (the paper's unit) of a dynamic one.
-fn short_when(o: &RunOutcome, s: &crate::scene::Snapshot) -> String {
-    if o.increments > 0 {
-        o.curve
-            .get((s.step as usize).saturating_sub(1))
-            .map_or_else(|| when(o, s), |(d, _)| format!("d = {:.3} mm", d * 1e3))
-    } else {
-        format!("{:.1} µs, {} Δt", s.time * 1e6, s.step)
-    }
-}
 
 /// The window of Fig 6, centred three quarters along the plate at its middle height, clipped
 /// to the plate.

@@ -84,18 +84,22 @@ pub fn grid_value(key: &str, v: &Value) -> String {
     }
 }
 
-/// What a study's runs are, as a figure's subtitle says it: the specimen in words, its
-/// lattice spacing and horizon factor (unless a grid axis varies them) and a driver other than
-/// the default: "three-point bending beam, Δx = 2 mm, m = 3, explicit dynamics".
-pub fn scene_line(study: &crate::study::StudyFile) -> String {
-    let name = study.scene.name();
-    let mut parts = vec![match name {
+/// A scene in words: "three-point bending beam", "notched plate".
+pub fn scene_words(name: &str) -> String {
+    match name {
         "three-point-bending" => "three-point bending beam".to_string(),
         "notched-plate" => "notched plate".to_string(),
         "tension-plate" => "plate in tension".to_string(),
         "wave" => "wave in a bar".to_string(),
         other => other.replace('-', " "),
-    }];
+    }
+}
+
+/// What a study's runs are, as a figure's subtitle says it: the specimen in words, its
+/// lattice spacing and horizon factor (unless a grid axis varies them) and a driver other than
+/// the default: "three-point bending beam, Δx = 2 mm, m = 3, explicit dynamics".
+pub fn scene_line(study: &crate::study::StudyFile) -> String {
+    let mut parts = vec![scene_words(study.scene.name())];
     let varied = |k: &str| study.grid.iter().any(|(g, _)| g == k);
     // The lattice spacing a run uses is scene.spacing / scene.resolution (scene::setup).
     let number_of = |k: &str| study.params.value(k).and_then(Value::as_f64);

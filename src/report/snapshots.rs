@@ -65,6 +65,48 @@ pub fn when(o: &RunOutcome, s: &Snapshot) -> String {
     }
 }
 
+/// Top of the damage scale of snapshot figures: a crack's damage (≈ 0.45 across a band two
+/// points wide) at full colour; damage above it saturates (the subtitle says so).
+pub(crate) const CRACK_DAMAGE_TOP: f64 = 0.5;
+
+/// A damage row on the scale 0..`top`, saturating above.
+pub(crate) fn damage_row(panels: Vec<Panel>, top: f64) -> PanelRow {
+    let mut row = PanelRow::damage(panels);
+    row.range = figures::ValueRange::Fixed { min: 0.0, max: top };
+    row.colorbar_label = "damage φ".into();
+    row
+}
+
+/// When a snapshot was taken, short enough for a panel's label: the load-point displacement
+/// of a quasi-static run, the time in µs and in steps Δt (the paper's unit) of a dynamic one.
+pub(crate) fn short_when(o: &RunOutcome, s: &Snapshot) -> String {
+    if o.increments > 0 {
+        o.curve
+            .get((s.step as usize).saturating_sub(1))
+            .map_or_else(|| when(o, s), |(d, _)| format!("d = {:.3} mm", d * 1e3))
+    } else {
+        format!("{:.1} µs, {} Δt", s.time * 1e6, s.step)
+    }
+}
+
+/// The panels of one run's snapshots of damage, or of uₓ in µm, tagged (a1), (a2), ...
+pub(crate) fn snapshot_panels(o: &RunOutcome, tag: &str, ux: bool) -> Vec<Panel> {
+    o.snapshots
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let mut f = field(o, if ux { &s.ux } else { &s.damage }, &s.present);
+            if ux {
+                f.values.iter_mut().for_each(|v| *v *= 1e6);
+            }
+            let mut p = Panel::new(f, format!("({tag}{}) {}", k + 1, short_when(o, s)));
+            p.crop = view(o);
+            p.outlines.extend(notch_outline(o));
+            p
+        })
+        .collect()
+}
+
 /// Who a figure is about: scene, grid point, seed and why this seed.
 pub struct Caption<'a> {
     /// The scene's name.
@@ -81,7 +123,7 @@ pub struct Caption<'a> {
 
 impl Caption<'_> {
     fn title(&self) -> String {
-        let mut t = self.scene.to_string();
+        let mut t = crate::report::present::scene_words(self.scene);
         if !self.grid.is_empty() {
             t += &format!(", {}", grid_label(self.grid));
         }
@@ -109,36 +151,21 @@ pub fn run_figure(
     if o.snapshots.is_empty() {
         return Ok(false);
     }
-    let outline = notch_outline(o);
-    let panel = |values: &[f64], s: &Snapshot, tag: char, k: usize| {
-        let mut p = Panel::new(
-            field(o, values, &s.present),
-            format!("({tag}{}) {}", k + 1, when(o, s)),
-        );
-        p.crop = view(o);
-        p.outlines.extend(outline.clone());
-        p
-    };
-    let damage: Vec<Panel> = o
-        .snapshots
-        .iter()
-        .enumerate()
-        .map(|(k, s)| panel(&s.damage, s, 'a', k))
-        .collect();
-    let ux: Vec<Panel> = o
-        .snapshots
-        .iter()
-        .enumerate()
-        .map(|(k, s)| panel(&s.ux, s, 'b', k))
-        .collect();
     let mut grid = PanelGrid::new(
         caption.title(),
         vec![
-            PanelRow::damage(damage),
-            PanelRow::displacement(ux, "uₓ (m)"),
+            damage_row(snapshot_panels(o, "a", false), CRACK_DAMAGE_TOP),
+            PanelRow::displacement(snapshot_panels(o, "b", true), "uₓ (µm)"),
         ],
     );
-    grid.subtitle = subtitle.to_string();
+    let scales = format!(
+        "(a) damage φ (scale 0–{CRACK_DAMAGE_TOP}, saturating), (b) horizontal displacement uₓ"
+    );
+    grid.subtitle = if subtitle.is_empty() {
+        scales
+    } else {
+        format!("{subtitle}; {scales}")
+    };
     if let Some(d) = path.parent() {
         crate::report::create_dir(d)?;
     }
